@@ -1,0 +1,58 @@
+cmake_minimum_required(VERSION 3.20)
+project(hympo VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Header-only hybrid continuous-discrete reinforcement learning (Hybrid MPO)")
+
+# Defaults that only apply when hympo is the top-level project (nlohmann/json's MAIN_PROJECT idiom).
+set(HYMPO_TOP_LEVEL OFF)
+if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
+  set(HYMPO_TOP_LEVEL ON)
+endif()
+
+option(HYMPO_BUILD_TESTS "Build the unit tests" ${HYMPO_TOP_LEVEL})
+option(HYMPO_BUILD_EXAMPLES "Build the examples" ${HYMPO_TOP_LEVEL})
+option(HYMPO_BUILD_BENCHMARKS "Build the benchmarks" ${HYMPO_TOP_LEVEL})
+option(HYMPO_INSTALL "Generate the install target" ${HYMPO_TOP_LEVEL})
+option(HYMPO_WARNINGS_AS_ERRORS "Treat warnings as errors on hympo's own targets" OFF)
+option(HYMPO_NATIVE "Compile hympo's own targets with -march=native" ON)
+set(HYMPO_SANITIZE "" CACHE STRING "Sanitizers for hympo's own targets, e.g. address,undefined")
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+add_library(hympo INTERFACE)
+add_library(hympo::hympo ALIAS hympo)
+target_include_directories(hympo INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(hympo INTERFACE cxx_std_20)
+target_link_libraries(hympo INTERFACE Eigen3::Eigen)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(hympo_warnings)
+
+if(HYMPO_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(HYMPO_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(HYMPO_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
+
+if(HYMPO_INSTALL)
+  include(GNUInstallDirs)
+  include(CMakePackageConfigHelpers)
+  install(DIRECTORY include/hympo DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(TARGETS hympo EXPORT hympoTargets)
+  install(EXPORT hympoTargets NAMESPACE hympo:: DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/hympo)
+  configure_package_config_file(cmake/hympoConfig.cmake.in
+    ${CMAKE_CURRENT_BINARY_DIR}/hympoConfig.cmake
+    INSTALL_DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/hympo)
+  write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/hympoConfigVersion.cmake
+    COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/hympoConfig.cmake
+                ${CMAKE_CURRENT_BINARY_DIR}/hympoConfigVersion.cmake
+          DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/hympo)
+  install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/hympo)
+endif()
