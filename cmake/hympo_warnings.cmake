@@ -1,13 +1,27 @@
-# hympo_target_defaults(<target>): warnings, -Werror (when asked), sanitizers and tuning flags for
-# hympo's own tests, examples and benchmarks. Never applied to the INTERFACE target, so projects
-# that consume hympo keep their own flags.
+# hympo_target_defaults(<target> [NATIVE]): warnings, -Werror (when asked), sanitizers and tuning
+# flags for hympo's own tests, examples and benchmarks. Never applied to the INTERFACE target, so
+# projects that consume hympo keep their own flags. NATIVE (examples, benchmarks) adds
+# -march=native when HYMPO_NATIVE is ON; unit tests build for the baseline ISA.
 function(hympo_target_defaults target)
+  cmake_parse_arguments(ARG "NATIVE" "" "" ${ARGN})
+  # -ffp-contract=off: no compiler-fused multiply-adds, so results do not change with -march.
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -ffp-contract=off)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    # GCC 12's object-size analysis reports impossible overflows in Eigen's inlined packet stores
+    # on small matrices whose size it half-knows (a class of false positives GCC 13 no longer
+    # emits). clang builds keep these checks.
+    target_compile_options(${target} PRIVATE -Wno-stringop-overflow -Wno-stringop-overread)
+  endif()
   if(HYMPO_WARNINGS_AS_ERRORS)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
-  if(HYMPO_NATIVE)
+  if(ARG_NATIVE AND HYMPO_NATIVE)
     target_compile_options(${target} PRIVATE -march=native)
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+      # GCC 12 reports false (maybe-)uninitialized positives inside its own avx512fintrin.h when
+      # Eigen's AVX-512 kernels are inlined (GCC bug 105593, fixed in GCC 13).
+      target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized -Wno-uninitialized)
+    endif()
   endif()
   if(HYMPO_SANITIZE)
     target_compile_options(${target} PRIVATE -fsanitize=${HYMPO_SANITIZE} -fno-sanitize-recover=all

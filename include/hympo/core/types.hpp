@@ -29,6 +29,7 @@ using MatrixXT = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>;
 /// Dynamic vector and matrix of the default scalar (observations, bounds).
 using VectorX = VectorXT<Scalar>;
 using MatrixX = MatrixXT<Scalar>;
+using RowVectorX = RowVectorXT<Scalar>;
 
 /// Read-only and writable views of a column-major matrix (or a column block of one).
 template <class S>

@@ -29,7 +29,7 @@ struct PolicyConfig {
   double head_init_scale = 1e-4;  ///< head weights ~ U(+-scale/sqrt(fan_in)): initial mean ~ 0
   /// Initial probabilities per discrete dimension (empty: uniform), e.g. {{0.05, 0.95}} for a
   /// 95% "repeat" prior. Each row must have the dimension's number of choices and sum to 1.
-  std::vector<std::vector<double>> initial_probs;
+  std::vector<std::vector<double>> initial_probs{};
 };
 
 template <ActionSpace Space, class S = Scalar>

@@ -62,6 +62,10 @@ void gemm(bool trans_a, bool trans_b, Index m, Index n, Index k, S alpha, const 
 /// blocks (anything with data() and outerStride(), column-major, unit inner stride).
 template <class S, class MA, class MB, class MC>
 void gemm(MC& c, const MA& a, bool trans_a, const MB& b, bool trans_b, S alpha, GemmWorkspace<S>& ws) {
+  static_assert((int(Eigen::internal::traits<MA>::Flags) & int(Eigen::DirectAccessBit)) &&
+                    (int(Eigen::internal::traits<MB>::Flags) & int(Eigen::DirectAccessBit)),
+                "hympo::nn::gemm / network inputs: pass a matrix, Map or block (memory), not an expression; "
+                "evaluate it into a MatrixX first");
   const Index m = trans_a ? a.cols() : a.rows();
   const Index k = trans_a ? a.rows() : a.cols();
   const Index n = trans_b ? b.rows() : b.cols();

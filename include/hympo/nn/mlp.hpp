@@ -26,7 +26,7 @@ namespace hympo::nn {
 
 struct MlpConfig {
   Index input = 0;             ///< input features
-  std::vector<Index> hidden;   ///< width of each layer (at least one)
+  std::vector<Index> hidden{};  ///< width of each layer (at least one)
   bool layer_norm_first = true;  ///< Linear -> LayerNorm -> tanh on layer 0 (else ELU like the rest)
   bool external_first = false;   ///< layer 0's linear map is computed by the owner (see file comment)
 };

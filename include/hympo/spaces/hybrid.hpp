@@ -75,7 +75,9 @@ inline constexpr int max_choices = detail::max_of(Space::choices);
 /// A short text that identifies a space's shape, e.g. "c4;d2,3" (checkpoint headers).
 template <ActionSpace Space>
 std::string space_signature() {
-  std::string s = "c" + std::to_string(Space::continuous_dims) + ";d";
+  std::string s = "c";  // appended piecewise: GCC 12's -Wrestrict misfires on "a" + std::string (bug 105329)
+  s += std::to_string(Space::continuous_dims);
+  s += ";d";
   for (std::size_t j = 0; j < Space::choices.size(); ++j) {
     if (j) s += ',';
     s += std::to_string(Space::choices[j]);

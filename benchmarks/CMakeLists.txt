@@ -1,0 +1,8 @@
+find_package(benchmark QUIET)
+if(NOT benchmark_FOUND)
+  message(STATUS "hympo: Google Benchmark not found (Debian: libbenchmark-dev); benchmarks are skipped")
+  return()
+endif()
+add_executable(hympo_network_bench network_bench.cpp)
+target_link_libraries(hympo_network_bench PRIVATE hympo::hympo benchmark::benchmark)
+hympo_target_defaults(hympo_network_bench NATIVE)

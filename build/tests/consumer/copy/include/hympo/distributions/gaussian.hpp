@@ -1,0 +1,97 @@
+/// @file gaussian.hpp
+/// Batched diagonal Gaussians: one distribution per column of `mean` / `std` (Dc x B).
+/// Actions drawn for N samples per state are laid out state-major: column b*N + k is sample k
+/// of state b. Nothing here allocates: outputs are written into caller-sized matrices.
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <cmath>
+#include <numbers>
+
+#include "hympo/core/rng.hpp"
+#include "hympo/core/types.hpp"
+
+namespace hympo::gaussian {
+
+/// log(2*pi).
+inline constexpr double log_2pi = 1.8378770664093454835606594728112;
+
+/// softplus(x) = log(1 + e^x), computed without overflow.
+template <class S>
+S softplus(S x) {
+  return x > S(20) ? x : (x < S(-20) ? std::exp(x) : std::log1p(std::exp(x)));
+}
+/// d softplus / dx = sigmoid(x).
+template <class S>
+S sigmoid(S x) {
+  return x >= S(0) ? S(1) / (S(1) + std::exp(-x)) : std::exp(x) / (S(1) + std::exp(x));
+}
+/// Inverse of softplus for y > 0: log(e^y - 1).
+template <class S>
+S softplus_inverse(S y) {
+  return y > S(20) ? y : std::log(std::expm1(y));
+}
+
+/// out(:, b*n + k) = mean(:, b) + std(:, b) * eps, eps ~ N(0, I). `out` must be Dc x (B*n).
+template <class S, class Out>
+void sample(const MatrixXT<S>& mean, const MatrixXT<S>& std, int n, Rng& rng, Out& out) {
+  const Index d = mean.rows();
+  for (Index b = 0; b < mean.cols(); ++b) {
+    for (int k = 0; k < n; ++k) {
+      const Index c = b * n + k;
+      for (Index i = 0; i < d; ++i) out(i, c) = mean(i, b) + std(i, b) * static_cast<S>(rng.normal());
+    }
+  }
+}
+
+/// out(c) (+)= sum_i log N(actions(i, c); mean(i, c / n), std(i, c / n)).
+template <class S, class Actions>
+void log_prob(const MatrixXT<S>& mean, const MatrixXT<S>& std, const Actions& actions, int n,
+              RowVectorXT<S>& out, bool accumulate) {
+  const Index d = mean.rows();
+  for (Index c = 0; c < actions.cols(); ++c) {
+    const Index b = c / n;
+    S acc = 0;
+    for (Index i = 0; i < d; ++i) {
+      const S z = (actions(i, c) - mean(i, b)) / std(i, b);
+      acc += S(-0.5) * z * z - std::log(std(i, b)) - S(0.5 * log_2pi);
+    }
+    out(c) = accumulate ? out(c) + acc : acc;
+  }
+}
+
+/// out(b) (+)= sum_i 0.5 * log(2 pi e std(i, b)^2).
+template <class S>
+void entropy(const MatrixXT<S>& std, RowVectorXT<S>& out, bool accumulate) {
+  for (Index b = 0; b < std.cols(); ++b) {
+    S acc = 0;
+    for (Index i = 0; i < std.rows(); ++i) acc += S(0.5 * (log_2pi + 1.0)) + std::log(std(i, b));
+    out(b) = accumulate ? out(b) + acc : acc;
+  }
+}
+
+/// Mean part of the decoupled KL: out(i, b) = (mu - mu_old)^2 / (2 sigma_old^2).
+template <class S>
+void kl_mean(const MatrixXT<S>& mu_old, const MatrixXT<S>& sigma_old, const MatrixXT<S>& mu, MatrixXT<S>& out) {
+  out = (mu - mu_old).cwiseQuotient(sigma_old).array().square().matrix() * S(0.5);
+}
+
+/// Std part of the decoupled KL: out(i, b) = log(sigma / sigma_old) + sigma_old^2 / (2 sigma^2) - 1/2.
+template <class S>
+void kl_std(const MatrixXT<S>& sigma_old, const MatrixXT<S>& sigma, MatrixXT<S>& out) {
+  out = ((sigma.array() / sigma_old.array()).log() +
+         S(0.5) * (sigma_old.array() / sigma.array()).square() - S(0.5))
+            .matrix();
+}
+
+/// Full KL(N(mu_old, sigma_old) || N(mu, sigma)) per dimension (for diagnostics and tests).
+template <class S>
+void kl_full(const MatrixXT<S>& mu_old, const MatrixXT<S>& sigma_old, const MatrixXT<S>& mu,
+             const MatrixXT<S>& sigma, MatrixXT<S>& out) {
+  out = ((sigma.array() / sigma_old.array()).log() +
+         (sigma_old.array().square() + (mu_old - mu).array().square()) / (S(2) * sigma.array().square()) -
+         S(0.5))
+            .matrix();
+}
+
+}  // namespace hympo::gaussian

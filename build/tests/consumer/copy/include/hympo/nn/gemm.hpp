@@ -1,0 +1,77 @@
+/// @file gemm.hpp
+/// `gemm()`: C += alpha * op(A) * op(B) on column-major data through Eigen's own blocked GEMM
+/// kernel, with the packing buffers held in a caller-owned `GemmWorkspace`. Eigen's operator*
+/// allocates (and frees) its packing buffers on the heap on every large product; with a
+/// workspace, a product of a size seen before allocates nothing.
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <Eigen/Core>
+
+#include "hympo/core/types.hpp"
+
+namespace hympo::nn {
+
+/// Packing buffers for gemm(); grows to the largest product it has served, then never allocates.
+template <class S>
+class GemmWorkspace : public Eigen::internal::level3_blocking<S, S> {
+ public:
+  /// Sets the blocking for an m x k times k x n product and makes the buffers big enough.
+  void prepare(Index m, Index n, Index k) {
+    this->m_kc = k;
+    this->m_mc = m;
+    this->m_nc = n;
+    Eigen::internal::computeProductBlockingSizes<S, S, 1>(this->m_kc, this->m_mc, this->m_nc, Index(1));
+    const Index size_a = this->m_kc * this->m_mc;
+    const Index size_b = this->m_kc * this->m_nc;
+    if (a_.size() < size_a) a_.resize(size_a);
+    if (b_.size() < size_b) b_.resize(size_b);
+    this->m_blockA = a_.data();
+    this->m_blockB = b_.data();
+  }
+  Index bytes() const { return (a_.size() + b_.size()) * static_cast<Index>(sizeof(S)); }
+
+ private:
+  VectorXT<S> a_, b_;
+};
+
+namespace detail {
+template <class S, int LhsOrder, int RhsOrder>
+void gemm_run(Index m, Index n, Index k, const S* a, Index lda, const S* b, Index ldb, S* c, Index ldc, S alpha,
+              GemmWorkspace<S>& ws) {
+  Eigen::internal::general_matrix_matrix_product<Index, S, LhsOrder, false, S, RhsOrder, false, Eigen::ColMajor,
+                                                 1>::run(m, n, k, a, lda, b, ldb, c, 1, ldc, alpha, ws, nullptr);
+}
+}  // namespace detail
+
+/// C (m x n) += alpha * op(A) * op(B), where op(X) is X or X^T. A, B and C are column-major
+/// with leading dimensions lda, ldb, ldc; op(A) is m x k and op(B) is k x n.
+template <class S>
+void gemm(bool trans_a, bool trans_b, Index m, Index n, Index k, S alpha, const S* a, Index lda, const S* b,
+          Index ldb, S* c, Index ldc, GemmWorkspace<S>& ws) {
+  if (m == 0 || n == 0 || k == 0) return;
+  ws.prepare(m, n, k);
+  constexpr int C = Eigen::ColMajor, R = Eigen::RowMajor;
+  if (!trans_a && !trans_b) detail::gemm_run<S, C, C>(m, n, k, a, lda, b, ldb, c, ldc, alpha, ws);
+  else if (trans_a && !trans_b) detail::gemm_run<S, R, C>(m, n, k, a, lda, b, ldb, c, ldc, alpha, ws);
+  else if (!trans_a && trans_b) detail::gemm_run<S, C, R>(m, n, k, a, lda, b, ldb, c, ldc, alpha, ws);
+  else detail::gemm_run<S, R, R>(m, n, k, a, lda, b, ldb, c, ldc, alpha, ws);
+}
+
+/// Eigen-object form: c += alpha * op(a) * op(b). Operands are plain matrices, Maps or column
+/// blocks (anything with data() and outerStride(), column-major, unit inner stride).
+template <class S, class MA, class MB, class MC>
+void gemm(MC& c, const MA& a, bool trans_a, const MB& b, bool trans_b, S alpha, GemmWorkspace<S>& ws) {
+  static_assert((int(Eigen::internal::traits<MA>::Flags) & int(Eigen::DirectAccessBit)) &&
+                    (int(Eigen::internal::traits<MB>::Flags) & int(Eigen::DirectAccessBit)),
+                "hympo::nn::gemm / network inputs: pass a matrix, Map or block (memory), not an expression; "
+                "evaluate it into a MatrixX first");
+  const Index m = trans_a ? a.cols() : a.rows();
+  const Index k = trans_a ? a.rows() : a.cols();
+  const Index n = trans_b ? b.rows() : b.cols();
+  eigen_assert((trans_b ? b.cols() : b.rows()) == k && c.rows() == m && c.cols() == n);
+  gemm(trans_a, trans_b, m, n, k, alpha, a.data(), a.outerStride(), b.data(), b.outerStride(), c.data(),
+       c.outerStride(), ws);
+}
+
+}  // namespace hympo::nn

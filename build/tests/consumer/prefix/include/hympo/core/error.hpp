@@ -1,0 +1,40 @@
+/// @file error.hpp
+/// hympo's exception types: every runtime misuse throws one of these with a message naming
+/// what is wrong (the field, the dimension, the environment and step, the file).
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace hympo {
+
+/// Base class of all hympo errors.
+class Error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// An invalid configuration value; the message names the field, its value and the allowed range.
+class ConfigError : public Error {
+ public:
+  using Error::Error;
+};
+
+/// Matrices or vectors whose dimensions do not match what the callee needs.
+class DimensionError : public Error {
+ public:
+  using Error::Error;
+};
+
+namespace detail {
+/// Throws DimensionError("<where>: <what> has <got>, expected <want>") when got != want.
+inline void check_dim(const char* where, const char* what, long got, long want) {
+  if (got != want) {
+    throw DimensionError(std::string(where) + ": " + what + " has " + std::to_string(got) +
+                         ", expected " + std::to_string(want));
+  }
+}
+}  // namespace detail
+
+}  // namespace hympo

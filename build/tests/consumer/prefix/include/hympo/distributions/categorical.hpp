@@ -1,0 +1,104 @@
+/// @file categorical.hpp
+/// Batched per-dimension categoricals. `logits` is L x B where L = sum of the choices; rows
+/// offsets[j] .. offsets[j] + choices[j] - 1 belong to discrete dimension j. Discrete actions
+/// are a Dd x M integer matrix, with the same state-major layout as the Gaussian samples.
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+
+#include "hympo/core/rng.hpp"
+#include "hympo/core/types.hpp"
+
+namespace hympo::categorical {
+
+/// out = log_softmax of every segment of every column of `logits` (max-subtracted).
+template <class S, std::size_t D>
+void log_softmax(const MatrixXT<S>& logits, const std::array<int, D>& choices,
+                 const std::array<int, D>& offsets, MatrixXT<S>& out) {
+  out.resize(logits.rows(), logits.cols());
+  for (Index b = 0; b < logits.cols(); ++b) {
+    for (std::size_t j = 0; j < D; ++j) {
+      const auto seg = logits.col(b).segment(offsets[j], choices[j]);
+      const S m = seg.maxCoeff();
+      const S lse = m + std::log((seg.array() - m).exp().sum());
+      out.col(b).segment(offsets[j], choices[j]) = seg.array() - lse;
+    }
+  }
+}
+
+/// out(j, b*n + k) ~ Cat(exp(log_probs segment j of column b)), by inverse CDF on one uniform.
+template <class S, std::size_t D, class Out>
+void sample(const MatrixXT<S>& log_probs, const std::array<int, D>& choices, const std::array<int, D>& offsets,
+            int n, Rng& rng, Out& out) {
+  for (Index b = 0; b < log_probs.cols(); ++b) {
+    for (int k = 0; k < n; ++k) {
+      const Index c = b * n + k;
+      for (std::size_t j = 0; j < D; ++j) {
+        const double u = rng.uniform();
+        double cdf = 0;
+        int pick = choices[j] - 1;  // rounding: a u beyond the summed probabilities takes the last
+        for (int a = 0; a < choices[j]; ++a) {
+          cdf += std::exp(static_cast<double>(log_probs(offsets[j] + a, b)));
+          if (u < cdf) {
+            pick = a;
+            break;
+          }
+        }
+        out(static_cast<Index>(j), c) = pick;
+      }
+    }
+  }
+}
+
+/// out(c) (+)= sum_j log_probs(offsets[j] + actions(j, c), c / n).
+template <class S, std::size_t D, class Actions>
+void log_prob(const MatrixXT<S>& log_probs, const std::array<int, D>& offsets, const Actions& actions, int n,
+              RowVectorXT<S>& out, bool accumulate) {
+  for (Index c = 0; c < actions.cols(); ++c) {
+    const Index b = c / n;
+    S acc = 0;
+    for (std::size_t j = 0; j < D; ++j) acc += log_probs(offsets[j] + actions(static_cast<Index>(j), c), b);
+    out(c) = accumulate ? out(c) + acc : acc;
+  }
+}
+
+/// out(b) (+)= sum_j H(Cat_j) = -sum_j sum_a p log p.
+template <class S>
+void entropy(const MatrixXT<S>& log_probs, RowVectorXT<S>& out, bool accumulate) {
+  for (Index b = 0; b < log_probs.cols(); ++b) {
+    const S h = -(log_probs.col(b).array().exp() * log_probs.col(b).array()).sum();
+    out(b) = accumulate ? out(b) + h : h;
+  }
+}
+
+/// out(j, b) = argmax of segment j of column b (ties: lowest index).
+template <class S, std::size_t D, class Out>
+void mode(const MatrixXT<S>& logits, const std::array<int, D>& choices, const std::array<int, D>& offsets, Out& out) {
+  for (Index b = 0; b < logits.cols(); ++b) {
+    for (std::size_t j = 0; j < D; ++j) {
+      Index best = 0;
+      logits.col(b).segment(offsets[j], choices[j]).maxCoeff(&best);
+      out(static_cast<Index>(j), b) = static_cast<int>(best);
+    }
+  }
+}
+
+/// out(j, b) = KL(Cat_old,j || Cat_j) at state b, from log-probabilities.
+template <class S, std::size_t D>
+void kl(const MatrixXT<S>& log_probs_old, const MatrixXT<S>& log_probs, const std::array<int, D>& choices,
+        const std::array<int, D>& offsets, MatrixXT<S>& out) {
+  out.resize(static_cast<Index>(D), log_probs.cols());
+  for (Index b = 0; b < log_probs.cols(); ++b) {
+    for (std::size_t j = 0; j < D; ++j) {
+      const auto lo = log_probs_old.col(b).segment(offsets[j], choices[j]).array();
+      const auto ln = log_probs.col(b).segment(offsets[j], choices[j]).array();
+      out(static_cast<Index>(j), b) = (lo.exp() * (lo - ln)).sum();
+    }
+  }
+}
+
+}  // namespace hympo::categorical

@@ -1,0 +1,230 @@
+/// @file hybrid.hpp
+/// `HybridDistribution<Space>`: B independent hybrid policies pi(a|s_b) = prod_i N(mu_i, sigma_i)
+/// * prod_j Cat_j(softmax(logits_j)), one per column, with sampling, log-probabilities, entropy,
+/// mode, the decoupled KLs of Hybrid MPO and the gradients the M-step needs.
+///
+/// Parameterisation: sigma = softplus(std_raw) + min_std, log-probs = log_softmax(logits).
+/// Sampled actions use the state-major layout (column b*n + k = sample k of state b).
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+
+#include "hympo/core/error.hpp"
+#include "hympo/core/rng.hpp"
+#include "hympo/core/types.hpp"
+#include "hympo/distributions/categorical.hpp"
+#include "hympo/distributions/gaussian.hpp"
+#include "hympo/spaces/action.hpp"
+#include "hympo/spaces/hybrid.hpp"
+
+namespace hympo {
+
+template <ActionSpace Space, class S = Scalar>
+class HybridDistribution {
+ public:
+  using space = Space;
+  using scalar = S;
+  static constexpr int Dc = Space::continuous_dims;
+  static constexpr int Dd = Space::discrete_dims;
+  static constexpr int L = Space::logits_dims;
+  static constexpr auto choices = Space::choices;
+  static constexpr auto offsets = logits_offsets<Space>;
+
+  MatrixXT<S> mean;       ///< Dc x B
+  MatrixXT<S> std_raw;    ///< Dc x B, pre-activation of sigma
+  MatrixXT<S> std;        ///< Dc x B, softplus(std_raw) + min_std (set by update())
+  MatrixXT<S> logits;     ///< L x B
+  MatrixXT<S> log_probs;  ///< L x B, log_softmax of each segment (set by update())
+  S min_std = S(0);
+
+  HybridDistribution() = default;
+  explicit HybridDistribution(Index states, S min_std_ = S(0)) : min_std(min_std_) { resize(states); }
+
+  void resize(Index states) {
+    mean.resize(Dc, states);
+    std_raw.resize(Dc, states);
+    std.resize(Dc, states);
+    logits.resize(L, states);
+    log_probs.resize(L, states);
+  }
+  Index states() const { return Dc > 0 ? mean.cols() : logits.cols(); }
+
+  /// Recomputes `std` and `log_probs` from `std_raw` and `logits`.
+  void update() {
+    if constexpr (Dc > 0) {
+      std.resize(Dc, std_raw.cols());
+      for (Index c = 0; c < std_raw.cols(); ++c)
+        for (Index i = 0; i < Dc; ++i) std(i, c) = gaussian::softplus(std_raw(i, c)) + min_std;
+    }
+    if constexpr (Dd > 0) categorical::log_softmax(logits, choices, offsets, log_probs);
+  }
+
+  /// n actions per state into `out` (resized to B*n columns): continuous part first, then discrete.
+  void sample(Rng& rng, int n, ActionBatch<Space, S>& out) const {
+    out.resize(states() * n);
+    if constexpr (Dc > 0) gaussian::sample(mean, std, n, rng, out.continuous);
+    if constexpr (Dd > 0) categorical::sample(log_probs, choices, offsets, n, rng, out.discrete);
+  }
+
+  /// out(c) = log pi(actions(c) | state c / n), the sum over all factors.
+  void log_prob(const ActionBatch<Space, S>& actions, int n, RowVectorXT<S>& out) const {
+    hympo::detail::check_dim("HybridDistribution::log_prob", "actions (columns)", actions.cols(), states() * n);
+    out.resize(actions.cols());
+    out.setZero();
+    if constexpr (Dc > 0) gaussian::log_prob(mean, std, actions.continuous, n, out, true);
+    if constexpr (Dd > 0) categorical::log_prob(log_probs, offsets, actions.discrete, n, out, true);
+  }
+
+  /// out(b) = entropy of the whole factorised distribution at state b.
+  void entropy(RowVectorXT<S>& out) const {
+    out.resize(states());
+    out.setZero();
+    if constexpr (Dc > 0) gaussian::entropy(std, out, true);
+    if constexpr (Dd > 0) categorical::entropy(log_probs, out, true);
+  }
+
+  /// The mode of each state's distribution: the mean and the argmax of each categorical.
+  void mode(ActionBatch<Space, S>& out) const {
+    out.resize(states());
+    if constexpr (Dc > 0) out.continuous = mean;
+    if constexpr (Dd > 0) categorical::mode(logits, choices, offsets, out.discrete);
+  }
+};
+
+/// Gradients with respect to a HybridDistribution's parameters (same shapes).
+template <ActionSpace Space, class S = Scalar>
+struct DistributionGrad {
+  MatrixXT<S> mean, std, std_raw, logits;
+  void resize(Index states) {
+    mean.resize(Space::continuous_dims, states);
+    std.resize(Space::continuous_dims, states);
+    std_raw.resize(Space::continuous_dims, states);
+    logits.resize(Space::logits_dims, states);
+  }
+  void set_zero() {
+    mean.setZero();
+    std.setZero();
+    std_raw.setZero();
+    logits.setZero();
+  }
+};
+
+/// The three terms of the decoupled weighted log-likelihood (each already summed over states).
+template <class S>
+struct WeightedLogLik {
+  S mean = 0;         ///< sum_b sum_k w_bk log N(a_bk; mu_b, sigma_old_b)
+  S std = 0;          ///< sum_b sum_k w_bk log N(a_bk; mu_old_b, sigma_b)
+  S categorical = 0;  ///< sum_b sum_k w_bk sum_j log Cat_j(a_bk; logits_b)
+};
+
+/// Decoupled weighted log-likelihood of n sampled actions per state under the current
+/// distribution `cur` with the other half of the Gaussian taken from `old` (the policy that
+/// produced the samples):  N(mu, sigma_old) trains the mean, N(mu_old, sigma) the std.
+/// Adds `scale` times its gradient to grad.mean, grad.std and grad.logits; returns the values.
+template <ActionSpace Space, class S>
+WeightedLogLik<S> weighted_log_likelihood(const HybridDistribution<Space, S>& old,
+                                          const HybridDistribution<Space, S>& cur,
+                                          const ActionBatch<Space, S>& actions, int n,
+                                          const RowVectorXT<S>& weights, S scale, DistributionGrad<Space, S>& grad) {
+  constexpr int Dc = Space::continuous_dims;
+  constexpr int Dd = Space::discrete_dims;
+  const Index B = cur.states();
+  hympo::detail::check_dim("weighted_log_likelihood", "actions (columns)", actions.cols(), B * n);
+  hympo::detail::check_dim("weighted_log_likelihood", "weights (columns)", weights.cols(), B * n);
+  WeightedLogLik<S> v;
+  const S half_log_2pi = S(0.5 * gaussian::log_2pi);
+  for (Index b = 0; b < B; ++b) {
+    for (int k = 0; k < n; ++k) {
+      const Index c = b * n + k;
+      const S w = weights(c);
+      if constexpr (Dc > 0) {
+        for (Index i = 0; i < Dc; ++i) {
+          const S a = actions.continuous(i, c);
+          const S so = old.std(i, b), s = cur.std(i, b);
+          const S dm = a - cur.mean(i, b);        // mean term: N(a; mu, sigma_old)
+          const S ds = a - old.mean(i, b);        // std term:  N(a; mu_old, sigma)
+          v.mean += w * (S(-0.5) * dm * dm / (so * so) - std::log(so) - half_log_2pi);
+          v.std += w * (S(-0.5) * ds * ds / (s * s) - std::log(s) - half_log_2pi);
+          grad.mean(i, b) += scale * w * dm / (so * so);
+          grad.std(i, b) += scale * w * (ds * ds / (s * s * s) - S(1) / s);
+        }
+      }
+      if constexpr (Dd > 0) {
+        for (std::size_t j = 0; j < static_cast<std::size_t>(Dd); ++j) {
+          const Index off = logits_offsets<Space>[j];
+          const int K = Space::choices[j];
+          const int a = actions.discrete(static_cast<Index>(j), c);
+          v.categorical += w * cur.log_probs(off + a, b);
+          for (int q = 0; q < K; ++q)
+            grad.logits(off + q, b) -= scale * w * std::exp(cur.log_probs(off + q, b));
+          grad.logits(off + a, b) += scale * w;
+        }
+      }
+    }
+  }
+  return v;
+}
+
+/// KL_mu per dimension and state (Dc x B): (mu - mu_old)^2 / (2 sigma_old^2).
+template <ActionSpace Space, class S>
+void kl_mean(const HybridDistribution<Space, S>& old, const HybridDistribution<Space, S>& cur, MatrixXT<S>& out) {
+  gaussian::kl_mean(old.mean, old.std, cur.mean, out);
+}
+
+/// KL_sigma per dimension and state (Dc x B): log(sigma/sigma_old) + sigma_old^2/(2 sigma^2) - 1/2.
+template <ActionSpace Space, class S>
+void kl_std(const HybridDistribution<Space, S>& old, const HybridDistribution<Space, S>& cur, MatrixXT<S>& out) {
+  gaussian::kl_std(old.std, cur.std, out);
+}
+
+/// KL(Cat_old,j || Cat_j) per discrete dimension and state (Dd x B).
+template <ActionSpace Space, class S>
+void kl_categorical(const HybridDistribution<Space, S>& old, const HybridDistribution<Space, S>& cur,
+                    MatrixXT<S>& out) {
+  categorical::kl(old.log_probs, cur.log_probs, Space::choices, logits_offsets<Space>, out);
+}
+
+/// grad.mean(i, b) += coeff(i) * d KL_mu(i, b) / d mu(i, b)  (coeff: one weight per dimension).
+template <ActionSpace Space, class S>
+void accumulate_kl_mean_grad(const HybridDistribution<Space, S>& old, const HybridDistribution<Space, S>& cur,
+                             const VectorXT<S>& coeff, DistributionGrad<Space, S>& grad) {
+  for (Index b = 0; b < cur.states(); ++b)
+    for (Index i = 0; i < Space::continuous_dims; ++i)
+      grad.mean(i, b) += coeff(i) * (cur.mean(i, b) - old.mean(i, b)) / (old.std(i, b) * old.std(i, b));
+}
+
+/// grad.std(i, b) += coeff(i) * d KL_sigma(i, b) / d sigma(i, b) = coeff(i) * (1/sigma - sigma_old^2/sigma^3).
+template <ActionSpace Space, class S>
+void accumulate_kl_std_grad(const HybridDistribution<Space, S>& old, const HybridDistribution<Space, S>& cur,
+                            const VectorXT<S>& coeff, DistributionGrad<Space, S>& grad) {
+  for (Index b = 0; b < cur.states(); ++b)
+    for (Index i = 0; i < Space::continuous_dims; ++i) {
+      const S s = cur.std(i, b), so = old.std(i, b);
+      grad.std(i, b) += coeff(i) * (S(1) / s - so * so / (s * s * s));
+    }
+}
+
+/// grad.logits(segment j, b) += coeff(j) * d KL(Cat_old,j || Cat_j) / d logits_j = coeff(j) * (p - p_old).
+template <ActionSpace Space, class S>
+void accumulate_kl_categorical_grad(const HybridDistribution<Space, S>& old, const HybridDistribution<Space, S>& cur,
+                                    const VectorXT<S>& coeff, DistributionGrad<Space, S>& grad) {
+  for (Index b = 0; b < cur.states(); ++b)
+    for (std::size_t j = 0; j < static_cast<std::size_t>(Space::discrete_dims); ++j) {
+      const Index off = logits_offsets<Space>[j];
+      for (int q = 0; q < Space::choices[j]; ++q)
+        grad.logits(off + q, b) +=
+            coeff(static_cast<Index>(j)) * (std::exp(cur.log_probs(off + q, b)) - std::exp(old.log_probs(off + q, b)));
+    }
+}
+
+/// grad.std_raw = grad.std * d sigma / d std_raw = grad.std * sigmoid(std_raw).
+template <ActionSpace Space, class S>
+void chain_std_raw(const HybridDistribution<Space, S>& cur, DistributionGrad<Space, S>& grad) {
+  for (Index b = 0; b < cur.states(); ++b)
+    for (Index i = 0; i < Space::continuous_dims; ++i)
+      grad.std_raw(i, b) = grad.std(i, b) * gaussian::sigmoid(cur.std_raw(i, b));
+}
+
+}  // namespace hympo

@@ -1,0 +1,14 @@
+/// @file hympo.hpp
+/// The whole hympo core. Include this, or one layer's header (e.g. <hympo/spaces/spaces.hpp>).
+/// Everything in a `detail` namespace is private and may change without notice.
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include "hympo/version.hpp"
+#include "hympo/core/error.hpp"
+#include "hympo/core/rng.hpp"
+#include "hympo/core/types.hpp"
+#include "hympo/spaces/spaces.hpp"
+#include "hympo/distributions/distributions.hpp"
+#include "hympo/nn/nn.hpp"
+#include "hympo/networks/networks.hpp"

@@ -1,0 +1,141 @@
+/// @file policy_network.hpp
+/// `PolicyNetwork<Space>`: an Mlp torso and one linear head whose rows are the Gaussian means,
+/// the pre-activations of the standard deviations (sigma = softplus(x) + min_std) and the logits
+/// of every categorical dimension. One GEMM serves all heads.
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "hympo/core/error.hpp"
+#include "hympo/core/rng.hpp"
+#include "hympo/core/types.hpp"
+#include "hympo/distributions/hybrid.hpp"
+#include "hympo/nn/linear.hpp"
+#include "hympo/nn/mlp.hpp"
+#include "hympo/nn/parameters.hpp"
+#include "hympo/spaces/hybrid.hpp"
+
+namespace hympo {
+
+struct PolicyConfig {
+  std::vector<Index> hidden{200, 200, 200};  ///< Hybrid MPO appendix: policy net 200-200-200
+  bool layer_norm_first = true;              ///< appendix: layer norm + tanh on the first layer
+  double init_std = 1.0;          ///< sigma at initialisation, in action units
+  double min_std = 1e-6;          ///< sigma = softplus(x) + min_std (appendix: "min variance zero"; 1e-6 keeps KLs finite)
+  double head_init_scale = 1e-4;  ///< head weights ~ U(+-scale/sqrt(fan_in)): initial mean ~ 0
+  /// Initial probabilities per discrete dimension (empty: uniform), e.g. {{0.05, 0.95}} for a
+  /// 95% "repeat" prior. Each row must have the dimension's number of choices and sum to 1.
+  std::vector<std::vector<double>> initial_probs{};
+};
+
+template <ActionSpace Space, class S = Scalar>
+class PolicyNetwork {
+ public:
+  using space = Space;
+  static constexpr int Dc = Space::continuous_dims;
+  static constexpr int Dd = Space::discrete_dims;
+  static constexpr int L = Space::logits_dims;
+  static constexpr Index head_rows = 2 * Dc + L;
+
+  PolicyNetwork() = default;
+  PolicyNetwork(Index observation_dims, const PolicyConfig& cfg) : cfg_(cfg) {
+    validate(cfg);
+    torso_ = nn::Mlp<S>(layout_, nn::MlpConfig{observation_dims, cfg.hidden, cfg.layer_norm_first, false});
+    head_ = nn::Linear<S>(layout_, torso_.output(), head_rows);
+    params_ = nn::Parameters<S>(layout_);
+  }
+
+  static void validate(const PolicyConfig& cfg) {
+    if (!(cfg.init_std > cfg.min_std) || !std::isfinite(cfg.init_std))
+      throw ConfigError("PolicyConfig::init_std = " + std::to_string(cfg.init_std) +
+                        " is invalid; allowed: (min_std, inf)");
+    if (!(cfg.min_std >= 0) || !std::isfinite(cfg.min_std))
+      throw ConfigError("PolicyConfig::min_std = " + std::to_string(cfg.min_std) + " is invalid; allowed: [0, inf)");
+    if (!(cfg.head_init_scale >= 0))
+      throw ConfigError("PolicyConfig::head_init_scale = " + std::to_string(cfg.head_init_scale) +
+                        " is invalid; allowed: [0, inf)");
+    if (!cfg.initial_probs.empty()) {
+      if (cfg.initial_probs.size() != static_cast<std::size_t>(Dd))
+        throw ConfigError("PolicyConfig::initial_probs has " + std::to_string(cfg.initial_probs.size()) +
+                          " rows; the action space has " + std::to_string(Dd) + " discrete dimensions");
+      for (std::size_t j = 0; j < cfg.initial_probs.size(); ++j) {
+        const auto& row = cfg.initial_probs[j];
+        if (row.size() != static_cast<std::size_t>(Space::choices[j]))
+          throw ConfigError("PolicyConfig::initial_probs[" + std::to_string(j) + "] has " +
+                            std::to_string(row.size()) + " entries; dimension " + std::to_string(j) + " has " +
+                            std::to_string(Space::choices[j]) + " choices");
+        double sum = 0;
+        for (double v : row) {
+          if (!(v > 0 && v < 1))
+            throw ConfigError("PolicyConfig::initial_probs[" + std::to_string(j) + "] holds " + std::to_string(v) +
+                              "; allowed: (0, 1)");
+          sum += v;
+        }
+        if (std::abs(sum - 1.0) > 1e-6)
+          throw ConfigError("PolicyConfig::initial_probs[" + std::to_string(j) + "] sums to " + std::to_string(sum) +
+                            "; it must sum to 1");
+      }
+    }
+  }
+
+  /// Torso: fan-in uniform init; head: near-zero weights, bias = initial sigma and log-priors.
+  void init(Rng& rng) {
+    torso_.init(params_, rng);
+    head_.init(params_, rng, cfg_.head_init_scale);
+    auto b = head_.bias(params_.value);
+    const S raw = static_cast<S>(gaussian::softplus_inverse(cfg_.init_std - cfg_.min_std));
+    for (Index i = 0; i < Dc; ++i) b(Dc + i) = raw;
+    for (std::size_t j = 0; j < static_cast<std::size_t>(Dd); ++j)
+      for (int q = 0; q < Space::choices[j]; ++q)
+        b(2 * Dc + logits_offsets<Space>[j] + q) =
+            cfg_.initial_probs.empty() ? S(0) : static_cast<S>(std::log(cfg_.initial_probs[j][static_cast<std::size_t>(q)]));
+  }
+
+  /// The policy at each column of `obs` (observation_dims x B) into `out` (resized to B).
+  template <class Obs>
+  void forward(const Obs& obs, HybridDistribution<Space, S>& out) {
+    const MatrixXT<S>& h = torso_.forward(params_, obs);
+    head_.forward(params_, h, head_out_, torso_.workspace());
+    out.min_std = static_cast<S>(cfg_.min_std);
+    out.resize(obs.cols());
+    if constexpr (Dc > 0) {
+      out.mean = head_out_.topRows(Dc);
+      out.std_raw = head_out_.middleRows(Dc, Dc);
+    }
+    if constexpr (L > 0) out.logits = head_out_.bottomRows(L);
+    out.update();
+  }
+
+  /// Backward from the gradients with respect to mean, std_raw and logits (grad.std is not
+  /// read: chain it into grad.std_raw with chain_std_raw first). Adds to params().grad.
+  template <class Obs>
+  void backward(const Obs& obs, const DistributionGrad<Space, S>& grad) {
+    head_grad_.resize(head_rows, obs.cols());
+    if constexpr (Dc > 0) {
+      head_grad_.topRows(Dc) = grad.mean;
+      head_grad_.middleRows(Dc, Dc) = grad.std_raw;
+    }
+    if constexpr (L > 0) head_grad_.bottomRows(L) = grad.logits;
+    head_.backward(params_, torso_.output_value(), head_grad_, &torso_.output_grad(), torso_.workspace());
+    torso_.backward(params_, obs, nullptr);
+  }
+
+  nn::Parameters<S>& params() { return params_; }
+  const nn::Parameters<S>& params() const { return params_; }
+  const PolicyConfig& config() const { return cfg_; }
+  Index observation_dims() const { return torso_.input(); }
+
+ private:
+  PolicyConfig cfg_;
+  nn::ParamLayout layout_;
+  nn::Mlp<S> torso_;
+  nn::Linear<S> head_;
+  nn::Parameters<S> params_;
+  MatrixXT<S> head_out_, head_grad_;
+};
+
+}  // namespace hympo

@@ -1,0 +1,143 @@
+/// @file q_network.hpp
+/// `QNetwork<Space>`: Q(s, a) with input [observation; continuous action; one-hot of each
+/// discrete action]. The first layer is split into an observation part W_o, a continuous-action
+/// part W_c and a discrete part W_d: for S states with n actions each, W_o * obs is computed once
+/// per state (S columns, not S*n), W_c * a_c is one thin GEMM, and W_d * onehot(a_d) is a column
+/// gather. The rest is the paper's torso (LayerNorm + tanh on layer 0, then ELU) and a linear output.
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "hympo/core/error.hpp"
+#include "hympo/core/rng.hpp"
+#include "hympo/core/types.hpp"
+#include "hympo/nn/gemm.hpp"
+#include "hympo/nn/linear.hpp"
+#include "hympo/nn/mlp.hpp"
+#include "hympo/nn/parameters.hpp"
+#include "hympo/spaces/action.hpp"
+#include "hympo/spaces/hybrid.hpp"
+
+namespace hympo {
+
+struct QConfig {
+  std::vector<Index> hidden{500, 500, 500};  ///< Hybrid MPO appendix: Q function net 500-500-500
+  bool layer_norm_first = true;
+};
+
+template <ActionSpace Space, class S = Scalar>
+class QNetwork {
+ public:
+  using space = Space;
+  static constexpr int Dc = Space::continuous_dims;
+  static constexpr int Dd = Space::discrete_dims;
+  static constexpr int L = Space::onehot_dims;
+
+  QNetwork() = default;
+  QNetwork(Index observation_dims, const QConfig& cfg) : cfg_(cfg), obs_dims_(observation_dims) {
+    if (observation_dims <= 0)
+      throw ConfigError("QNetwork: observation_dims must be >= 1, got " + std::to_string(observation_dims));
+    if (cfg.hidden.empty()) throw ConfigError("QConfig::hidden: needs at least one layer, got none");
+    const Index h0 = cfg.hidden[0];
+    wo_ = nn::Linear<S>(layout_, observation_dims, h0);  // owns the first layer's bias
+    wc_off_ = layout_.reserve(h0 * Dc);
+    wd_off_ = layout_.reserve(h0 * L);
+    torso_ = nn::Mlp<S>(layout_, nn::MlpConfig{observation_dims + Dc + L, cfg.hidden, cfg.layer_norm_first, true});
+    out_ = nn::Linear<S>(layout_, torso_.output(), 1);
+    params_ = nn::Parameters<S>(layout_);
+  }
+
+  /// Fan-in uniform init over the whole first-layer input (observation + action encoding).
+  void init(Rng& rng) {
+    const Index h0 = cfg_.hidden[0];
+    const double bound = 1.0 / std::sqrt(static_cast<double>(obs_dims_ + Dc + L));
+    auto fill = [&](auto m) {
+      for (Index j = 0; j < m.cols(); ++j)
+        for (Index i = 0; i < m.rows(); ++i) m(i, j) = static_cast<S>(rng.uniform(-bound, bound));
+    };
+    fill(wo_.weight(params_.value));
+    wo_.bias(params_.value).setZero();
+    fill(Eigen::Map<MatrixXT<S>>(params_.value.data() + wc_off_, h0, Dc));
+    fill(Eigen::Map<MatrixXT<S>>(params_.value.data() + wd_off_, h0, L));
+    torso_.init(params_, rng);
+    out_.init(params_, rng);
+  }
+
+  /// Q for n actions per state: obs is observation_dims x S, actions has S*n columns (state-major:
+  /// column s*n + k belongs to state s). Returns 1 x S*n (valid until the next call).
+  template <class Obs>
+  const MatrixXT<S>& forward(const Obs& obs, const ActionBatch<Space, S>& actions, int n) {
+    hympo::detail::check_dim("QNetwork::forward", "observations (rows)", obs.rows(), obs_dims_);
+    hympo::detail::check_dim("QNetwork::forward", "actions (columns)", actions.cols(), obs.cols() * n);
+    const Index h0 = cfg_.hidden[0];
+    const Index m = actions.cols();
+    auto& ws = torso_.workspace();
+    obs_proj_.resize(h0, obs.cols());
+    obs_proj_.setZero();
+    nn::gemm(obs_proj_, wo_.weight(params_.value), false, obs, false, S(1), ws);
+    MatrixXT<S>& z = torso_.first_preactivation(m);
+    const auto b = wo_.bias(params_.value);
+    const Eigen::Map<const MatrixXT<S>> wd(params_.value.data() + wd_off_, h0, L);
+    for (Index c = 0; c < m; ++c) {
+      z.col(c) = obs_proj_.col(c / n) + b;
+      if constexpr (Dd > 0)
+        for (std::size_t j = 0; j < static_cast<std::size_t>(Dd); ++j)
+          z.col(c) += wd.col(logits_offsets<Space>[j] + actions.discrete(static_cast<Index>(j), c));
+    }
+    if constexpr (Dc > 0) {
+      const Eigen::Map<const MatrixXT<S>> wc(params_.value.data() + wc_off_, h0, Dc);
+      nn::gemm(z, wc, false, actions.continuous, false, S(1), ws);
+    }
+    const MatrixXT<S>& h = torso_.forward_from_first(params_);
+    out_.forward(params_, h, q_, ws);
+    return q_;
+  }
+
+  /// Backward of the last forward() given dL/dQ (1 x S*n); adds to params().grad.
+  template <class Obs, class DQ>
+  void backward(const Obs& obs, const ActionBatch<Space, S>& actions, int n, const DQ& dq) {
+    hympo::detail::check_dim("QNetwork::backward", "dQ (columns)", dq.cols(), actions.cols());
+    const Index h0 = cfg_.hidden[0];
+    const Index m = actions.cols();
+    auto& ws = torso_.workspace();
+    out_.backward(params_, torso_.output_value(), dq, &torso_.output_grad(), ws);
+    const MatrixXT<S>& dz = torso_.backward_to_first(params_);
+    auto db = wo_.bias(params_.grad);
+    Eigen::Map<MatrixXT<S>> dwd(params_.grad.data() + wd_off_, h0, L);
+    d_obs_proj_.resize(h0, obs.cols());
+    d_obs_proj_.setZero();
+    for (Index c = 0; c < m; ++c) {
+      d_obs_proj_.col(c / n) += dz.col(c);
+      if constexpr (Dd > 0)
+        for (std::size_t j = 0; j < static_cast<std::size_t>(Dd); ++j)
+          dwd.col(logits_offsets<Space>[j] + actions.discrete(static_cast<Index>(j), c)) += dz.col(c);
+    }
+    for (Index s = 0; s < obs.cols(); ++s) db += d_obs_proj_.col(s);
+    auto dwo = wo_.weight(params_.grad);
+    nn::gemm(dwo, d_obs_proj_, false, obs, true, S(1), ws);
+    if constexpr (Dc > 0) {
+      Eigen::Map<MatrixXT<S>> dwc(params_.grad.data() + wc_off_, h0, Dc);
+      nn::gemm(dwc, dz, false, actions.continuous, true, S(1), ws);
+    }
+  }
+
+  nn::Parameters<S>& params() { return params_; }
+  const nn::Parameters<S>& params() const { return params_; }
+  const QConfig& config() const { return cfg_; }
+  Index observation_dims() const { return obs_dims_; }
+
+ private:
+  QConfig cfg_;
+  Index obs_dims_ = 0;
+  nn::ParamLayout layout_;
+  nn::Linear<S> wo_;
+  Index wc_off_ = 0, wd_off_ = 0;
+  nn::Mlp<S> torso_;
+  nn::Linear<S> out_;
+  nn::Parameters<S> params_;
+  MatrixXT<S> obs_proj_, d_obs_proj_, q_;
+};
+
+}  // namespace hympo

@@ -1,0 +1,73 @@
+/// @file layer_norm.hpp
+/// `LayerNorm`: per column, y = gain * (x - mean) / sqrt(var + eps) + bias over the features.
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <cmath>
+
+#include "hympo/core/error.hpp"
+#include "hympo/core/types.hpp"
+#include "hympo/nn/parameters.hpp"
+
+namespace hympo::nn {
+
+template <class S>
+class LayerNorm {
+ public:
+  LayerNorm() = default;
+  LayerNorm(ParamLayout& layout, Index features, S eps = S(1e-5))
+      : n_(features), g_off_(layout.reserve(features)), b_off_(layout.reserve(features)), eps_(eps) {}
+
+  Index features() const { return n_; }
+
+  void init(Parameters<S>& p) const {
+    p.value.segment(g_off_, n_).setOnes();
+    p.value.segment(b_off_, n_).setZero();
+  }
+
+  /// Normalises `x` in place into x_hat (kept by the caller for backward), records 1/std per
+  /// column in inv_std, then writes y = gain * x_hat + bias into `y` (may alias nothing).
+  template <class X, class Y>
+  void forward(const Parameters<S>& p, X& x_hat, RowVectorXT<S>& inv_std, Y& y) const {
+    hympo::detail::check_dim("LayerNorm::forward", "input (rows)", x_hat.rows(), n_);
+    inv_std.resize(x_hat.cols());
+    const auto g = p.value.segment(g_off_, n_);
+    const auto b = p.value.segment(b_off_, n_);
+    for (Index c = 0; c < x_hat.cols(); ++c) {
+      auto col = x_hat.col(c);
+      const S mean = col.mean();
+      col.array() -= mean;
+      const S var = col.squaredNorm() / static_cast<S>(n_);
+      const S is = S(1) / std::sqrt(var + eps_);
+      inv_std(c) = is;
+      col *= is;
+      y.col(c) = g.cwiseProduct(col) + b;
+    }
+  }
+
+  /// Given dL/dy in `d` (overwritten with dL/dx) and the forward's x_hat and inv_std, adds
+  /// dL/dgain and dL/dbias to p.grad.
+  template <class XH, class D>
+  void backward(Parameters<S>& p, const XH& x_hat, const RowVectorXT<S>& inv_std, D& d) const {
+    const auto g = p.value.segment(g_off_, n_);
+    auto dg = p.grad.segment(g_off_, n_);
+    auto db = p.grad.segment(b_off_, n_);
+    const S inv_n = S(1) / static_cast<S>(n_);
+    for (Index c = 0; c < d.cols(); ++c) {
+      auto dc = d.col(c);
+      const auto xh = x_hat.col(c);
+      dg += dc.cwiseProduct(xh);
+      db += dc;
+      dc = dc.cwiseProduct(g);  // dL/dx_hat
+      const S m1 = dc.sum() * inv_n;
+      const S m2 = dc.dot(xh) * inv_n;
+      dc = inv_std(c) * (dc.array() - m1 - xh.array() * m2).matrix();
+    }
+  }
+
+ private:
+  Index n_ = 0, g_off_ = 0, b_off_ = 0;
+  S eps_ = S(1e-5);
+};
+
+}  // namespace hympo::nn

@@ -1,0 +1,2 @@
+#include <hympo/networks/networks.hpp>
+#include <hympo/networks/networks.hpp>  // and twice: include guards work

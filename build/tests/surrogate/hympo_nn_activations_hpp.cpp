@@ -1,0 +1,2 @@
+#include <hympo/nn/activations.hpp>
+#include <hympo/nn/activations.hpp>  // and twice: include guards work

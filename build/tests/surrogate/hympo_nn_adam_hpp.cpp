@@ -1,0 +1,2 @@
+#include <hympo/nn/adam.hpp>
+#include <hympo/nn/adam.hpp>  // and twice: include guards work

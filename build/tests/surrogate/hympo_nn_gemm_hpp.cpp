@@ -1,0 +1,2 @@
+#include <hympo/nn/gemm.hpp>
+#include <hympo/nn/gemm.hpp>  // and twice: include guards work

@@ -1,0 +1,2 @@
+#include <hympo/nn/mlp.hpp>
+#include <hympo/nn/mlp.hpp>  // and twice: include guards work

@@ -1,0 +1,2 @@
+#include <hympo/nn/parameters.hpp>
+#include <hympo/nn/parameters.hpp>  // and twice: include guards work

@@ -1,0 +1,2 @@
+#include <hympo/spaces/spaces.hpp>
+#include <hympo/spaces/spaces.hpp>  // and twice: include guards work

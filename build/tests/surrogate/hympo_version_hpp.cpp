@@ -1,0 +1,2 @@
+#include <hympo/version.hpp>
+#include <hympo/version.hpp>  // and twice: include guards work

@@ -1,0 +1,1 @@
+# Examples arrive with the learner issue.

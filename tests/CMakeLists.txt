@@ -1,0 +1,101 @@
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+# Catch2's main, compiled once.
+add_library(hympo_test_main OBJECT support/main.cpp)
+target_link_libraries(hympo_test_main PUBLIC Catch2::Catch2 hympo::hympo)
+hympo_target_defaults(hympo_test_main)
+
+# One executable per concept keeps each translation unit small (Eigen templates compile slowly)
+# and lets both cores build in parallel.
+set(HYMPO_UNIT_TESTS
+  rng spaces action gaussian categorical hybrid_distribution
+  gemm linear layer_norm activations mlp adam parameters
+  policy_network q_network no_alloc)
+foreach(name IN LISTS HYMPO_UNIT_TESTS)
+  add_executable(test_${name} unit/${name}.test.cpp $<TARGET_OBJECTS:hympo_test_main>)
+  target_link_libraries(test_${name} PRIVATE hympo::hympo Catch2::Catch2)
+  target_include_directories(test_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  hympo_target_defaults(test_${name})
+  catch_discover_tests(test_${name} TEST_PREFIX "${name}: ")
+endforeach()
+
+# Surrogate translation units: every public header compiles on its own (Catch2's habit).
+option(HYMPO_SURROGATE_TUS "Compile every public header on its own" ON)
+if(HYMPO_SURROGATE_TUS)
+  file(GLOB_RECURSE hympo_headers RELATIVE ${PROJECT_SOURCE_DIR}/include
+       CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/hympo/*.hpp)
+  set(surrogate_sources "")
+  foreach(h IN LISTS hympo_headers)
+    string(MAKE_C_IDENTIFIER "${h}" id)
+    set(src ${CMAKE_CURRENT_BINARY_DIR}/surrogate/${id}.cpp)
+    file(CONFIGURE OUTPUT ${src} CONTENT "#include <${h}>\n#include <${h}>  // and twice: include guards work\n")
+    list(APPEND surrogate_sources ${src})
+  endforeach()
+  add_library(hympo_surrogates STATIC ${surrogate_sources})
+  target_link_libraries(hympo_surrogates PRIVATE hympo::hympo)
+  hympo_target_defaults(hympo_surrogates)
+endif()
+
+# Compile-fail tests (Eigen's failtest habit): each file must compile as-is and must fail with
+# HYMPO_SHOULD_FAIL_TO_BUILD defined, printing the readable message named in the file's
+# first line ("// expect: <regex>").
+get_target_property(eigen_includes Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+file(GLOB compile_fail_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/*.cpp)
+foreach(src IN LISTS compile_fail_sources)
+  get_filename_component(name ${src} NAME_WE)
+  file(STRINGS ${src} first_line LIMIT_COUNT 1)
+  string(REGEX REPLACE "^// expect: " "" expected "${first_line}")
+  set(cmd ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only -I${PROJECT_SOURCE_DIR}/include)
+  foreach(inc IN LISTS eigen_includes)
+    list(APPEND cmd -I${inc})
+  endforeach()
+  add_test(NAME "compile_fail: ${name} compiles without the flag" COMMAND ${cmd} ${src})
+  add_test(NAME "compile_fail: ${name} fails readably" COMMAND ${cmd} -DHYMPO_SHOULD_FAIL_TO_BUILD ${src})
+  set_tests_properties("compile_fail: ${name} fails readably" PROPERTIES PASS_REGULAR_EXPRESSION "${expected}")
+endforeach()
+
+# Consumer tests: a tiny program uses hympo (a) through find_package after cmake --install,
+# (b) through add_subdirectory, (c) by copying include/ and compiling with -I only.
+option(HYMPO_CONSUMER_TESTS "Run the consumer (install / add_subdirectory / copy) tests" ON)
+if(HYMPO_CONSUMER_TESTS)
+  set(consumer_dir ${CMAKE_CURRENT_BINARY_DIR}/consumer)
+  add_test(NAME "consumer: install into a temporary prefix"
+           COMMAND ${CMAKE_COMMAND} --install ${PROJECT_BINARY_DIR} --prefix ${consumer_dir}/prefix)
+  set_tests_properties("consumer: install into a temporary prefix" PROPERTIES FIXTURES_SETUP hympo_installed)
+  add_test(NAME "consumer: find_package(hympo)"
+           COMMAND ${CMAKE_COMMAND} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer/find_package
+                   -DBINARY=${consumer_dir}/find_package -DPREFIX=${consumer_dir}/prefix
+                   -DCXX=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/build_and_run.cmake)
+  set_tests_properties("consumer: find_package(hympo)" PROPERTIES FIXTURES_REQUIRED hympo_installed)
+  add_test(NAME "consumer: add_subdirectory"
+           COMMAND ${CMAKE_COMMAND} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer/add_subdirectory
+                   -DBINARY=${consumer_dir}/add_subdirectory -DHYMPO_DIR=${PROJECT_SOURCE_DIR}
+                   -DCXX=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/build_and_run.cmake)
+  list(GET eigen_includes 0 eigen_include)
+  add_test(NAME "consumer: copy include/ and compile with -I only"
+           COMMAND ${CMAKE_COMMAND} -DHYMPO_INCLUDE=${PROJECT_SOURCE_DIR}/include -DEIGEN_INCLUDE=${eigen_include}
+                   -DWORK=${consumer_dir}/copy -DCXX=${CMAKE_CXX_COMPILER}
+                   -DMAIN=${CMAKE_CURRENT_SOURCE_DIR}/consumer/newcomer.cpp
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/copy_and_compile.cmake)
+endif()
+
+# The code snippets of docs/*.md are compiled and run (each ```cpp block is a whole program).
+file(GLOB doc_pages CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/docs/*.md)
+foreach(page IN LISTS doc_pages)
+  get_filename_component(page_name ${page} NAME_WE)
+  file(READ ${page} text)
+  string(REGEX MATCHALL "```cpp\n[^`]*```" blocks "${text}")
+  set(i 0)
+  foreach(block IN LISTS blocks)
+    string(REGEX REPLACE "^```cpp\n" "" code "${block}")
+    string(REGEX REPLACE "```$" "" code "${code}")
+    string(MAKE_C_IDENTIFIER "doc_${page_name}_${i}" target)
+    file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/docs/${target}.cpp CONTENT "${code}" @ONLY)
+    add_executable(${target} ${CMAKE_CURRENT_BINARY_DIR}/docs/${target}.cpp)
+    target_link_libraries(${target} PRIVATE hympo::hympo)
+    hympo_target_defaults(${target})
+    add_test(NAME "docs: ${page_name}.md snippet ${i}" COMMAND ${target})
+    math(EXPR i "${i} + 1")
+  endforeach()
+endforeach()

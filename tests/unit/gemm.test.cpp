@@ -1,0 +1,48 @@
+// SPDX-License-Identifier: Apache-2.0
+#include <catch2/catch.hpp>
+
+#include <hympo/nn/gemm.hpp>
+
+using namespace hympo;
+
+TEMPLATE_TEST_CASE("gemm accumulates op(A) op(B) for every transpose combination", "[gemm]", float, double) {
+  using M = MatrixXT<TestType>;
+  nn::GemmWorkspace<TestType> ws;
+  for (auto [m, n, k] : {std::tuple{3, 4, 5}, std::tuple{64, 300, 70}, std::tuple{1, 513, 257}, std::tuple{129, 2, 1}}) {
+    const M a = M::Random(m, k), at = a.transpose(), b = M::Random(k, n), bt = b.transpose();
+    const M c0 = M::Random(m, n);
+    const M want = c0 + TestType(0.5) * (a * b);
+    const TestType tol = std::is_same_v<TestType, float> ? TestType(1e-4) : TestType(1e-12);
+    for (int t = 0; t < 4; ++t) {
+      const bool ta = t & 1, tb = t & 2;
+      M c = c0;
+      nn::gemm(c, ta ? at : a, ta, tb ? bt : b, tb, TestType(0.5), ws);
+      INFO("m=" << m << " n=" << n << " k=" << k << " ta=" << ta << " tb=" << tb);
+      CHECK((c - want).cwiseAbs().maxCoeff() <= tol * (1 + want.cwiseAbs().maxCoeff()) * k);
+    }
+  }
+}
+
+TEST_CASE("gemm works on column blocks with an outer stride", "[gemm]") {
+  using M = MatrixXT<double>;
+  nn::GemmWorkspace<double> ws;
+  const M a = M::Random(6, 4);
+  const M big = M::Random(4, 20);
+  M c = M::Zero(6, 7);
+  auto blk = big.middleCols(3, 7);
+  auto cb = c.leftCols(7);
+  nn::gemm(cb, a, false, blk, false, 1.0, ws);
+  CHECK((c - a * big.middleCols(3, 7)).cwiseAbs().maxCoeff() < 1e-12);
+}
+
+TEST_CASE("the workspace stops growing once it has seen a product size", "[gemm]") {
+  using M = MatrixXT<float>;
+  nn::GemmWorkspace<float> ws;
+  const M a = M::Random(200, 300), b = M::Random(300, 2000);
+  M c = M::Zero(200, 2000);
+  nn::gemm(c, a, false, b, false, 1.0f, ws);
+  const Index bytes = ws.bytes();
+  CHECK(bytes > 0);
+  nn::gemm(c, a, false, b, false, 1.0f, ws);
+  CHECK(ws.bytes() == bytes);
+}

@@ -1,0 +1,114 @@
+// SPDX-License-Identifier: Apache-2.0
+// No heap allocation in forward/backward after the first call at a batch size. Two hooks:
+// Eigen's own (EIGEN_RUNTIME_NO_MALLOC: every Eigen allocation asserts while forbidden; the
+// assert is made to throw here, also in release builds) and a counting global operator new
+// for everything else.
+#include <cstdlib>
+#include <new>
+#include <stdexcept>
+
+#define EIGEN_RUNTIME_NO_MALLOC
+#define eigen_assert(x)                                                      \
+  do {                                                                       \
+    if (!(x)) throw std::runtime_error("Eigen assertion failed: " #x);       \
+  } while (false)
+
+#include <catch2/catch.hpp>
+
+#include <hympo/distributions/hybrid.hpp>
+#include <hympo/networks/policy_network.hpp>
+#include <hympo/networks/q_network.hpp>
+#include <hympo/nn/adam.hpp>
+
+namespace {
+bool counting = false;
+long news = 0;
+}  // namespace
+
+// The replacement pair below is malloc/free on both sides; GCC cannot see that across the
+// library's own calls and warns about a mismatch.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
+void* operator new(std::size_t n) {
+  if (counting) ++news;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+using namespace hympo;
+using Space = HybridSpace<Continuous<3>, Categorical<3>, Categorical<2>>;
+
+namespace {
+struct NoAlloc {
+  NoAlloc() {
+    news = 0;
+    counting = true;
+    Eigen::internal::set_is_malloc_allowed(false);
+  }
+  ~NoAlloc() {
+    Eigen::internal::set_is_malloc_allowed(true);
+    counting = false;
+  }
+};
+
+template <class F>
+long allocations_during(F&& f) {
+  {
+    NoAlloc guard;
+    f();
+  }
+  return news;
+}
+}  // namespace
+
+TEST_CASE("Eigen's hook is live: a fresh matrix allocation throws while forbidden", "[no_alloc]") {
+  NoAlloc guard;
+  CHECK_THROWS(MatrixX(100, 100));
+}
+
+TEST_CASE("Policy and Q-network forward/backward allocate nothing after warm-up", "[no_alloc]") {
+  Rng rng(1);
+  PolicyNetwork<Space> pi(10, {.hidden = {64, 64, 64}});
+  pi.init(rng);
+  QNetwork<Space> q(10, {.hidden = {128, 128, 128}});
+  q.init(rng);
+  nn::Adam<Scalar> adam_pi(pi.params().size(), {}), adam_q(q.params().size(), {});
+  const int states = 96, n = 20;
+  const MatrixX obs = MatrixX::Random(10, states);
+  HybridDistribution<Space> old, cur;
+  ActionBatch<Space> a;
+  RowVectorX lp, w = RowVectorX::Constant(states * n, 1.0f / n);
+  DistributionGrad<Space, Scalar> g;
+  MatrixX km, ks, kd;
+  const VectorX coeff = VectorX::Ones(3), coeff_d = VectorX::Ones(2);
+  auto step = [&] {
+    pi.forward(obs, old);
+    old.sample(rng, n, a);
+    old.log_prob(a, n, lp);
+    const MatrixX& qv = q.forward(obs, a, n);
+    q.params().zero_grad();
+    q.backward(obs, a, n, qv);
+    adam_q.step(q.params().value, q.params().grad);
+    pi.forward(obs, cur);
+    g.resize(states);
+    g.set_zero();
+    weighted_log_likelihood(old, cur, a, n, w, -1.0f, g);
+    kl_mean(old, cur, km);
+    kl_std(old, cur, ks);
+    kl_categorical(old, cur, kd);
+    accumulate_kl_mean_grad(old, cur, coeff, g);
+    accumulate_kl_std_grad(old, cur, coeff, g);
+    accumulate_kl_categorical_grad(old, cur, coeff_d, g);
+    chain_std_raw(cur, g);
+    pi.params().zero_grad();
+    pi.backward(obs, g);
+    adam_pi.step(pi.params().value, pi.params().grad);
+  };
+  step();  // warm-up: buffers are sized here
+  long count = -1;
+  CHECK_NOTHROW(count = allocations_during(step));  // an Eigen allocation would throw here
+  CHECK(count == 0);                                // and any other operator new is counted
+}
