@@ -17,6 +17,7 @@ option(HYMPO_NATIVE "Compile hympo's own targets with -march=native" ON)
 set(HYMPO_SANITIZE "" CACHE STRING "Sanitizers for hympo's own targets, e.g. address,undefined")
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+include(GNUInstallDirs)  # before the target: its INSTALL_INTERFACE uses CMAKE_INSTALL_INCLUDEDIR
 
 add_library(hympo INTERFACE)
 add_library(hympo::hympo ALIAS hympo)
@@ -41,7 +42,6 @@ if(HYMPO_BUILD_BENCHMARKS)
 endif()
 
 if(HYMPO_INSTALL)
-  include(GNUInstallDirs)
   include(CMakePackageConfigHelpers)
   install(DIRECTORY include/hympo DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   install(TARGETS hympo EXPORT hympoTargets)

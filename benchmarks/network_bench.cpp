@@ -72,6 +72,7 @@ void plain_eigen(benchmark::State& state, const std::vector<Shape>& shapes) {
     b.push_back(MatrixXT<float>::Random(s.tb ? s.n : s.k, s.tb ? s.k : s.n));
     c.push_back(MatrixXT<float>::Zero(s.m, s.n));
   }
+  for (std::size_t i = 0; i < shapes.size(); ++i) c[i].setZero();  // touch every output once
   for (auto _ : state) {
     for (std::size_t i = 0; i < shapes.size(); ++i) {
       const auto& s = shapes[i];
@@ -96,6 +97,8 @@ void BM_QNetwork_ForwardBackward(benchmark::State& state) {
   a.continuous.setRandom();
   for (Index c = 0; c < a.cols(); ++c) a.discrete(0, c) = static_cast<int>(rng.uniform_int(3));
   const MatrixX dq = MatrixX::Random(1, kStates * kSamples);
+  q.forward(obs, a, kSamples);  // warm-up: buffers are sized on the first call
+  q.backward(obs, a, kSamples, dq);
   for (auto _ : state) {
     q.forward(obs, a, kSamples);
     q.backward(obs, a, kSamples, dq);
@@ -120,6 +123,8 @@ void BM_Policy_ForwardBackward(benchmark::State& state) {
   g.mean.setRandom();
   g.std_raw.setRandom();
   g.logits.setRandom();
+  pi.forward(obs, d);  // warm-up
+  pi.backward(obs, g);
   for (auto _ : state) {
     pi.forward(obs, d);
     pi.backward(obs, g);
@@ -135,8 +140,8 @@ void BM_Policy_EigenGemmSameShapes(benchmark::State& state) {
 }
 }  // namespace
 
-BENCHMARK(BM_QNetwork_ForwardBackward)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(BM_QNetwork_EigenGemmSameShapes)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_QNetwork_ForwardBackward)->Unit(benchmark::kMillisecond)->MinTime(5.0);
+BENCHMARK(BM_QNetwork_EigenGemmSameShapes)->Unit(benchmark::kMillisecond)->MinTime(5.0);
 BENCHMARK(BM_Policy_ForwardBackward)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_Policy_EigenGemmSameShapes)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK_MAIN();

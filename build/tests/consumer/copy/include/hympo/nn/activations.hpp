@@ -23,16 +23,20 @@ struct Tanh {
 };
 
 /// ELU (alpha 1): y = z for z > 0, e^z - 1 otherwise; dz = dy * (y > 0 ? 1 : y + 1).
+/// Written as max(z, 0) + exp(min(z, 0)) - 1 and dy * (min(y, 0) + 1): Eigen 3.4 evaluates
+/// select() one scalar at a time (and calls scalar expm1f), which made ELU 30-40% of the policy
+/// network's forward+backward; min/max/exp are all SIMD packets. exp(v) - 1 near 0 has an
+/// absolute error of one ulp of 1, far below float noise in a hidden activation.
 struct Elu {
   template <class M>
   static void forward(M& z) {
     using S = typename M::Scalar;
-    z = z.unaryExpr([](S v) { return v > S(0) ? v : std::expm1(v); });
+    z = (z.array().max(S(0)) + z.array().min(S(0)).exp() - S(1)).matrix();
   }
   template <class Y, class D>
   static void backward(const Y& y, D& d) {
     using S = typename Y::Scalar;
-    d.array() *= (y.array() > S(0)).select(S(1), y.array() + S(1));
+    d.array() *= y.array().min(S(0)) + S(1);
   }
 };
 
