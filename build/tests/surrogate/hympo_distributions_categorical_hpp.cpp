@@ -1,2 +1,0 @@
-#include <hympo/distributions/categorical.hpp>
-#include <hympo/distributions/categorical.hpp>  // and twice: include guards work

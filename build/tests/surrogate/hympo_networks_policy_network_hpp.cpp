@@ -1,2 +1,0 @@
-#include <hympo/networks/policy_network.hpp>
-#include <hympo/networks/policy_network.hpp>  // and twice: include guards work

@@ -1,2 +1,0 @@
-#include <hympo/spaces/action.hpp>
-#include <hympo/spaces/action.hpp>  // and twice: include guards work

@@ -1,2 +1,0 @@
-#include <hympo/spaces/categorical.hpp>
-#include <hympo/spaces/categorical.hpp>  // and twice: include guards work

@@ -1,2 +1,0 @@
-#include <hympo/spaces/hybrid.hpp>
-#include <hympo/spaces/hybrid.hpp>  // and twice: include guards work

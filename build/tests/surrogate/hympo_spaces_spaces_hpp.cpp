@@ -1,2 +1,0 @@
-#include <hympo/spaces/spaces.hpp>
-#include <hympo/spaces/spaces.hpp>  // and twice: include guards work

@@ -1,2 +1,0 @@
-#include <hympo/version.hpp>
-#include <hympo/version.hpp>  // and twice: include guards work

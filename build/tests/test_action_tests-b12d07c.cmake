@@ -1,7 +1,0 @@
-add_test( [==[action:Action holds a fixed-size continuous vector and the discrete indices]==] /work/main/build/tests/test_action [==[Action holds a fixed-size continuous vector and the discrete indices]==]  )
-set_tests_properties( [==[action:Action holds a fixed-size continuous vector and the discrete indices]==] PROPERTIES WORKING_DIRECTORY /work/main/build/tests)
-add_test( [==[action:ActionBatch stores M actions as columns and round-trips them]==] /work/main/build/tests/test_action [==[ActionBatch stores M actions as columns and round-trips them]==]  )
-set_tests_properties( [==[action:ActionBatch stores M actions as columns and round-trips them]==] PROPERTIES WORKING_DIRECTORY /work/main/build/tests)
-add_test( [==[action:Pure spaces compile the empty part away]==] /work/main/build/tests/test_action [==[Pure spaces compile the empty part away]==]  )
-set_tests_properties( [==[action:Pure spaces compile the empty part away]==] PROPERTIES WORKING_DIRECTORY /work/main/build/tests)
-set( test_action_TESTS [==[action:Action holds a fixed-size continuous vector and the discrete indices]==] [==[action:ActionBatch stores M actions as columns and round-trips them]==] [==[action:Pure spaces compile the empty part away]==])

@@ -1,5 +1,0 @@
-if(EXISTS "/work/main/build/tests/test_activations_tests-b12d07c.cmake")
-  include("/work/main/build/tests/test_activations_tests-b12d07c.cmake")
-else()
-  add_test(test_activations_NOT_BUILT-b12d07c test_activations_NOT_BUILT-b12d07c)
-endif()

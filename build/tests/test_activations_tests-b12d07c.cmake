@@ -1,7 +1,0 @@
-add_test( [==[activations:tanh backward matches central differences]==] /work/main/build/tests/test_activations [==[tanh backward matches central differences]==]  )
-set_tests_properties( [==[activations:tanh backward matches central differences]==] PROPERTIES WORKING_DIRECTORY /work/main/build/tests)
-add_test( [==[activations:ELU backward matches central differences]==] /work/main/build/tests/test_activations [==[ELU backward matches central differences]==]  )
-set_tests_properties( [==[activations:ELU backward matches central differences]==] PROPERTIES WORKING_DIRECTORY /work/main/build/tests)
-add_test( [==[activations:ELU values]==] /work/main/build/tests/test_activations [==[ELU values]==]  )
-set_tests_properties( [==[activations:ELU values]==] PROPERTIES WORKING_DIRECTORY /work/main/build/tests)
-set( test_activations_TESTS [==[activations:tanh backward matches central differences]==] [==[activations:ELU backward matches central differences]==] [==[activations:ELU values]==])

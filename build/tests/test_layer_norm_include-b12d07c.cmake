@@ -1,5 +1,0 @@
-if(EXISTS "/work/main/build/tests/test_layer_norm_tests-b12d07c.cmake")
-  include("/work/main/build/tests/test_layer_norm_tests-b12d07c.cmake")
-else()
-  add_test(test_layer_norm_NOT_BUILT-b12d07c test_layer_norm_NOT_BUILT-b12d07c)
-endif()

@@ -1,5 +1,0 @@
-add_test( [==[layer_norm:LayerNorm output has zero mean and unit variance per column before gain and bias]==] /work/main/build/tests/test_layer_norm [==[LayerNorm output has zero mean and unit variance per column before gain and bias]==]  )
-set_tests_properties( [==[layer_norm:LayerNorm output has zero mean and unit variance per column before gain and bias]==] PROPERTIES WORKING_DIRECTORY /work/main/build/tests)
-add_test( [==[layer_norm:LayerNorm backward matches central differences (gain, bias, input)]==] /work/main/build/tests/test_layer_norm [==[LayerNorm backward matches central differences (gain\, bias\, input)]==]  )
-set_tests_properties( [==[layer_norm:LayerNorm backward matches central differences (gain, bias, input)]==] PROPERTIES WORKING_DIRECTORY /work/main/build/tests)
-set( test_layer_norm_TESTS [==[layer_norm:LayerNorm output has zero mean and unit variance per column before gain and bias]==] [==[layer_norm:LayerNorm backward matches central differences (gain, bias, input)]==])

@@ -1,7 +1,0 @@
-add_test( [==[linear:Linear forward is W x + b]==] /work/main/build/tests/test_linear [==[Linear forward is W x + b]==]  )
-set_tests_properties( [==[linear:Linear forward is W x + b]==] PROPERTIES WORKING_DIRECTORY /work/main/build/tests)
-add_test( [==[linear:Linear backward matches central differences (weights, bias, input)]==] /work/main/build/tests/test_linear [==[Linear backward matches central differences (weights\, bias\, input)]==]  )
-set_tests_properties( [==[linear:Linear backward matches central differences (weights, bias, input)]==] PROPERTIES WORKING_DIRECTORY /work/main/build/tests)
-add_test( [==[linear:Linear rejects inputs of the wrong size]==] /work/main/build/tests/test_linear [==[Linear rejects inputs of the wrong size]==]  )
-set_tests_properties( [==[linear:Linear rejects inputs of the wrong size]==] PROPERTIES WORKING_DIRECTORY /work/main/build/tests)
-set( test_linear_TESTS [==[linear:Linear forward is W x + b]==] [==[linear:Linear backward matches central differences (weights, bias, input)]==] [==[linear:Linear rejects inputs of the wrong size]==])

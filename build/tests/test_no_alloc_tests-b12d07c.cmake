@@ -1,5 +1,0 @@
-add_test( [==[no_alloc:Eigen's hook is live: a fresh matrix allocation throws while forbidden]==] /work/main/build/tests/test_no_alloc [==[Eigen's hook is live: a fresh matrix allocation throws while forbidden]==]  )
-set_tests_properties( [==[no_alloc:Eigen's hook is live: a fresh matrix allocation throws while forbidden]==] PROPERTIES WORKING_DIRECTORY /work/main/build/tests)
-add_test( [==[no_alloc:Policy and Q-network forward/backward allocate nothing after warm-up]==] /work/main/build/tests/test_no_alloc [==[Policy and Q-network forward/backward allocate nothing after warm-up]==]  )
-set_tests_properties( [==[no_alloc:Policy and Q-network forward/backward allocate nothing after warm-up]==] PROPERTIES WORKING_DIRECTORY /work/main/build/tests)
-set( test_no_alloc_TESTS [==[no_alloc:Eigen's hook is live: a fresh matrix allocation throws while forbidden]==] [==[no_alloc:Policy and Q-network forward/backward allocate nothing after warm-up]==])

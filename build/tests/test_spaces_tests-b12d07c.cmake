@@ -1,5 +1,0 @@
-add_test( [==[spaces:StaticSizes: the sizes above are checked at compile time]==] /work/main/build/tests/test_spaces [==[StaticSizes: the sizes above are checked at compile time]==]  )
-set_tests_properties( [==[spaces:StaticSizes: the sizes above are checked at compile time]==] PROPERTIES WORKING_DIRECTORY /work/main/build/tests)
-add_test( [==[spaces:space_signature names the shape]==] /work/main/build/tests/test_spaces [==[space_signature names the shape]==]  )
-set_tests_properties( [==[spaces:space_signature names the shape]==] PROPERTIES WORKING_DIRECTORY /work/main/build/tests)
-set( test_spaces_TESTS [==[spaces:StaticSizes: the sizes above are checked at compile time]==] [==[spaces:space_signature names the shape]==])

@@ -1,0 +1,53 @@
+# shellcheck shell=bash
+# Shared by scripts/demo and scripts/test: Debian packages, the one-line sudo hint, cmake helpers.
+# SPDX-License-Identifier: Apache-2.0
+
+HYMPO_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+export HYMPO_ROOT
+JOBS="${JOBS:-$(nproc 2>/dev/null || echo 2)}"
+
+# Everything the library, tests, examples and benchmarks use, all from Debian 12.
+HYMPO_PACKAGES=(g++ clang cmake make pkg-config libeigen3-dev catch2 libbenchmark-dev
+                libcli11-dev nlohmann-json3-dev)
+
+log() { printf '\n==> %s\n' "$*" >&2; }
+
+# Installs what is missing when root; otherwise prints the one command to run and stops.
+ensure_packages() {
+  local missing=()
+  local p
+  for p in "${HYMPO_PACKAGES[@]}"; do
+    if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed'; then
+      missing+=("$p")
+    fi
+  done
+  if [ "${#missing[@]}" -eq 0 ]; then
+    return 0
+  fi
+  if [ "$(id -u)" -eq 0 ]; then
+    log "installing ${missing[*]}"
+    export DEBIAN_FRONTEND=noninteractive
+    apt-get update -qq
+    apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+  else
+    echo "hympo needs these Debian packages; install them, then run this script again:" >&2
+    echo "  sudo apt-get install -y ${missing[*]}" >&2
+    exit 1
+  fi
+}
+
+# configure_build DIR [cmake args...]: configure (once) and build DIR.
+configure_build() {
+  local dir="$1"
+  shift
+  local launcher=()
+  if command -v ccache >/dev/null 2>&1; then
+    launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+  fi
+  cmake -S "$HYMPO_ROOT" -B "$dir" "${launcher[@]}" "$@" >"$dir.configure.log" 2>&1 || {
+    cat "$dir.configure.log" >&2
+    echo "cmake configure failed for $dir (log above)" >&2
+    exit 1
+  }
+  cmake --build "$dir" -j "$JOBS"
+}
