@@ -12,3 +12,7 @@
 #include "hympo/distributions/distributions.hpp"
 #include "hympo/nn/nn.hpp"
 #include "hympo/networks/networks.hpp"
+#include "hympo/env/env.hpp"
+#include "hympo/replay/replay.hpp"
+#include "hympo/mpo/mpo.hpp"
+#include "hympo/agent/agent.hpp"

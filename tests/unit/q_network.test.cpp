@@ -46,6 +46,9 @@ TEST_CASE("Q-network with the split first layer: backward matches central differ
 TEST_CASE("Q-network, pure continuous: backward matches central differences", "[q][gradient]") {
   check_q_gradient<Continuous<2>>();
 }
+TEST_CASE("Q-network, one continuous dimension (Eigen stores 1 x M row-major): backward matches", "[q][gradient]") {
+  check_q_gradient<HybridSpace<Continuous<1>, Categorical<2>>>();
+}
 TEST_CASE("Q-network, pure discrete: backward matches central differences", "[q][gradient]") {
   check_q_gradient<HybridSpace<Categorical<3>, Categorical<2>>>();
 }

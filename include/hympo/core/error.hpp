@@ -27,6 +27,13 @@ class DimensionError : public Error {
   using Error::Error;
 };
 
+/// An environment returned something unusable (NaN/inf, wrong size, wrong step type); the
+/// message names the environment and the step.
+class EnvironmentError : public Error {
+ public:
+  using Error::Error;
+};
+
 namespace detail {
 /// Throws DimensionError("<where>: <what> has <got>, expected <want>") when got != want.
 inline void check_dim(const char* where, const char* what, long got, long want) {

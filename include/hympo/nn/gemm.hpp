@@ -58,20 +58,28 @@ void gemm(bool trans_a, bool trans_b, Index m, Index n, Index k, S alpha, const 
   else detail::gemm_run<S, R, R>(m, n, k, a, lda, b, ldb, c, ldc, alpha, ws);
 }
 
-/// Eigen-object form: c += alpha * op(a) * op(b). Operands are plain matrices, Maps or column
-/// blocks (anything with data() and outerStride(), column-major, unit inner stride).
+/// Eigen-object form: c += alpha * op(a) * op(b). Operands are plain matrices, Maps or blocks
+/// (anything with data() and strides, unit inner stride). A row-major operand (e.g. Eigen's
+/// 1 x N `Matrix<S, 1, Dynamic>`, which is always row-major) is read as the transpose of a
+/// column-major one; c must be column-major.
 template <class S, class MA, class MB, class MC>
 void gemm(MC& c, const MA& a, bool trans_a, const MB& b, bool trans_b, S alpha, GemmWorkspace<S>& ws) {
   static_assert((int(Eigen::internal::traits<MA>::Flags) & int(Eigen::DirectAccessBit)) &&
                     (int(Eigen::internal::traits<MB>::Flags) & int(Eigen::DirectAccessBit)),
                 "hympo::nn::gemm / network inputs: pass a matrix, Map or block (memory), not an expression; "
                 "evaluate it into a MatrixX first");
+  static_assert(!MC::IsRowMajor || MC::RowsAtCompileTime == 1 || MC::ColsAtCompileTime == 1,
+                "hympo::nn::gemm: the output must be column-major");
   const Index m = trans_a ? a.cols() : a.rows();
   const Index k = trans_a ? a.rows() : a.cols();
   const Index n = trans_b ? b.rows() : b.cols();
   eigen_assert((trans_b ? b.cols() : b.rows()) == k && c.rows() == m && c.cols() == n);
-  gemm(trans_a, trans_b, m, n, k, alpha, a.data(), a.outerStride(), b.data(), b.outerStride(), c.data(),
-       c.outerStride(), ws);
+  eigen_assert(a.innerStride() == 1 && b.innerStride() == 1);
+  // Column stride of the output: for a row-major vector shape, consecutive columns are 1 apart.
+  const Index ldc = MC::IsRowMajor ? (c.rows() == 1 ? 1 : c.outerStride()) : c.outerStride();
+  eigen_assert(!MC::IsRowMajor || c.rows() == 1);
+  gemm(trans_a != bool(MA::IsRowMajor), trans_b != bool(MB::IsRowMajor), m, n, k, alpha, a.data(), a.outerStride(),
+       b.data(), b.outerStride(), c.data(), ldc, ws);
 }
 
 }  // namespace hympo::nn

@@ -1,0 +1,147 @@
+/// @file env.hpp
+/// The `Environment` concept (dm_env style), `TimeStep`, `StepType`, `EnvSpec` and the checks
+/// that keep bad observations and rewards out of replay.
+///
+/// ```
+/// struct MyEnv {
+///   using action_space = hympo::HybridSpace<hympo::Continuous<1>, hympo::Categorical<2>>;
+///   hympo::EnvSpec spec() const;
+///   hympo::TimeStep reset(hympo::Rng& rng);
+///   hympo::TimeStep step(const hympo::Action<action_space>& a);
+/// };
+/// static_assert(hympo::Environment<MyEnv>);
+/// ```
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <concepts>
+#include <cstdint>
+#include <string>
+
+#include "hympo/core/error.hpp"
+#include "hympo/core/rng.hpp"
+#include "hympo/core/types.hpp"
+#include "hympo/spaces/action.hpp"
+#include "hympo/spaces/concepts.hpp"
+
+namespace hympo {
+
+enum class StepType { first, mid, last };
+
+inline const char* to_string(StepType t) {
+  switch (t) {
+    case StepType::first: return "first";
+    case StepType::mid: return "mid";
+    case StepType::last: return "last";
+  }
+  return "?";
+}
+
+/// What reset() and step() return. `discount` is 0 at a true terminal (the episode ended
+/// because of the state) and 1 everywhere else, including a time-limit cut (StepType::last
+/// with discount 1: the learner bootstraps from the final observation).
+struct TimeStep {
+  StepType type = StepType::first;
+  double reward = 0.0;    ///< reward of the transition into this observation (0 at first)
+  double discount = 1.0;  ///< 0 at a true terminal, else 1
+  VectorX observation;
+
+  bool first() const { return type == StepType::first; }
+  bool mid() const { return type == StepType::mid; }
+  bool last() const { return type == StepType::last; }
+};
+
+/// Static facts about an environment: observation size, continuous action bounds, a name for
+/// error messages.
+struct EnvSpec {
+  Index observation_dims = 0;
+  VectorX action_low;   ///< one entry per continuous action dimension
+  VectorX action_high;  ///< one entry per continuous action dimension
+  std::string name = "environment";
+};
+
+namespace env_detail {
+template <class E>
+concept HasActionSpace = requires { typename E::action_space; } && ActionSpace<typename E::action_space>;
+template <class E>
+concept HasSpec = requires(const E& e) {
+  { e.spec() } -> std::convertible_to<EnvSpec>;
+};
+template <class E>
+concept HasReset = requires(E& e, Rng& rng) {
+  { e.reset(rng) } -> std::convertible_to<TimeStep>;
+};
+template <class E>
+concept HasStep = HasActionSpace<E> && requires(E& e, const Action<typename E::action_space>& a) {
+  { e.step(a) } -> std::convertible_to<TimeStep>;
+};
+}  // namespace env_detail
+
+/// An environment hympo can train on (see the file comment).
+template <class E>
+concept Environment =
+    env_detail::HasActionSpace<E> && env_detail::HasSpec<E> && env_detail::HasReset<E> && env_detail::HasStep<E>;
+
+/// Fails compilation with one readable message per missing requirement; Agent<E> calls it.
+template <class E>
+constexpr bool check_environment() {
+  static_assert(env_detail::HasActionSpace<E>,
+                "hympo::Environment: the type needs `using action_space = hympo::HybridSpace<...>;` "
+                "(or Continuous<N> / Categorical<K>)");
+  static_assert(env_detail::HasSpec<E>, "hympo::Environment: the type needs `hympo::EnvSpec spec() const;`");
+  static_assert(env_detail::HasReset<E>, "hympo::Environment: the type needs `hympo::TimeStep reset(hympo::Rng&);`");
+  static_assert(env_detail::HasStep<E>,
+                "hympo::Environment: the type needs `hympo::TimeStep step(const hympo::Action<action_space>&);`");
+  return true;
+}
+
+/// Checks a spec against the action space; throws ConfigError naming the field.
+template <ActionSpace Space>
+void validate_spec(const EnvSpec& spec) {
+  if (spec.observation_dims <= 0)
+    throw ConfigError(spec.name + ": EnvSpec::observation_dims = " + std::to_string(spec.observation_dims) +
+                      " is invalid; allowed: >= 1");
+  constexpr Index dc = Space::continuous_dims;
+  if (spec.action_low.size() != dc || spec.action_high.size() != dc)
+    throw ConfigError(spec.name + ": EnvSpec::action_low/action_high have " + std::to_string(spec.action_low.size()) +
+                      "/" + std::to_string(spec.action_high.size()) + " entries; the action space has " +
+                      std::to_string(dc) + " continuous dimensions");
+  for (Index i = 0; i < dc; ++i)
+    if (!(std::isfinite(spec.action_low(i)) && std::isfinite(spec.action_high(i)) &&
+          spec.action_low(i) < spec.action_high(i)))
+      throw ConfigError(spec.name + ": EnvSpec action bounds of dimension " + std::to_string(i) + " are [" +
+                        std::to_string(spec.action_low(i)) + ", " + std::to_string(spec.action_high(i)) +
+                        "]; they must be finite with low < high");
+}
+
+/// Throws EnvironmentError when a time step is unusable: wrong observation size, NaN/inf in the
+/// observation or reward, a discount outside [0, 1], or (expect_first) a reset that did not
+/// return StepType::first. `step` is the environment step counter, for the message.
+inline void validate_timestep(const EnvSpec& spec, const TimeStep& ts, std::int64_t step, bool expect_first) {
+  auto fail = [&](const std::string& what) {
+    throw EnvironmentError(spec.name + " at step " + std::to_string(step) + " (" + to_string(ts.type) +
+                           "): " + what);
+  };
+  if (expect_first && !ts.first()) fail(std::string("reset() must return StepType::first"));
+  if (!expect_first && ts.first()) fail(std::string("step() returned StepType::first; only reset() may"));
+  if (ts.observation.size() != spec.observation_dims)
+    fail("observation has " + std::to_string(ts.observation.size()) + " entries, EnvSpec::observation_dims is " +
+         std::to_string(spec.observation_dims));
+  for (Index i = 0; i < ts.observation.size(); ++i)
+    if (!std::isfinite(ts.observation(i)))
+      fail("observation[" + std::to_string(i) + "] is " + std::to_string(ts.observation(i)));
+  if (!std::isfinite(ts.reward)) fail("reward is " + std::to_string(ts.reward));
+  if (!(ts.discount >= 0.0 && ts.discount <= 1.0)) fail("discount is " + std::to_string(ts.discount) + ", allowed [0, 1]");
+}
+
+/// Clips the continuous part of an action to the spec's bounds (in place).
+template <ActionSpace Space, class S>
+void clip_to_bounds(const EnvSpec& spec, Action<Space, S>& a) {
+  for (Index i = 0; i < Space::continuous_dims; ++i)
+    a.continuous(i) = std::min(std::max(a.continuous(i), static_cast<S>(spec.action_low(i))),
+                               static_cast<S>(spec.action_high(i)));
+}
+
+}  // namespace hympo

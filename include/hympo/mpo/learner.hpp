@@ -1,0 +1,279 @@
+/// @file learner.hpp
+/// `Learner<Space>`: one Hybrid MPO step (DESIGN section 3) on B replayed sequences of T
+/// transitions: Retrace critic update with target networks, E-step (weights + temperature
+/// dual) and the decoupled M-step with its Lagrange multipliers, then a hard target copy every
+/// `target_update_period` steps. All buffers are sized on the first step; later steps at the
+/// same batch shape allocate nothing.
+///
+/// Data flow (time-major columns t*B + b; states 0..T-1 are the first B*T observation columns,
+/// states 1..T the last B*T):
+///   target policy at all B(T+1) states -> N samples per state -> target critic Q'(s, clip(a))
+///   states 0..T-1: E-step weights and M-step;  states 1..T: V(s') = mean_k Q'(s', a_k)
+///   target critic at the replayed actions + log pi'(a_t|s_t) -> Retrace targets G_t
+///   online critic: loss 1/2 mean (Q(s_t, clip(a_t)) - G_t)^2, one Adam step.
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+
+#include "hympo/core/error.hpp"
+#include "hympo/core/rng.hpp"
+#include "hympo/core/types.hpp"
+#include "hympo/distributions/hybrid.hpp"
+#include "hympo/env/env.hpp"
+#include "hympo/mpo/config.hpp"
+#include "hympo/mpo/duals.hpp"
+#include "hympo/mpo/estep.hpp"
+#include "hympo/mpo/retrace.hpp"
+#include "hympo/networks/policy_network.hpp"
+#include "hympo/networks/q_network.hpp"
+#include "hympo/nn/adam.hpp"
+#include "hympo/replay/replay.hpp"
+
+namespace hympo {
+
+/// Diagnostics of one learner step. Relative KLs are KL / epsilon: once the duals settle they
+/// hover near 1 (or below, when the constraint is inactive).
+struct UpdateStats {
+  double critic_loss = 0;
+  double temperature = 0;       ///< eta
+  double kl_q_rel = 0;          ///< KL(q || pi_old) / epsilon
+  double kl_mean_rel = 0;       ///< largest (per-dim) or summed Gaussian mean KL / epsilon_mean
+  double kl_std_rel = 0;        ///< same for the std KL
+  double kl_discrete_rel = 0;   ///< mean categorical KL / epsilon_discrete
+  double alpha_mean = 0;        ///< multipliers (mean over dimensions when per-dim)
+  double alpha_std = 0;
+  double alpha_discrete = 0;
+  double std_min = 0, std_max = 0;  ///< online policy sigma over the batch
+  double q_mean = 0;            ///< online critic at the replayed actions
+  double target_mean = 0;       ///< Retrace targets G_t
+  friend bool operator==(const UpdateStats&, const UpdateStats&) = default;
+};
+
+template <ActionSpace Space, class S = Scalar>
+class Learner {
+ public:
+  static constexpr int Dc = Space::continuous_dims;
+  static constexpr int Dd = Space::discrete_dims;
+  static constexpr Index n_mean_duals = Dc == 0 ? 0 : 1;
+
+  Learner(const EnvSpec& spec, const MpoConfig& mpo, const PolicyConfig& policy, const QConfig& critic,
+          std::uint64_t seed)
+      : cfg_(mpo),
+        spec_(spec),
+        policy_(spec.observation_dims, policy),
+        target_policy_(spec.observation_dims, policy),
+        critic_(spec.observation_dims, critic),
+        target_critic_samples_(spec.observation_dims, critic),
+        target_critic_replay_(spec.observation_dims, critic),
+        rng_(seed, 0x1ea7) {
+    mpo.validate();
+    validate_spec<Space>(spec);
+    Rng init(seed, 0x1417);
+    policy_.init(init);
+    critic_.init(init);
+    sync_targets();
+    policy_opt_ = nn::Adam<S>(policy_.params().size(), mpo.policy_optimizer);
+    critic_opt_ = nn::Adam<S>(critic_.params().size(), mpo.critic_optimizer);
+    // Dual layout: [eta, alpha_mean (k), alpha_std (k), alpha_discrete (0/1)], k = Dc per-dim, else 1.
+    k_ = Dc == 0 ? 0 : (mpo.per_dim_constraints ? Dc : 1);
+    duals_raw_.resize(1 + 2 * k_ + (Dd > 0 ? 1 : 0));
+    duals_raw_(0) = static_cast<S>(mpo::dual_raw(mpo.init_temperature));
+    for (Index i = 0; i < k_; ++i) {
+      duals_raw_(1 + i) = static_cast<S>(mpo::dual_raw(mpo.init_alpha_mean));
+      duals_raw_(1 + k_ + i) = static_cast<S>(mpo::dual_raw(mpo.init_alpha_std));
+    }
+    if constexpr (Dd > 0) duals_raw_(1 + 2 * k_) = static_cast<S>(mpo::dual_raw(mpo.init_alpha_discrete));
+    dual_grad_ = VectorXT<S>::Zero(duals_raw_.size());
+    dual_opt_ = nn::Adam<S>(duals_raw_.size(), mpo.dual_optimizer);
+    low_ = spec.action_low.cast<S>();
+    high_ = spec.action_high.cast<S>();
+  }
+
+  /// One learner step on a replayed batch (see the file comment).
+  UpdateStats step(const SequenceBatch<Space, S>& batch) {
+    const Index B = batch.batch, T = batch.length, BT = B * T, BT1 = B * (T + 1);
+    const int N = cfg_.action_samples;
+    hympo::detail::check_dim("Learner::step", "observations (rows)", batch.observations.rows(), spec_.observation_dims);
+    hympo::detail::check_dim("Learner::step", "observations (columns)", batch.observations.cols(), BT1);
+    const auto obs_all = batch.observations.leftCols(BT1);
+    const auto obs_now = batch.observations.leftCols(BT);
+    const S gamma = static_cast<S>(cfg_.discount), lambda = static_cast<S>(cfg_.retrace_lambda);
+    UpdateStats st;
+
+    // ---- Targets: target policy, N samples per state, target critic.
+    target_policy_.forward(obs_all, old_all_);
+    old_all_.sample(rng_, N, samples_);
+    clip_into(samples_, samples_clip_);
+    const MatrixXT<S>& qs = target_critic_samples_.forward(obs_all, samples_clip_, N);
+    // old_ = target policy at states 0..T-1 (the M-step's "old" and Retrace's pi').
+    old_.min_std = old_all_.min_std;
+    old_.resize(BT);
+    if constexpr (Dc > 0) {
+      old_.mean = old_all_.mean.leftCols(BT);
+      old_.std_raw = old_all_.std_raw.leftCols(BT);
+      old_.std = old_all_.std.leftCols(BT);
+    }
+    if constexpr (Dd > 0) {
+      old_.logits = old_all_.logits.leftCols(BT);
+      old_.log_probs = old_all_.log_probs.leftCols(BT);
+    }
+    old_.log_prob(batch.actions, 1, log_pi_);
+    v_next_.resize(BT);
+    for (Index c = 0; c < BT; ++c) v_next_(c) = qs.middleCols((c + B) * N, N).mean();
+    clip_into(batch.actions, replay_clip_);
+    q_replay_target_ = target_critic_replay_.forward(obs_now, replay_clip_, 1);
+    retrace_targets(B, T, q_replay_target_, v_next_, batch.rewards, batch.discounts, log_pi_,
+                    batch.behaviour_log_probs, gamma, lambda, targets_);
+
+    // ---- Critic: 1/2 mean (Q - G)^2.
+    const MatrixXT<S>& q = critic_.forward(obs_now, replay_clip_, 1);
+    dq_.resize(1, BT);
+    double loss = 0;
+    for (Index c = 0; c < BT; ++c) {
+      const S e = q(0, c) - targets_(c);
+      loss += 0.5 * static_cast<double>(e) * static_cast<double>(e);
+      dq_(0, c) = e / static_cast<S>(BT);
+    }
+    st.critic_loss = loss / static_cast<double>(BT);
+    st.q_mean = static_cast<double>(q.mean());
+    st.target_mean = static_cast<double>(targets_.mean());
+    critic_.params().zero_grad();
+    critic_.backward(obs_now, replay_clip_, 1, dq_);
+    clip_grad(critic_.params().grad);
+    critic_opt_.step(critic_.params().value, critic_.params().grad);
+
+    // ---- E-step on states 0..T-1 (the first BT*N sampled Q-values).
+    const S eta = mpo::dual_value(duals_raw_(0));
+    const auto e = mpo::estep(qs.row(0).head(BT * N), BT, N, eta, static_cast<S>(cfg_.epsilon), weights_);
+    dual_grad_.setZero();
+    dual_grad_(0) = e.dual_grad * mpo::dual_slope(duals_raw_(0));
+    st.temperature = static_cast<double>(eta);
+    st.kl_q_rel = static_cast<double>(e.kl_q) / cfg_.epsilon;
+
+    // ---- M-step (decoupled), on the online policy at states 0..T-1.
+    samples_now_.resize(BT * N);
+    if constexpr (Dc > 0) samples_now_.continuous = samples_.continuous.leftCols(BT * N);
+    if constexpr (Dd > 0) samples_now_.discrete = samples_.discrete.leftCols(BT * N);
+    policy_.forward(obs_now, cur_);
+    grad_.resize(BT);
+    grad_.set_zero();
+    const S inv_bt = S(1) / static_cast<S>(BT);
+    weighted_log_likelihood(old_, cur_, samples_now_, N, weights_, -inv_bt, grad_);
+    if constexpr (Dc > 0) {
+      kl_mean(old_, cur_, kl_m_);
+      kl_std(old_, cur_, kl_s_);
+      kl_m_dim_ = kl_m_.rowwise().mean();
+      kl_s_dim_ = kl_s_.rowwise().mean();
+      coeff_m_.resize(Dc);
+      coeff_s_.resize(Dc);
+      double worst_m = 0, worst_s = 0, am = 0, as = 0;
+      for (Index i = 0; i < k_; ++i) {
+        const S rm = duals_raw_(1 + i), rs = duals_raw_(1 + k_ + i);
+        const S a_m = mpo::dual_value(rm), a_s = mpo::dual_value(rs);
+        am += static_cast<double>(a_m) / static_cast<double>(k_);
+        as += static_cast<double>(a_s) / static_cast<double>(k_);
+        const S klm = k_ == Dc ? kl_m_dim_(i) : kl_m_dim_.sum();
+        const S kls = k_ == Dc ? kl_s_dim_(i) : kl_s_dim_.sum();
+        worst_m = std::max(worst_m, static_cast<double>(klm));
+        worst_s = std::max(worst_s, static_cast<double>(kls));
+        if (k_ == Dc) {
+          coeff_m_(i) = a_m * inv_bt;
+          coeff_s_(i) = a_s * inv_bt;
+        } else {
+          coeff_m_.setConstant(a_m * inv_bt);
+          coeff_s_.setConstant(a_s * inv_bt);
+        }
+        // alpha (eps - sg(KL)): d/d alpha = eps - KL.
+        dual_grad_(1 + i) = (static_cast<S>(cfg_.epsilon_mean) - klm) * mpo::dual_slope(rm);
+        dual_grad_(1 + k_ + i) = (static_cast<S>(cfg_.epsilon_std) - kls) * mpo::dual_slope(rs);
+      }
+      accumulate_kl_mean_grad(old_, cur_, coeff_m_, grad_);
+      accumulate_kl_std_grad(old_, cur_, coeff_s_, grad_);
+      st.kl_mean_rel = worst_m / cfg_.epsilon_mean;
+      st.kl_std_rel = worst_s / cfg_.epsilon_std;
+      st.alpha_mean = am;
+      st.alpha_std = as;
+      st.std_min = static_cast<double>(cur_.std.minCoeff());
+      st.std_max = static_cast<double>(cur_.std.maxCoeff());
+    }
+    if constexpr (Dd > 0) {
+      kl_categorical(old_, cur_, kl_d_);
+      const S kld = kl_d_.mean();  // mean over states and discrete dimensions: (1/Dd) sum_j, batch mean
+      const Index r = 1 + 2 * k_;
+      const S a_d = mpo::dual_value(duals_raw_(r));
+      coeff_d_.setConstant(Dd, a_d * inv_bt / static_cast<S>(Dd));
+      accumulate_kl_categorical_grad(old_, cur_, coeff_d_, grad_);
+      dual_grad_(r) = (static_cast<S>(cfg_.epsilon_discrete) - kld) * mpo::dual_slope(duals_raw_(r));
+      st.kl_discrete_rel = static_cast<double>(kld) / cfg_.epsilon_discrete;
+      st.alpha_discrete = static_cast<double>(a_d);
+    }
+    if constexpr (Dc > 0) chain_std_raw(cur_, grad_);
+    policy_.params().zero_grad();
+    policy_.backward(obs_now, grad_);
+    clip_grad(policy_.params().grad);
+    policy_opt_.step(policy_.params().value, policy_.params().grad);
+
+    // ---- Duals: one Adam step, raw values clamped.
+    dual_opt_.step(duals_raw_, dual_grad_);
+    mpo::clamp_duals(duals_raw_, cfg_.dual_raw_min);
+
+    ++steps_;
+    if (steps_ % cfg_.target_update_period == 0) sync_targets();
+    return st;
+  }
+
+  /// Copies the online networks into the target networks.
+  void sync_targets() {
+    target_policy_.params().copy_values_from(policy_.params());
+    target_critic_samples_.params().copy_values_from(critic_.params());
+    target_critic_replay_.params().copy_values_from(critic_.params());
+  }
+
+  std::int64_t steps() const { return steps_; }
+  PolicyNetwork<Space, S>& policy() { return policy_; }
+  const PolicyNetwork<Space, S>& policy() const { return policy_; }
+  const PolicyNetwork<Space, S>& target_policy() const { return target_policy_; }
+  QNetwork<Space, S>& critic() { return critic_; }
+  const QNetwork<Space, S>& critic() const { return critic_; }
+  const MpoConfig& config() const { return cfg_; }
+  const VectorXT<S>& duals_raw() const { return duals_raw_; }
+  S temperature() const { return mpo::dual_value(duals_raw_(0)); }
+
+ private:
+  void clip_into(const ActionBatch<Space, S>& in, ActionBatch<Space, S>& out) const {
+    out.resize(in.cols());
+    if constexpr (Dc > 0) {
+      for (Index c = 0; c < in.cols(); ++c)
+        out.continuous.col(c) = in.continuous.col(c).cwiseMax(low_).cwiseMin(high_);
+    }
+    if constexpr (Dd > 0) out.discrete = in.discrete;
+  }
+  void clip_grad(VectorXT<S>& g) const {
+    if (cfg_.grad_clip <= 0) return;
+    const double norm = static_cast<double>(g.norm());
+    if (norm > cfg_.grad_clip) g *= static_cast<S>(cfg_.grad_clip / norm);
+  }
+
+  MpoConfig cfg_;
+  EnvSpec spec_;
+  PolicyNetwork<Space, S> policy_, target_policy_;
+  QNetwork<Space, S> critic_, target_critic_samples_, target_critic_replay_;
+  nn::Adam<S> policy_opt_, critic_opt_, dual_opt_;
+  Rng rng_;
+  Index k_ = 0;
+  VectorXT<S> duals_raw_, dual_grad_;
+  Eigen::Matrix<S, Dc, 1> low_, high_;
+  std::int64_t steps_ = 0;
+  // Workspaces (sized on the first step).
+  HybridDistribution<Space, S> old_all_, old_, cur_;
+  ActionBatch<Space, S> samples_, samples_clip_, samples_now_, replay_clip_;
+  RowVectorXT<S> log_pi_, v_next_, targets_, weights_;
+  RowVectorXT<S> q_replay_target_;
+  MatrixXT<S> dq_, kl_m_, kl_s_, kl_d_;
+  VectorXT<S> kl_m_dim_, kl_s_dim_, coeff_m_, coeff_s_, coeff_d_;
+  DistributionGrad<Space, S> grad_;
+};
+
+}  // namespace hympo

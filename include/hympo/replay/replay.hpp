@@ -1,0 +1,199 @@
+/// @file replay.hpp
+/// `SequenceReplay<Space>`: a ring of transitions in flat, preallocated storage, sampled as
+/// sequences of T transitions (T+1 observations) that never cross an episode start, and a
+/// samples-per-insert `RateLimiter` (the paper's "max transition use").
+///
+/// Storage: one slot per observation. Slot g holds observation o_g and, when it is not the
+/// last observation of its episode, the transition leaving it: action (as sampled, before
+/// clipping), reward, discount and the behaviour log-prob log mu(a|o). An episode of L steps
+/// uses L+1 slots; every transition is stored exactly once and a sampled sequence is a start
+/// index (slots g..g+T), gathered into the learner's batch.
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "hympo/core/error.hpp"
+#include "hympo/core/rng.hpp"
+#include "hympo/core/types.hpp"
+#include "hympo/spaces/action.hpp"
+#include "hympo/spaces/concepts.hpp"
+
+namespace hympo {
+
+/// B sequences of T transitions in time-major layout: observation column t*B + b for
+/// t = 0..T (T+1 observations), every other column t*B + b for t = 0..T-1.
+template <ActionSpace Space, class S = Scalar>
+struct SequenceBatch {
+  Index batch = 0, length = 0;
+  MatrixXT<S> observations;        ///< obs_dims x B(T+1)
+  ActionBatch<Space, S> actions;   ///< B*T
+  RowVectorXT<S> rewards;          ///< B*T
+  RowVectorXT<S> discounts;        ///< B*T
+  RowVectorXT<S> behaviour_log_probs;  ///< B*T
+
+  void resize(Index obs_dims, Index b, Index t) {
+    batch = b;
+    length = t;
+    observations.resize(obs_dims, b * (t + 1));
+    actions.resize(b * t);
+    rewards.resize(b * t);
+    discounts.resize(b * t);
+    behaviour_log_probs.resize(b * t);
+  }
+};
+
+template <ActionSpace Space, class S = Scalar>
+class SequenceReplay {
+ public:
+  static constexpr int Dc = Space::continuous_dims;
+  static constexpr int Dd = Space::discrete_dims;
+
+  SequenceReplay() = default;
+  /// capacity: observation slots (>= sequence_length + 1); all storage is allocated here.
+  SequenceReplay(Index observation_dims, Index capacity, Index sequence_length)
+      : obs_dims_(observation_dims), cap_(capacity), len_(sequence_length) {
+    if (observation_dims <= 0)
+      throw ConfigError("SequenceReplay: observation_dims = " + std::to_string(observation_dims) + "; allowed >= 1");
+    if (sequence_length <= 0)
+      throw ConfigError("ReplayConfig::sequence_length = " + std::to_string(sequence_length) + " is invalid; allowed >= 1");
+    if (capacity < sequence_length + 1)
+      throw ConfigError("ReplayConfig::capacity = " + std::to_string(capacity) +
+                        " is invalid; allowed >= sequence_length + 1 = " + std::to_string(sequence_length + 1));
+    obs_.resize(obs_dims_, cap_);
+    cont_.resize(Dc, cap_);
+    disc_.resize(Dd, cap_);
+    reward_.resize(cap_);
+    discount_.resize(cap_);
+    logp_.resize(cap_);
+    episode_.assign(static_cast<std::size_t>(cap_), -1);
+  }
+
+  /// Starts an episode with its first observation.
+  template <class Obs>
+  void begin_episode(const Obs& observation) {
+    ++episode_id_;
+    open_ = true;
+    push_observation(observation);
+  }
+
+  /// Records the transition leaving the latest observation and the observation it led to.
+  template <class Obs>
+  void add(const Action<Space, S>& action, double reward, double discount, double behaviour_log_prob,
+           const Obs& next_observation) {
+    if (!open_) throw Error("SequenceReplay::add: call begin_episode() first");
+    const Index slot = static_cast<Index>((head_ - 1) % cap_);
+    if constexpr (Dc > 0) cont_.col(slot) = action.continuous;
+    for (int j = 0; j < Dd; ++j) disc_(j, slot) = action.discrete[static_cast<std::size_t>(j)];
+    reward_(slot) = static_cast<S>(reward);
+    discount_(slot) = static_cast<S>(discount);
+    logp_(slot) = static_cast<S>(behaviour_log_prob);
+    ++transitions_added_;
+    push_observation(next_observation);
+  }
+
+  /// Marks the episode finished (the last observation has no transition).
+  void end_episode() { open_ = false; }
+
+  /// Number of sequences that can be sampled now.
+  std::int64_t sequences() const { return valid_; }
+  std::int64_t transitions_added() const { return transitions_added_; }
+  Index size() const { return static_cast<Index>(head_ < cap_ ? head_ : cap_); }
+  Index capacity() const { return cap_; }
+  Index sequence_length() const { return len_; }
+  Index observation_dims() const { return obs_dims_; }
+  /// Bytes of storage per observation slot (= per stored transition).
+  static constexpr std::size_t bytes_per_slot(Index observation_dims) {
+    return sizeof(S) * static_cast<std::size_t>(observation_dims + Dc + 3) + sizeof(int) * Dd + sizeof(std::int64_t);
+  }
+
+  /// Is the sequence starting at absolute slot g (slots g..g+T) sampleable?
+  bool valid_start(std::int64_t g) const {
+    const std::int64_t lo = head_ - static_cast<std::int64_t>(size());
+    if (g < lo || g + len_ >= head_) return false;
+    return episode_[idx(g)] == episode_[idx(g + len_)];
+  }
+
+  /// Fills `out` with `batch` sequences sampled uniformly (with replacement) among the valid ones.
+  void sample(Rng& rng, Index batch, SequenceBatch<Space, S>& out) const {
+    if (valid_ <= 0) throw Error("SequenceReplay::sample: no complete sequence stored yet");
+    out.resize(obs_dims_, batch, len_);
+    const std::int64_t lo = head_ - static_cast<std::int64_t>(size());
+    const std::uint64_t span = static_cast<std::uint64_t>(head_ - len_ - lo);
+    for (Index b = 0; b < batch; ++b) {
+      std::int64_t g;
+      do {  // rejection sampling: uniform over valid starts; valid starts are the vast majority
+        g = lo + static_cast<std::int64_t>(rng.uniform_int(span));
+      } while (!valid_start(g));
+      for (Index t = 0; t <= len_; ++t) {
+        const Index s = idx(g + t);
+        out.observations.col(t * batch + b) = obs_.col(s);
+        if (t == len_) break;
+        const Index c = t * batch + b;
+        if constexpr (Dc > 0) out.actions.continuous.col(c) = cont_.col(s);
+        if constexpr (Dd > 0) out.actions.discrete.col(c) = disc_.col(s);
+        out.rewards(c) = reward_(s);
+        out.discounts(c) = discount_(s);
+        out.behaviour_log_probs(c) = logp_(s);
+      }
+    }
+  }
+
+ private:
+  Index idx(std::int64_t g) const { return static_cast<Index>(g % cap_); }
+
+  template <class Obs>
+  void push_observation(const Obs& o) {
+    hympo::detail::check_dim("SequenceReplay", "observation (size)", o.size(), obs_dims_);
+    const std::int64_t g = head_;
+    // Evict slot g - cap: the sequence starting there disappears.
+    if (g >= cap_ && valid_start(g - cap_)) --valid_;
+    const Index s = idx(g);
+    obs_.col(s) = o.template cast<S>();
+    episode_[static_cast<std::size_t>(s)] = episode_id_;
+    ++head_;
+    // The sequence ending at slot g (starting at g - T) becomes complete.
+    if (g - len_ >= 0 && valid_start(g - len_)) ++valid_;
+  }
+
+  Index obs_dims_ = 0, cap_ = 0, len_ = 0;
+  MatrixXT<S> obs_;
+  Eigen::Matrix<S, Dc, Eigen::Dynamic> cont_;
+  Eigen::Matrix<int, Dd, Eigen::Dynamic> disc_;
+  RowVectorXT<S> reward_, discount_, logp_;
+  std::vector<std::int64_t> episode_;
+  std::int64_t head_ = 0, episode_id_ = -1, valid_ = 0, transitions_added_ = 0;
+  bool open_ = false;
+};
+
+/// Samples-per-insert limiter: the learner may take a step consuming `per_step` sampled
+/// transitions only while (samples + per_step) <= samples_per_insert * inserts, and not before
+/// `min_inserts` transitions were stored. samples_per_insert = 0 disables the ratio cap.
+class RateLimiter {
+ public:
+  RateLimiter() = default;
+  RateLimiter(double samples_per_insert, std::int64_t min_inserts)
+      : spi_(samples_per_insert), min_(min_inserts) {
+    if (!(samples_per_insert >= 0))
+      throw ConfigError("ReplayConfig::max_transition_use = " + std::to_string(samples_per_insert) +
+                        " is invalid; allowed >= 0 (0: no limit)");
+  }
+  void inserted(std::int64_t n = 1) { inserts_ += n; }
+  bool can_sample(std::int64_t per_step) const {
+    if (inserts_ < min_ || inserts_ == 0) return false;
+    if (spi_ <= 0) return true;
+    return static_cast<double>(samples_ + per_step) <= spi_ * static_cast<double>(inserts_);
+  }
+  void sampled(std::int64_t n) { samples_ += n; }
+  std::int64_t inserts() const { return inserts_; }
+  std::int64_t samples() const { return samples_; }
+  double ratio() const { return inserts_ ? static_cast<double>(samples_) / static_cast<double>(inserts_) : 0.0; }
+
+ private:
+  double spi_ = 0;
+  std::int64_t min_ = 0, inserts_ = 0, samples_ = 0;
+};
+
+}  // namespace hympo
