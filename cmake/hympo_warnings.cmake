@@ -27,5 +27,12 @@ function(hympo_target_defaults target)
     target_compile_options(${target} PRIVATE -fsanitize=${HYMPO_SANITIZE} -fno-sanitize-recover=all
                                              -fno-omit-frame-pointer)
     target_link_options(${target} PRIVATE -fsanitize=${HYMPO_SANITIZE})
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+      # Sanitizer instrumentation defeats GCC's flow analysis: -O1 -fsanitize=address reports
+      # "may be used uninitialized" inside libstdc++'s own std::function/std::regex (used by
+      # Catch2). GCC documents these as false positives under sanitizers; the gcc and clang
+      # builds keep the warning as an error.
+      target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized)
+    endif()
   endif()
 endfunction()

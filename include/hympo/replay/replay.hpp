@@ -20,6 +20,7 @@
 #include "hympo/core/types.hpp"
 #include "hympo/spaces/action.hpp"
 #include "hympo/spaces/concepts.hpp"
+#include "hympo/spaces/hybrid.hpp"
 
 namespace hympo {
 

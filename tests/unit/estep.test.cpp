@@ -1,0 +1,96 @@
+// SPDX-License-Identifier: Apache-2.0
+// E-step: weights, the temperature dual and its derivative against independent math; the
+// temperature found by Adam on the dual matches a golden-section minimisation of g(eta), and
+// the realised KL(q || pi_old) at that temperature is close to epsilon.
+#include <catch2/catch.hpp>
+
+#include <hympo/core/rng.hpp>
+#include <hympo/mpo/duals.hpp>
+#include <hympo/mpo/estep.hpp>
+#include <hympo/nn/adam.hpp>
+
+#include <cmath>
+
+using namespace hympo;
+using Row = RowVectorXT<double>;
+
+namespace {
+// g(eta) written directly from its definition (no max-shift: values are small here).
+double dual(const Row& q, Index states, int n, double eta, double eps) {
+  double s = 0;
+  for (Index i = 0; i < states; ++i) {
+    double z = 0;
+    for (int k = 0; k < n; ++k) z += std::exp(q(i * n + k) / eta);
+    s += std::log(z / n);
+  }
+  return eta * eps + eta * s / static_cast<double>(states);
+}
+Row q_table(Index states, int n, std::uint64_t seed) {
+  Rng rng(seed);
+  Row q(states * n);
+  for (Index c = 0; c < q.size(); ++c) q(c) = rng.normal() * (1.0 + static_cast<double>(c / n % 3));
+  return q;
+}
+}  // namespace
+
+TEST_CASE("E-step weights are a per-state softmax of Q/eta and the dual matches its definition", "[estep]") {
+  const Index states = 5;
+  const int n = 8;
+  const Row q = q_table(states, n, 1);
+  Row w;
+  const auto r = mpo::estep(q, states, n, 0.7, 0.1, w);
+  for (Index s = 0; s < states; ++s) {
+    double z = 0;
+    for (int k = 0; k < n; ++k) z += std::exp(q(s * n + k) / 0.7);
+    for (int k = 0; k < n; ++k) CHECK(w(s * n + k) == Approx(std::exp(q(s * n + k) / 0.7) / z).epsilon(1e-12));
+  }
+  CHECK(r.dual == Approx(dual(q, states, n, 0.7, 0.1)).epsilon(1e-12));
+  const double h = 1e-6;
+  const double fd = (dual(q, states, n, 0.7 + h, 0.1) - dual(q, states, n, 0.7 - h, 0.1)) / (2 * h);
+  CHECK(r.dual_grad == Approx(fd).epsilon(1e-6));
+}
+
+TEST_CASE("Adam on the temperature dual finds the minimiser of g and KL(q||pi) ~ epsilon", "[estep]") {
+  const Index states = 64;
+  const int n = 20;
+  const double eps = 0.1;
+  const Row q = q_table(states, n, 7);
+  // Independent 1-D search: g is convex in eta; golden section on log(eta).
+  double lo = std::log(1e-3), hi = std::log(1e3);
+  const double phi = (std::sqrt(5.0) - 1) / 2;
+  for (int i = 0; i < 200; ++i) {
+    const double a = hi - phi * (hi - lo), b = lo + phi * (hi - lo);
+    if (dual(q, states, n, std::exp(a), eps) < dual(q, states, n, std::exp(b), eps)) hi = b;
+    else lo = a;
+  }
+  const double eta_star = std::exp(0.5 * (lo + hi));
+  // hympo's parameterisation and optimiser: softplus(raw) + 1e-8, Adam 1e-2, many steps.
+  VectorXT<double> raw(1), grad(1);
+  raw(0) = mpo::dual_raw(1.0);
+  nn::Adam<double> adam(1, {1e-2});
+  Row w;
+  for (int i = 0; i < 6000; ++i) {
+    const double eta = mpo::dual_value(raw(0));
+    const auto r = mpo::estep(q, states, n, eta, eps, w);
+    grad(0) = r.dual_grad * mpo::dual_slope(raw(0));
+    adam.step(raw, grad);
+    mpo::clamp_duals(raw, -18.0);
+  }
+  const double eta = mpo::dual_value(raw(0));
+  CHECK(eta == Approx(eta_star).epsilon(0.02));
+  const auto r = mpo::estep(q, states, n, eta, eps, w);
+  // At the optimum of the dual the KL of the sample-based q equals epsilon (stationarity).
+  CHECK(r.kl_q == Approx(eps).epsilon(0.10));
+}
+
+TEST_CASE("Duals: softplus parameterisation, slope and clamp", "[estep][duals]") {
+  CHECK(mpo::dual_value(mpo::dual_raw(2.5)) == Approx(2.5).epsilon(1e-12));
+  const double h = 1e-6, x = 0.3;
+  CHECK(mpo::dual_slope(x) == Approx((mpo::dual_value(x + h) - mpo::dual_value(x - h)) / (2 * h)).epsilon(1e-7));
+  VectorXT<double> raw(2);
+  raw << -30.0, 1.0;
+  mpo::clamp_duals(raw, -18.0);
+  CHECK(raw(0) == -18.0);
+  CHECK(raw(1) == 1.0);
+  CHECK(mpo::dual_value(-18.0) > 0);
+}

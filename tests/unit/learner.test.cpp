@@ -1,0 +1,179 @@
+// SPDX-License-Identifier: Apache-2.0
+// The whole learner step on one-state bandits with known optima (continuous-only,
+// discrete-only, hybrid): discount 0 makes the Retrace target the reward, so the critic learns
+// the reward function and the policy must converge to its maximiser, with every per-step KL
+// within 2x its bound once the multipliers have settled. Plus determinism and config checks.
+#include <catch2/catch.hpp>
+
+#include <hympo/mpo/learner.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <string>
+#include <vector>
+
+using namespace hympo;
+
+namespace {
+template <class Space>
+struct Bandit {
+  std::function<double(const Action<Space>&)> reward;
+  Learner<Space> learner;
+  Rng rng{99};
+  SequenceBatch<Space> batch;
+  HybridDistribution<Space> pi;
+  ActionBatch<Space> a;
+  RowVectorX lp;
+
+  static EnvSpec spec() {
+    EnvSpec s;
+    s.name = "bandit";
+    s.observation_dims = 1;
+    s.action_low = VectorX::Constant(Space::continuous_dims, -2.0f);
+    s.action_high = VectorX::Constant(Space::continuous_dims, 2.0f);
+    return s;
+  }
+  static MpoConfig mpo() {
+    MpoConfig m;
+    m.discount = 0.0;
+    m.epsilon_mean = 1e-2;
+    m.epsilon_std = 1e-3;
+    m.epsilon_discrete = 1e-2;
+    m.target_update_period = 5;
+    m.policy_optimizer.learning_rate = 1e-3;
+    m.critic_optimizer.learning_rate = 3e-3;
+    return m;
+  }
+  Bandit(std::function<double(const Action<Space>&)> r, std::uint64_t seed)
+      : reward(std::move(r)), learner(spec(), mpo(), PolicyConfig{.hidden = {32, 32}}, QConfig{.hidden = {64, 64}}, seed) {}
+
+  UpdateStats step(Index B = 64) {
+    batch.resize(1, B, 1);
+    batch.observations.setOnes();
+    const MatrixX obs = MatrixX::Ones(1, B);
+    learner.policy().forward(obs, pi);  // behaviour = the current policy
+    pi.sample(rng, 1, a);
+    pi.log_prob(a, 1, lp);
+    batch.actions = a;
+    for (Index i = 0; i < B; ++i) {
+      Action<Space> ai = a.get(i);
+      for (Index d = 0; d < Space::continuous_dims; ++d) ai.continuous(d) = std::clamp(ai.continuous(d), -2.0f, 2.0f);
+      batch.rewards(i) = static_cast<float>(reward(ai));
+      batch.discounts(i) = 0.0f;
+      batch.behaviour_log_probs(i) = lp(i);
+    }
+    return learner.step(batch);
+  }
+  void current(const MatrixX& obs) { learner.policy().forward(obs, pi); }
+};
+
+template <class B>
+void run_and_check_kls(B& bandit, int steps, int settle) {
+  for (int i = 0; i < steps; ++i) {
+    const UpdateStats s = bandit.step();
+    if (std::getenv("HYMPO_TRACE") && i % 25 == 0) {
+      bandit.current(MatrixX::Ones(1, 1));
+      std::printf("%d mean %s std %s eta %.3g klm %.2f kls %.2f am %.3g as %.3g q %.3f\n", i,
+                  bandit.pi.mean.size() ? std::to_string(bandit.pi.mean(0, 0)).c_str() : "-",
+                  bandit.pi.std.size() ? std::to_string(bandit.pi.std(0, 0)).c_str() : "-", s.temperature,
+                  s.kl_mean_rel, s.kl_std_rel, s.alpha_mean, s.alpha_std, s.q_mean);
+    }
+    REQUIRE(std::isfinite(s.critic_loss));
+    if (i >= settle) {
+      INFO("step " << i);
+      CHECK(s.kl_mean_rel < 2.0);
+      CHECK(s.kl_std_rel < 2.0);
+      CHECK(s.kl_discrete_rel < 2.0);
+    }
+  }
+}
+}  // namespace
+
+TEST_CASE("Continuous bandit: the mean converges to the maximiser", "[learner][bandit]") {
+  using Space = HybridSpace<Continuous<1>>;
+  Bandit<Space> b([](const Action<Space>& a) { return -std::pow(a.continuous(0) - 0.7, 2); }, 1);
+  run_and_check_kls(b, 400, 100);
+  b.current(MatrixX::Ones(1, 1));
+  CHECK(b.pi.mean(0, 0) == Approx(0.7).margin(0.05));
+  CHECK(b.pi.std(0, 0) < 0.5);  // started at 1.0
+}
+
+TEST_CASE("Discrete bandit: the best arm dominates", "[learner][bandit]") {
+  using Space = HybridSpace<Categorical<3>>;
+  const double r[3] = {0.1, 1.0, 0.3};
+  Bandit<Space> b([&](const Action<Space>& a) { return r[a.discrete[0]]; }, 2);
+  run_and_check_kls(b, 300, 100);
+  b.current(MatrixX::Ones(1, 1));
+  CHECK(std::exp(b.pi.log_probs(1, 0)) > 0.9);
+}
+
+TEST_CASE("Hybrid bandit: best arm and its own best continuous value", "[learner][bandit]") {
+  using Space = HybridSpace<Continuous<1>, Categorical<2>>;
+  Bandit<Space> b(
+      [](const Action<Space>& a) {
+        const double x = a.continuous(0);
+        return a.discrete[0] == 0 ? -std::pow(x - 0.5, 2) : 0.5 - std::pow(x + 0.8, 2);
+      },
+      3);
+  run_and_check_kls(b, 500, 150);
+  b.current(MatrixX::Ones(1, 1));
+  CHECK(std::exp(b.pi.log_probs(1, 0)) > 0.9);
+  CHECK(b.pi.mean(0, 0) == Approx(-0.8).margin(0.1));
+}
+
+TEST_CASE("Two learners with the same seed give bit-identical UpdateStats for 200 steps", "[learner][determinism]") {
+  using Space = HybridSpace<Continuous<2>, Categorical<3>>;
+  auto reward = [](const Action<Space>& a) {
+    return -std::pow(a.continuous(0) - 0.3, 2) - std::abs(a.continuous(1)) + (a.discrete[0] == 2 ? 0.5 : 0.0);
+  };
+  Bandit<Space> x(reward, 42), y(reward, 42), z(reward, 43);
+  bool all_equal = true, any_differs_other_seed = false;
+  for (int i = 0; i < 200; ++i) {
+    const UpdateStats a = x.step(), b = y.step(), c = z.step();
+    all_equal = all_equal && a == b;
+    any_differs_other_seed = any_differs_other_seed || !(a == c);
+  }
+  CHECK(all_equal);
+  CHECK(x.learner.policy().params().value == y.learner.policy().params().value);
+  CHECK(any_differs_other_seed);
+}
+
+TEST_CASE("Learner::step rejects a batch of the wrong observation size", "[learner]") {
+  using Space = HybridSpace<Continuous<1>>;
+  Learner<Space> l(Bandit<Space>::spec(), MpoConfig{}, PolicyConfig{.hidden = {8}}, QConfig{.hidden = {8}}, 1);
+  SequenceBatch<Space> b;
+  b.resize(3, 4, 2);
+  CHECK_THROWS_AS(l.step(b), DimensionError);
+}
+
+TEST_CASE("MpoConfig::validate names every invalid field", "[learner][config]") {
+  using F = std::function<void(MpoConfig&)>;
+  const std::vector<std::pair<std::string, F>> cases = {
+      {"epsilon", [](MpoConfig& c) { c.epsilon = 0; }},
+      {"epsilon_mean", [](MpoConfig& c) { c.epsilon_mean = -1; }},
+      {"epsilon_std", [](MpoConfig& c) { c.epsilon_std = std::nan(""); }},
+      {"epsilon_discrete", [](MpoConfig& c) { c.epsilon_discrete = 0; }},
+      {"action_samples", [](MpoConfig& c) { c.action_samples = 0; }},
+      {"discount", [](MpoConfig& c) { c.discount = 1.5; }},
+      {"retrace_lambda", [](MpoConfig& c) { c.retrace_lambda = -0.1; }},
+      {"target_update_period", [](MpoConfig& c) { c.target_update_period = 0; }},
+      {"init_temperature", [](MpoConfig& c) { c.init_temperature = 0; }},
+      {"init_alpha_mean", [](MpoConfig& c) { c.init_alpha_mean = -2; }},
+      {"init_alpha_std", [](MpoConfig& c) { c.init_alpha_std = 0; }},
+      {"init_alpha_discrete", [](MpoConfig& c) { c.init_alpha_discrete = 0; }},
+      {"dual_raw_min", [](MpoConfig& c) { c.dual_raw_min = 1; }},
+      {"grad_clip", [](MpoConfig& c) { c.grad_clip = -1; }},
+      {"policy_optimizer.learning_rate", [](MpoConfig& c) { c.policy_optimizer.learning_rate = 0; }},
+      {"critic_optimizer.beta1", [](MpoConfig& c) { c.critic_optimizer.beta1 = 1.0; }},
+      {"dual_optimizer.epsilon", [](MpoConfig& c) { c.dual_optimizer.epsilon = 0; }},
+  };
+  CHECK_NOTHROW(MpoConfig{}.validate());
+  for (const auto& [field, mutate] : cases) {
+    MpoConfig c;
+    mutate(c);
+    INFO(field);
+    CHECK_THROWS_WITH(c.validate(), Catch::Contains("MpoConfig." + field + " = "));
+  }
+}
