@@ -1,3 +1,10 @@
+find_package(CLI11 CONFIG QUIET)
+if(CLI11_FOUND)
+  add_executable(hympo_learner_bench learner_bench.cpp)
+  target_link_libraries(hympo_learner_bench PRIVATE hympo::hympo CLI11::CLI11)
+  hympo_target_defaults(hympo_learner_bench NATIVE)
+endif()
+
 find_package(benchmark QUIET)
 if(NOT benchmark_FOUND)
   message(STATUS "hympo: Google Benchmark not found (Debian: libbenchmark-dev); benchmarks are skipped")
@@ -6,3 +13,4 @@ endif()
 add_executable(hympo_network_bench network_bench.cpp)
 target_link_libraries(hympo_network_bench PRIVATE hympo::hympo benchmark::benchmark)
 hympo_target_defaults(hympo_network_bench NATIVE)
+

@@ -77,20 +77,19 @@ class QNetwork {
     obs_proj_.resize(h0, obs.cols());
     obs_proj_.setZero();
     nn::gemm(obs_proj_, wo_.weight(params_.value), false, obs, false, S(1), ws);
-    MatrixXT<S>& z = torso_.first_preactivation(m);
     const auto b = wo_.bias(params_.value);
     const Eigen::Map<const MatrixXT<S>> wd(params_.value.data() + wd_off_, h0, L);
-    for (Index c = 0; c < m; ++c) {
-      z.col(c) = obs_proj_.col(c / n) + b;
+    const Eigen::Map<const MatrixXT<S>> wc(params_.value.data() + wc_off_, h0, Dc);
+    // Layer 0 built column by column (observation product + bias + one-hot columns + W_c a_c),
+    // fused with its LayerNorm and tanh: no full-width pass per term.
+    const MatrixXT<S>& h = torso_.forward_fused_first(params_, m, [&](Index c, auto& z) {
+      z = obs_proj_.col(c / n) + b;
       if constexpr (Dd > 0)
         for (std::size_t j = 0; j < static_cast<std::size_t>(Dd); ++j)
-          z.col(c) += wd.col(logits_offsets<Space>[j] + actions.discrete(static_cast<Index>(j), c));
-    }
-    if constexpr (Dc > 0) {
-      const Eigen::Map<const MatrixXT<S>> wc(params_.value.data() + wc_off_, h0, Dc);
-      nn::gemm(z, wc, false, actions.continuous, false, S(1), ws);
-    }
-    const MatrixXT<S>& h = torso_.forward_from_first(params_);
+          z += wd.col(logits_offsets<Space>[j] + actions.discrete(static_cast<Index>(j), c));
+      if constexpr (Dc > 0)
+        for (Index i = 0; i < Dc; ++i) z += actions.continuous(i, c) * wc.col(i);
+    });
     out_.forward(params_, h, q_, ws);
     return q_;
   }

@@ -31,18 +31,27 @@ class LayerNorm {
   void forward(const Parameters<S>& p, X& x_hat, RowVectorXT<S>& inv_std, Y& y) const {
     hympo::detail::check_dim("LayerNorm::forward", "input (rows)", x_hat.rows(), n_);
     inv_std.resize(x_hat.cols());
+    for (Index c = 0; c < x_hat.cols(); ++c) {
+      auto xc = x_hat.col(c);
+      auto yc = y.col(c);
+      inv_std(c) = forward_column(p, xc, yc);
+    }
+  }
+
+  /// One column of forward(): normalises x in place, writes y, returns 1/std. Lets a caller
+  /// fuse building the input, the normalisation and the activation into one pass per column
+  /// while the column is in cache.
+  template <class XC, class YC>
+  S forward_column(const Parameters<S>& p, XC& col, YC& y) const {
     const auto g = p.value.segment(g_off_, n_);
     const auto b = p.value.segment(b_off_, n_);
-    for (Index c = 0; c < x_hat.cols(); ++c) {
-      auto col = x_hat.col(c);
-      const S mean = col.mean();
-      col.array() -= mean;
-      const S var = col.squaredNorm() / static_cast<S>(n_);
-      const S is = S(1) / std::sqrt(var + eps_);
-      inv_std(c) = is;
-      col *= is;
-      y.col(c) = g.cwiseProduct(col) + b;
-    }
+    const S mean = col.mean();
+    col.array() -= mean;
+    const S var = col.squaredNorm() / static_cast<S>(n_);
+    const S is = S(1) / std::sqrt(var + eps_);
+    col *= is;
+    y = g.cwiseProduct(col) + b;
+    return is;
   }
 
   /// Given dL/dy in `d` (overwritten with dL/dx) and the forward's x_hat and inv_std, adds

@@ -82,14 +82,29 @@ class Mlp {
 
   /// Forward from layer 0's pre-activation (already in first_preactivation()).
   const MatrixXT<S>& forward_from_first(const Parameters<S>& p) {
-    const Index m = z0_.cols();
+    return forward_fused_first(p, z0_.cols(), [](Index, auto&) {});
+  }
+
+  /// Forward where the owner writes layer 0's pre-activation one column at a time:
+  /// fill(c, column) is called for each column c < m, and the column is normalised and
+  /// activated right away, while it is in cache (one pass over the widest activations instead
+  /// of one per operation).
+  template <class Fill>
+  const MatrixXT<S>& forward_fused_first(const Parameters<S>& p, Index m, Fill&& fill) {
+    z0_.resize(cfg_.hidden[0], m);
     h_[0].resize(cfg_.hidden[0], m);
-    if (cfg_.layer_norm_first) {
-      norm_.forward(p, z0_, inv_std_, h_[0]);  // z0_ becomes x_hat
-      Tanh::forward(h_[0]);
-    } else {
-      h_[0] = z0_;
-      Elu::forward(h_[0]);
+    if (cfg_.layer_norm_first) inv_std_.resize(m);
+    for (Index c = 0; c < m; ++c) {
+      auto z = z0_.col(c);
+      auto h = h_[0].col(c);
+      fill(c, z);
+      if (cfg_.layer_norm_first) {
+        inv_std_(c) = norm_.forward_column(p, z, h);  // z becomes x_hat
+        h = h.array().tanh().matrix();
+      } else {
+        h = z;
+        Elu::forward(h);
+      }
     }
     for (std::size_t l = 1; l < linear_.size(); ++l) {
       linear_[l].forward(p, h_[l - 1], h_[l], ws_);
