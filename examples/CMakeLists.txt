@@ -14,3 +14,20 @@ function(hympo_example name)
 endfunction()
 
 hympo_example(hympo_pendulum pendulum/main.cpp)
+
+if(HYMPO_BUILD_TESTS)
+  # The example conventions, checked by ctest: --config overrides, --out files, last stdout line
+  # is one JSON object with the required keys; a typo in a config file is an error naming it.
+  set(data ${PROJECT_SOURCE_DIR}/tests/data)
+  add_test(NAME "example: hympo_pendulum runs, writes --out, ends with a JSON line"
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_pendulum> -DCONFIG=${data}/pendulum_tiny.json
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/pendulum_out -P ${CMAKE_CURRENT_SOURCE_DIR}/check_example.cmake)
+  add_test(NAME "example: hympo_pendulum rejects an unknown config key"
+           COMMAND hympo_pendulum --steps 10 --config ${data}/bad_key.json)
+  set_tests_properties("example: hympo_pendulum rejects an unknown config key" PROPERTIES
+                       WILL_FAIL TRUE)
+  add_test(NAME "example: hympo_pendulum names the unknown config key"
+           COMMAND hympo_pendulum --steps 10 --config ${data}/bad_key.json)
+  set_tests_properties("example: hympo_pendulum names the unknown config key" PROPERTIES
+                       PASS_REGULAR_EXPRESSION "config key \"batch_sise\" is not an AgentConfig field")
+endif()
