@@ -158,11 +158,9 @@ int main(int argc, char** argv) {
   if (key == "1,1,3") return Combo<1, 1, 3>::go(f);
   if (key == "2,2,3") return Combo<2, 2, 3>::go(f);
   if (key == "4,2,5") return Combo<4, 2, 5>::go(f);
-  if (f.dd == 0 && f.dc == 1) return Combo<1, 0, 2>::go(f);
-  if (f.dc == 0 && key == "0,1,3") return Combo<0, 1, 3>::go(f);
   std::fprintf(stderr,
                "error: --dc %td --dd %td --k %td is not compiled in; supported (dc,dd,k): (1,1,3) (2,2,3) (4,2,5) "
-               "(1,0,-) (0,1,3)\n",
+               "(add a line above for another space)\n",
                f.dc, f.dd, f.k);
   return 2;
 }

@@ -84,7 +84,11 @@ endif()
 # The code snippets of docs/*.md are compiled and run (each ```cpp block is a whole program).
 # Blocks are cut out with string(FIND)/SUBSTRING, not regex lists: code holds ';' and '[]',
 # which CMake's list splitting would mangle.
-file(GLOB doc_pages CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/docs/*.md)
+option(HYMPO_DOC_TESTS "Compile and run the code blocks of docs/*.md" ON)
+set(doc_pages "")
+if(HYMPO_DOC_TESTS)
+  file(GLOB doc_pages CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/docs/*.md)
+endif()
 foreach(page IN LISTS doc_pages)
   get_filename_component(page_name ${page} NAME_WE)
   file(READ ${page} text)

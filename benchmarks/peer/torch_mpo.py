@@ -170,6 +170,17 @@ def main():
         with torch.no_grad():
             duals.clamp_(min=-18.0)
 
+    # Same-run GEMM rate of torch for the step's dominant shape (target critic, 2nd layer).
+    cols = B * (T + 1) * N
+    h1 = qh[1] if len(qh) > 1 else 1
+    xa, wa = torch.randn(cols, qh[0]), torch.randn(qh[0], h1)
+    xa @ wa
+    g0, reps = time.perf_counter(), 0
+    while time.perf_counter() - g0 < min(1.0, a.seconds / 3):
+        xa @ wa
+        reps += 1
+    gemm = 2.0 * cols * qh[0] * h1 * reps / (time.perf_counter() - g0) / 1e9
+    print(f"torch_gemm_gflops={gemm:.1f} shape={cols}x{qh[0]}x{h1}")
     for _ in range(3):
         step()
     times = []

@@ -24,11 +24,25 @@
 
 #include "toy_envs.hpp"
 
+// AddressSanitizer owns operator new/delete (and reports a replaced pair as mismatched), so the
+// counting hook is only installed in builds without it; Eigen's hook runs everywhere.
+#if defined(__SANITIZE_ADDRESS__)
+#define HYMPO_COUNT_NEW 0
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define HYMPO_COUNT_NEW 0
+#endif
+#endif
+#ifndef HYMPO_COUNT_NEW
+#define HYMPO_COUNT_NEW 1
+#endif
+
 namespace {
 bool counting = false;
 long news = 0;
 }  // namespace
 
+#if HYMPO_COUNT_NEW
 // The replacement pair below is malloc/free on both sides; GCC cannot see that across the
 // library's own calls and warns about a mismatch.
 #if defined(__GNUC__) && !defined(__clang__)
@@ -41,6 +55,7 @@ void* operator new(std::size_t n) {
 }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#endif
 
 using namespace hympo;
 using Space = HybridSpace<Continuous<3>, Categorical<3>, Categorical<2>>;
@@ -69,6 +84,7 @@ long allocations_during(F&& f) {
 }  // namespace
 
 TEST_CASE("Eigen's hook is live: a fresh matrix allocation throws while forbidden", "[no_alloc]") {
+  if (!HYMPO_COUNT_NEW) WARN("AddressSanitizer build: only Eigen's allocation hook is checked here");
   NoAlloc guard;
   CHECK_THROWS(MatrixX(100, 100));
 }

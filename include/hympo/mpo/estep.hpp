@@ -25,25 +25,25 @@ template <class S, class Q, class W>
 EStepResult<S> estep(const Q& q, Index states, int n, S eta, S epsilon, W& weights) {
   hympo::detail::check_dim("mpo::estep", "Q values (size)", q.size(), states * n);
   weights.resize(states * n);
+  // Per state: one vectorised exp over its n samples (in S), shifted by the max; the sums over
+  // states accumulate in double. log(N w_k) = Q_k/eta - lse + log N needs no extra log.
   double lse_sum = 0, wq_sum = 0, kl_sum = 0;
   const double log_n = std::log(static_cast<double>(n));
-  const double e = static_cast<double>(eta);
+  const S inv_eta = S(1) / eta;
   for (Index s = 0; s < states; ++s) {
-    const Index o = s * n;
-    double mx = -INFINITY;
-    for (int k = 0; k < n; ++k) mx = std::max(mx, static_cast<double>(q(o + k)) / e);
-    double z = 0;
-    for (int k = 0; k < n; ++k) z += std::exp(static_cast<double>(q(o + k)) / e - mx);
-    const double lse = mx + std::log(z);
+    const auto qs = q.segment(s * n, n).array();
+    auto w = weights.segment(s * n, n).array();
+    const S mx = qs.maxCoeff();
+    w = ((qs - mx) * inv_eta).exp();
+    const S z = w.sum();
+    w /= z;
+    const double lse = static_cast<double>(mx * inv_eta) + std::log(static_cast<double>(z));
+    const double wq = static_cast<double>((w * qs).sum());
     lse_sum += lse;
-    for (int k = 0; k < n; ++k) {
-      const double lw = static_cast<double>(q(o + k)) / e - lse;
-      const double w = std::exp(lw);
-      weights(o + k) = static_cast<S>(w);
-      wq_sum += w * static_cast<double>(q(o + k));
-      kl_sum += w * (lw + log_n);
-    }
+    wq_sum += wq;
+    kl_sum += wq * static_cast<double>(inv_eta) - lse + log_n;  // sum_k w_k (Q_k/eta - lse + log N)
   }
+  const double e = static_cast<double>(eta);
   const double inv = 1.0 / static_cast<double>(states);
   EStepResult<S> r;
   r.dual = static_cast<S>(e * static_cast<double>(epsilon) + e * (lse_sum * inv - log_n));

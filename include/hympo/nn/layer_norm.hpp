@@ -3,6 +3,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 
 #include "hympo/core/error.hpp"
@@ -38,19 +39,27 @@ class LayerNorm {
     }
   }
 
-  /// One column of forward(): normalises x in place, writes y, returns 1/std. Lets a caller
-  /// fuse building the input, the normalisation and the activation into one pass per column
-  /// while the column is in cache.
-  template <class XC, class YC>
+  /// One column of forward(): normalises x in place, writes y (tanh(y) when `Tanh`), returns
+  /// 1/std. Lets a caller fuse building the input, the normalisation and the activation into
+  /// one pass per column while the column is in cache. Mean and variance come from one read
+  /// of the column (sum and sum of squares, shifted by the first entry against cancellation).
+  template <bool Tanh = false, class XC, class YC>
   S forward_column(const Parameters<S>& p, XC& col, YC& y) const {
     const auto g = p.value.segment(g_off_, n_);
     const auto b = p.value.segment(b_off_, n_);
-    const S mean = col.mean();
-    col.array() -= mean;
-    const S var = col.squaredNorm() / static_cast<S>(n_);
+    // Shifted by the first entry (exact for the variance, and no cancellation when the mean is
+    // far from zero compared with the spread); both reductions are vectorised reads.
+    const S k = col(0);
+    const S sum = (col.array() - k).sum();
+    const S sq = (col.array() - k).square().sum();
+    const S inv_n = S(1) / static_cast<S>(n_);
+    const S shifted_mean = sum * inv_n;
+    const S var = std::max(sq * inv_n - shifted_mean * shifted_mean, S(0));
     const S is = S(1) / std::sqrt(var + eps_);
-    col *= is;
-    y = g.cwiseProduct(col) + b;
+    const S m = k + shifted_mean;
+    col = ((col.array() - m) * is).matrix();
+    if constexpr (Tanh) y = (g.array() * col.array() + b.array()).tanh().matrix();
+    else y = (g.array() * col.array() + b.array()).matrix();
     return is;
   }
 

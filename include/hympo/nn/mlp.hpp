@@ -99,8 +99,7 @@ class Mlp {
       auto h = h_[0].col(c);
       fill(c, z);
       if (cfg_.layer_norm_first) {
-        inv_std_(c) = norm_.forward_column(p, z, h);  // z becomes x_hat
-        h = h.array().tanh().matrix();
+        inv_std_(c) = norm_.template forward_column<true>(p, z, h);  // z becomes x_hat, h = tanh(LN(z))
       } else {
         h = z;
         Elu::forward(h);
