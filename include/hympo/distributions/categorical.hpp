@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <vector>
 #include <limits>
 
 #include "hympo/core/rng.hpp"
@@ -31,19 +32,34 @@ void log_softmax(const MatrixXT<S>& logits, const std::array<int, D>& choices,
 }
 
 /// out(j, b*n + k) ~ Cat(exp(log_probs segment j of column b)), by inverse CDF on one uniform.
+/// The CDF of each state is computed once and serves its n samples.
 template <class S, std::size_t D, class Out>
 void sample(const MatrixXT<S>& log_probs, const std::array<int, D>& choices, const std::array<int, D>& offsets,
             int n, Rng& rng, Out& out) {
+  // The CDFs of one state, laid out like the logits; on the stack up to 256 logits in all.
+  const Index total = log_probs.rows();
+  double stack[256];
+  std::vector<double> heap;
+  double* cdf = stack;
+  if (total > 256) {
+    heap.resize(static_cast<std::size_t>(total));
+    cdf = heap.data();
+  }
   for (Index b = 0; b < log_probs.cols(); ++b) {
+    for (std::size_t j = 0; j < D; ++j) {
+      double acc = 0;
+      for (int a = 0; a < choices[j]; ++a) {
+        acc += std::exp(static_cast<double>(log_probs(offsets[j] + a, b)));
+        cdf[offsets[j] + a] = acc;
+      }
+    }
     for (int k = 0; k < n; ++k) {
       const Index c = b * n + k;
       for (std::size_t j = 0; j < D; ++j) {
         const double u = rng.uniform();
-        double cdf = 0;
         int pick = choices[j] - 1;  // rounding: a u beyond the summed probabilities takes the last
         for (int a = 0; a < choices[j]; ++a) {
-          cdf += std::exp(static_cast<double>(log_probs(offsets[j] + a, b)));
-          if (u < cdf) {
+          if (u < cdf[offsets[j] + a]) {
             pick = a;
             break;
           }

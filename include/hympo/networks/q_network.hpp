@@ -78,12 +78,13 @@ class QNetwork {
     obs_proj_.setZero();
     nn::gemm(obs_proj_, wo_.weight(params_.value), false, obs, false, S(1), ws);
     const auto b = wo_.bias(params_.value);
+    obs_proj_.colwise() += b;  // once per state, not once per sampled action
     const Eigen::Map<const MatrixXT<S>> wd(params_.value.data() + wd_off_, h0, L);
     const Eigen::Map<const MatrixXT<S>> wc(params_.value.data() + wc_off_, h0, Dc);
     // Layer 0 built column by column (observation product + bias + one-hot columns + W_c a_c),
     // fused with its LayerNorm and tanh: no full-width pass per term.
     const MatrixXT<S>& h = torso_.forward_fused_first(params_, m, [&](Index c, auto& z) {
-      z = obs_proj_.col(c / n) + b;
+      z = obs_proj_.col(c / n);
       if constexpr (Dd > 0)
         for (std::size_t j = 0; j < static_cast<std::size_t>(Dd); ++j)
           z += wd.col(logits_offsets<Space>[j] + actions.discrete(static_cast<Index>(j), c));

@@ -48,10 +48,10 @@ class LayerNorm {
     const auto g = p.value.segment(g_off_, n_);
     const auto b = p.value.segment(b_off_, n_);
     // Shifted by the first entry (exact for the variance, and no cancellation when the mean is
-    // far from zero compared with the spread); both reductions are vectorised reads.
+    // far from zero compared with the spread); sum and sum of squares in one SIMD read.
     const S k = col(0);
-    const S sum = (col.array() - k).sum();
-    const S sq = (col.array() - k).square().sum();
+    S sum = 0, sq = 0;
+    shifted_sums(col.data(), n_, k, sum, sq);
     const S inv_n = S(1) / static_cast<S>(n_);
     const S shifted_mean = sum * inv_n;
     const S var = std::max(sq * inv_n - shifted_mean * shifted_mean, S(0));
@@ -84,6 +84,28 @@ class LayerNorm {
   }
 
  private:
+  static void shifted_sums(const S* x, Index n, S k, S& sum, S& sq) {
+    using P = typename Eigen::internal::packet_traits<S>::type;
+    constexpr Index w = Eigen::internal::packet_traits<S>::size;
+    Index i = 0;
+    if constexpr (w > 1) {
+      const P pk = Eigen::internal::pset1<P>(k);
+      P ps = Eigen::internal::pset1<P>(S(0)), pq = ps;
+      for (; i + w <= n; i += w) {
+        const P v = Eigen::internal::psub(Eigen::internal::ploadu<P>(x + i), pk);
+        ps = Eigen::internal::padd(ps, v);
+        pq = Eigen::internal::padd(pq, Eigen::internal::pmul(v, v));
+      }
+      sum = Eigen::internal::predux(ps);
+      sq = Eigen::internal::predux(pq);
+    }
+    for (; i < n; ++i) {
+      const S v = x[i] - k;
+      sum += v;
+      sq += v * v;
+    }
+  }
+
   Index n_ = 0, g_off_ = 0, b_off_ = 0;
   S eps_ = S(1e-5);
 };
