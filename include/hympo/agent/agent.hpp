@@ -141,6 +141,8 @@ class Agent {
         sample_rng_(seed, 0x5a) {
     actor_policy_.params().copy_values_from(learner_.policy().params());
     act_policy_.params().copy_values_from(learner_.policy().params());
+    actor_policy_.set_training(false);
+    act_policy_.set_training(false);
     obs_.resize(spec.observation_dims, 1);
     actor_obs_.resize(spec.observation_dims, 1);
   }

@@ -5,9 +5,12 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 
+#include "hympo/core/error.hpp"
 #include "hympo/core/rng.hpp"
 #include "hympo/core/types.hpp"
 
@@ -32,14 +35,46 @@ S softplus_inverse(S y) {
   return y > S(20) ? y : std::log(std::expm1(y));
 }
 
+/// Fills eps[0..count) with standard normals: Box-Muller on pairs of 24-bit uniforms in (0, 1),
+/// with SIMD log/sqrt/sin/cos in S (the scalar double version was ~5% of a small learner step).
+/// Tails reach sqrt(-2 ln 2^-25) ~ 5.9 sigma, plenty for exploration noise.
+template <class S>
+void standard_normals(Rng& rng, S* eps, Index count) {
+  constexpr Index chunk = 128;  // pairs per chunk, on the stack
+  alignas(64) S u1[chunk], u2[chunk], c1[chunk], s1[chunk];
+  for (Index done = 0; done < count;) {
+    const Index pairs = std::min<Index>(chunk, (count - done + 1) / 2);
+    for (Index p = 0; p < pairs; ++p) {
+      const std::uint64_t r = rng.next_u64();
+      u1[p] = (static_cast<S>(r >> 40) + S(0.5)) * static_cast<S>(0x1.0p-24);  // (0, 1)
+      u2[p] = static_cast<S>((r >> 16) & 0xFFFFFF) * static_cast<S>(0x1.0p-24);  // [0, 1)
+    }
+    using A = Eigen::Map<Eigen::Array<S, Eigen::Dynamic, 1>>;
+    A a1(u1, pairs), a2(u2, pairs), zc(c1, pairs), zs(s1, pairs);
+    a1 = (S(-2) * a1.log()).sqrt();
+    a2 *= static_cast<S>(2 * std::numbers::pi);
+    zc = a1 * a2.cos();
+    zs = a1 * a2.sin();
+    for (Index p = 0; p < pairs && done < count; ++p) {
+      eps[done++] = zc(p);
+      if (done < count) eps[done++] = zs(p);
+    }
+  }
+}
+
 /// out(:, b*n + k) = mean(:, b) + std(:, b) * eps, eps ~ N(0, I). `out` must be Dc x (B*n).
 template <class S, class Out>
 void sample(const MatrixXT<S>& mean, const MatrixXT<S>& std, int n, Rng& rng, Out& out) {
   const Index d = mean.rows();
+  const Index total = d * mean.cols() * n;
+  hympo::detail::check_dim("gaussian::sample", "out (rows)", out.rows(), d);
+  hympo::detail::check_dim("gaussian::sample", "out (columns)", out.cols(), mean.cols() * n);
+  S* eps = out.data();  // out is a plain column-major Dc x (B*n) matrix: fill it with eps first
+  standard_normals(rng, eps, total);
   for (Index b = 0; b < mean.cols(); ++b) {
     for (int k = 0; k < n; ++k) {
       const Index c = b * n + k;
-      for (Index i = 0; i < d; ++i) out(i, c) = mean(i, b) + std(i, b) * static_cast<S>(rng.normal());
+      for (Index i = 0; i < d; ++i) out(i, c) = mean(i, b) + std(i, b) * out(i, c);
     }
   }
 }
@@ -49,12 +84,19 @@ template <class S, class Actions>
 void log_prob(const MatrixXT<S>& mean, const MatrixXT<S>& std, const Actions& actions, int n,
               RowVectorXT<S>& out, bool accumulate) {
   const Index d = mean.rows();
+  Index cached = -1;
+  S norm = 0;  // sum_i log sigma_i + log(2 pi)/2, computed once per state
   for (Index c = 0; c < actions.cols(); ++c) {
     const Index b = c / n;
-    S acc = 0;
+    if (b != cached) {
+      norm = 0;
+      for (Index i = 0; i < d; ++i) norm += std::log(std(i, b)) + S(0.5 * log_2pi);
+      cached = b;
+    }
+    S acc = -norm;
     for (Index i = 0; i < d; ++i) {
       const S z = (actions(i, c) - mean(i, b)) / std(i, b);
-      acc += S(-0.5) * z * z - std::log(std(i, b)) - S(0.5 * log_2pi);
+      acc += S(-0.5) * z * z;
     }
     out(c) = accumulate ? out(c) + acc : acc;
   }

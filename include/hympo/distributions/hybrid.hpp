@@ -8,6 +8,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <cstddef>
 
@@ -136,6 +137,11 @@ WeightedLogLik<S> weighted_log_likelihood(const HybridDistribution<Space, S>& ol
   WeightedLogLik<S> v;
   const S half_log_2pi = S(0.5 * gaussian::log_2pi);
   for (Index b = 0; b < B; ++b) {
+    std::array<S, static_cast<std::size_t>(Dc)> log_so{}, log_s{};  // per state, not per sample
+    for (Index i = 0; i < Dc; ++i) {
+      log_so[static_cast<std::size_t>(i)] = std::log(old.std(i, b));
+      log_s[static_cast<std::size_t>(i)] = std::log(cur.std(i, b));
+    }
     for (int k = 0; k < n; ++k) {
       const Index c = b * n + k;
       const S w = weights(c);
@@ -145,8 +151,8 @@ WeightedLogLik<S> weighted_log_likelihood(const HybridDistribution<Space, S>& ol
           const S so = old.std(i, b), s = cur.std(i, b);
           const S dm = a - cur.mean(i, b);        // mean term: N(a; mu, sigma_old)
           const S ds = a - old.mean(i, b);        // std term:  N(a; mu_old, sigma)
-          v.mean += w * (S(-0.5) * dm * dm / (so * so) - std::log(so) - half_log_2pi);
-          v.std += w * (S(-0.5) * ds * ds / (s * s) - std::log(s) - half_log_2pi);
+          v.mean += w * (S(-0.5) * dm * dm / (so * so) - log_so[static_cast<std::size_t>(i)] - half_log_2pi);
+          v.std += w * (S(-0.5) * ds * ds / (s * s) - log_s[static_cast<std::size_t>(i)] - half_log_2pi);
           grad.mean(i, b) += scale * w * dm / (so * so);
           grad.std(i, b) += scale * w * (ds * ds / (s * s * s) - S(1) / s);
         }

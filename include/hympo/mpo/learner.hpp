@@ -70,6 +70,9 @@ class Learner {
         rng_(seed, 0x1ea7) {
     mpo.validate();
     validate_spec<Space>(spec);
+    target_policy_.set_training(false);
+    target_critic_samples_.set_training(false);
+    target_critic_replay_.set_training(false);
     Rng init(seed, 0x1417);
     policy_.init(init);
     critic_.init(init);

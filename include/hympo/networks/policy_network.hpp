@@ -124,6 +124,10 @@ class PolicyNetwork {
     torso_.backward(params_, obs, nullptr);
   }
 
+  /// Inference mode for target networks and actors: forward keeps no state for backward.
+  void set_training(bool training) { torso_.set_training(training); }
+  bool training() const { return torso_.training(); }
+
   nn::Parameters<S>& params() { return params_; }
   const nn::Parameters<S>& params() const { return params_; }
   const PolicyConfig& config() const { return cfg_; }

@@ -123,6 +123,10 @@ class QNetwork {
     }
   }
 
+  /// Inference mode for target networks and actors: forward keeps no state for backward.
+  void set_training(bool training) { torso_.set_training(training); }
+  bool training() const { return torso_.training(); }
+
   nn::Parameters<S>& params() { return params_; }
   const nn::Parameters<S>& params() const { return params_; }
   const QConfig& config() const { return cfg_; }

@@ -43,7 +43,8 @@ class LayerNorm {
   /// 1/std. Lets a caller fuse building the input, the normalisation and the activation into
   /// one pass per column while the column is in cache. Mean and variance come from one read
   /// of the column (sum and sum of squares, shifted by the first entry against cancellation).
-  template <bool Tanh = false, class XC, class YC>
+  /// With KeepXhat = false the column is left unchanged (inference: no backward will follow).
+  template <bool Tanh = false, bool KeepXhat = true, class XC, class YC>
   S forward_column(const Parameters<S>& p, XC& col, YC& y) const {
     const auto g = p.value.segment(g_off_, n_);
     const auto b = p.value.segment(b_off_, n_);
@@ -57,9 +58,14 @@ class LayerNorm {
     const S var = std::max(sq * inv_n - shifted_mean * shifted_mean, S(0));
     const S is = S(1) / std::sqrt(var + eps_);
     const S m = k + shifted_mean;
-    col = ((col.array() - m) * is).matrix();
-    if constexpr (Tanh) y = (g.array() * col.array() + b.array()).tanh().matrix();
-    else y = (g.array() * col.array() + b.array()).matrix();
+    if constexpr (KeepXhat) {
+      col = ((col.array() - m) * is).matrix();
+      if constexpr (Tanh) y = (g.array() * col.array() + b.array()).tanh().matrix();
+      else y = (g.array() * col.array() + b.array()).matrix();
+    } else {
+      if constexpr (Tanh) y = (g.array() * ((col.array() - m) * is) + b.array()).tanh().matrix();
+      else y = (g.array() * ((col.array() - m) * is) + b.array()).matrix();
+    }
     return is;
   }
 

@@ -99,7 +99,8 @@ class Mlp {
       auto h = h_[0].col(c);
       fill(c, z);
       if (cfg_.layer_norm_first) {
-        inv_std_(c) = norm_.template forward_column<true>(p, z, h);  // z becomes x_hat, h = tanh(LN(z))
+        if (training_) inv_std_(c) = norm_.template forward_column<true, true>(p, z, h);  // z becomes x_hat
+        else norm_.template forward_column<true, false>(p, z, h);  // inference: nothing kept for backward
       } else {
         h = z;
         Elu::forward(h);
@@ -133,6 +134,9 @@ class Mlp {
   /// of every parameter the Mlp owns. Each layer has its own gradient buffer, so no buffer
   /// changes size between calls.
   const MatrixXT<S>& backward_to_first(Parameters<S>& p) {
+    if (!training_)
+      throw Error("Mlp::backward: the network is in inference mode (its forward kept no LayerNorm state); "
+                  "call set_training(true) before a forward that will be back-propagated");
     for (std::size_t l = linear_.size() - 1; l >= 1; --l) {
       Elu::backward(h_[l], dh_[l]);
       linear_[l].backward(p, h_[l - 1], dh_[l], &dh_[l - 1], ws_);
@@ -148,6 +152,11 @@ class Mlp {
 
   GemmWorkspace<S>& workspace() { return ws_; }
 
+  /// Inference mode (false) skips what only backward needs (the first layer's normalised
+  /// input); target networks and actors use it. Default: training.
+  void set_training(bool training) { training_ = training; }
+  bool training() const { return training_; }
+
  private:
   MlpConfig cfg_;
   std::vector<Linear<S>> linear_;
@@ -157,6 +166,7 @@ class Mlp {
   MatrixXT<S> z0_;
   RowVectorXT<S> inv_std_;
   GemmWorkspace<S> ws_;
+  bool training_ = true;
 };
 
 }  // namespace hympo::nn
