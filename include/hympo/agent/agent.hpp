@@ -72,46 +72,31 @@ struct TrainResult {
 };
 
 namespace agent_detail {
-template <class R>
-bool as_stop(R&& r) {
-  if constexpr (std::is_convertible_v<R, bool>) return static_cast<bool>(r);
-  else return false;
+// Calls `hook` on the callback when the callback has that member (the hook's trailing return
+// type makes it SFINAE-friendly); a result convertible to bool and true means "stop".
+template <class C, class Hook>
+bool call_hook(C& c, Hook&& hook) {
+  if constexpr (std::is_invocable_v<Hook&, C&>) {
+    using R = std::invoke_result_t<Hook&, C&>;
+    if constexpr (std::is_convertible_v<R, bool>) return static_cast<bool>(hook(c));
+    else {
+      hook(c);
+      return false;
+    }
+  }
+  return false;
 }
 template <class C>
 bool on_episode(C& c, const EpisodeInfo& e) {
-  if constexpr (requires { c.on_episode(e); }) {
-    if constexpr (std::is_void_v<decltype(c.on_episode(e))>) {
-      c.on_episode(e);
-      return false;
-    } else {
-      return as_stop(c.on_episode(e));
-    }
-  }
-  return false;
+  return call_hook(c, [&](auto& x) -> decltype(x.on_episode(e)) { return x.on_episode(e); });
 }
 template <class C>
 bool on_update(C& c, const UpdateStats& s) {
-  if constexpr (requires { c.on_update(s); }) {
-    if constexpr (std::is_void_v<decltype(c.on_update(s))>) {
-      c.on_update(s);
-      return false;
-    } else {
-      return as_stop(c.on_update(s));
-    }
-  }
-  return false;
+  return call_hook(c, [&](auto& x) -> decltype(x.on_update(s)) { return x.on_update(s); });
 }
 template <class C>
 bool on_eval(C& c, const EvalInfo& e) {
-  if constexpr (requires { c.on_eval(e); }) {
-    if constexpr (std::is_void_v<decltype(c.on_eval(e))>) {
-      c.on_eval(e);
-      return false;
-    } else {
-      return as_stop(c.on_eval(e));
-    }
-  }
-  return false;
+  return call_hook(c, [&](auto& x) -> decltype(x.on_eval(e)) { return x.on_eval(e); });
 }
 }  // namespace agent_detail
 
@@ -129,7 +114,6 @@ class Agent {
   Agent(const EnvSpec& spec, const AgentConfig& cfg, std::uint64_t seed)
       : cfg_((cfg.validate(), cfg)),
         spec_(spec),
-        seed_(seed),
         learner_(spec, cfg.mpo, cfg.policy, cfg.critic, seed),
         actor_policy_(spec.observation_dims, cfg.policy),
         act_policy_(spec.observation_dims, cfg.policy),
@@ -472,7 +456,6 @@ class Agent {
 
   AgentConfig cfg_;
   EnvSpec spec_;
-  std::uint64_t seed_;
   Learner<Space, S> learner_;
   PolicyNetwork<Space, S> actor_policy_, act_policy_;
   SequenceReplay<Space, S> replay_;

@@ -6,7 +6,8 @@
 ///
 /// A network whose first layer is special (the Q-network splits it into observation and action
 /// parts) builds the Mlp with `external_first = true`, writes the first layer's pre-activation
-/// into first_preactivation() and gets its gradient back from backward_to_first().
+/// column by column through forward_fused_first() and gets its gradient back from
+/// backward_to_first().
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
@@ -66,12 +67,6 @@ class Mlp {
     if (cfg_.layer_norm_first) norm_.init(p);
   }
 
-  /// Layer 0's pre-activation buffer (width x M), for owners with an external first layer.
-  MatrixXT<S>& first_preactivation(Index m) {
-    z0_.resize(cfg_.hidden[0], m);
-    return z0_;
-  }
-
   /// Full forward pass; returns the last layer's output (valid until the next call).
   template <class X>
   const MatrixXT<S>& forward(const Parameters<S>& p, const X& x) {
@@ -80,7 +75,7 @@ class Mlp {
     return forward_from_first(p);
   }
 
-  /// Forward from layer 0's pre-activation (already in first_preactivation()).
+  /// Forward from layer 0's pre-activation, already computed into the layer-0 buffer.
   const MatrixXT<S>& forward_from_first(const Parameters<S>& p) {
     return forward_fused_first(p, z0_.cols(), [](Index, auto&) {});
   }
