@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstddef>
+#include <utility>
 #include <vector>
 
 #include "hympo/core/error.hpp"
@@ -81,17 +82,17 @@ class QNetwork {
     obs_proj_.colwise() += b;  // once per state, not once per sampled action
     const Eigen::Map<const MatrixXT<S>> wd(params_.value.data() + wd_off_, h0, L);
     const Eigen::Map<const MatrixXT<S>> wc(params_.value.data() + wc_off_, h0, Dc);
-    // Layer 0 built column by column (observation product + bias + one-hot columns + W_c a_c),
-    // fused with its LayerNorm and tanh: no full-width pass per term.
-    const MatrixXT<S>& h = torso_.forward_fused_first(params_, m, [&](Index c, auto& z) {
-      z = obs_proj_.col(c / n);
-      if constexpr (Dd > 0)
-        for (std::size_t j = 0; j < static_cast<std::size_t>(Dd); ++j)
-          z += wd.col(logits_offsets<Space>[j] + actions.discrete(static_cast<Index>(j), c));
-      if constexpr (Dc > 0)
-        for (Index i = 0; i < Dc; ++i) z += actions.continuous(i, c) * wc.col(i);
+    // Layer 0 built column by column (observation product + bias + one-hot columns + W_c a_c)
+    // in one expression, so each column is written once; fused with its LayerNorm and tanh.
+    q_.resize(1, m);
+    torso_.forward_fused_first(params_, m, [&](Index c, auto& z) {
+      [&]<std::size_t... J, std::size_t... I>(std::index_sequence<J...>, std::index_sequence<I...>) {
+        z = ((obs_proj_.col(c / n) + ... + wd.col(logits_offsets<Space>[J] + actions.discrete(Index(J), c))) + ... +
+             (actions.continuous(Index(I), c) * wc.col(Index(I))));
+      }(std::make_index_sequence<static_cast<std::size_t>(Dd)>{}, std::make_index_sequence<static_cast<std::size_t>(Dc)>{});
+    }, [&](Index c0, Index nc, const auto& h) {  // output layer on each chunk while it is in cache
+      out_.forward_into(params_, h, q_.middleCols(c0, nc), ws);
     });
-    out_.forward(params_, h, q_, ws);
     return q_;
   }
 

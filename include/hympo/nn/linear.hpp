@@ -48,6 +48,13 @@ class Linear {
   void forward(const Parameters<S>& p, const X& x, MatrixXT<S>& y, GemmWorkspace<S>& ws) const {
     hympo::detail::check_dim("Linear::forward", "input (rows)", x.rows(), in_);
     y.resize(out_, x.cols());
+    forward_into(p, x, y, ws);
+  }
+
+  /// y = W x + b into an existing out x M block (e.g. some columns of a larger buffer).
+  template <class X, class Y>
+  void forward_into(const Parameters<S>& p, const X& x, Y&& y, GemmWorkspace<S>& ws) const {
+    eigen_assert(y.rows() == out_ && y.cols() == x.cols());
     const auto b = bias(p.value);
     for (Index c = 0; c < y.cols(); ++c) y.col(c) = b;
     gemm(y, weight(p.value), false, x, false, S(1), ws);

@@ -11,7 +11,9 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
+#include <utility>
 #include <vector>
 
 #include "hympo/core/error.hpp"
@@ -67,45 +69,46 @@ class Mlp {
     if (cfg_.layer_norm_first) norm_.init(p);
   }
 
-  /// Full forward pass; returns the last layer's output (valid until the next call).
+  /// The default epilogue of forward_fused_first(): nothing.
+  struct NoEpilogue {
+    template <class H>
+    void operator()(Index, Index, const H&) const {}
+  };
+
+  /// Full forward pass; returns the last layer's output (valid until the next call). Runs a
+  /// chunk of columns through every layer at a time (see forward_fused_first()).
   template <class X>
   const MatrixXT<S>& forward(const Parameters<S>& p, const X& x) {
     eigen_assert(!cfg_.external_first);
-    linear_[0].forward(p, x, z0_, ws_);
-    return forward_from_first(p);
-  }
-
-  /// Forward from layer 0's pre-activation, already computed into the layer-0 buffer.
-  const MatrixXT<S>& forward_from_first(const Parameters<S>& p) {
-    return forward_fused_first(p, z0_.cols(), [](Index, auto&) {});
+    hympo::detail::check_dim("Mlp::forward", "input (rows)", x.rows(), cfg_.input);
+    z0_.resize(cfg_.hidden[0], x.cols());
+    auto prologue = [&](Index c0, Index nc) {
+      linear_[0].forward_into(p, x.middleCols(c0, nc), z0_.middleCols(c0, nc), ws_);
+    };
+    return run(p, x.cols(), prologue, [](Index, auto&) {}, NoEpilogue{});
   }
 
   /// Forward where the owner writes layer 0's pre-activation one column at a time:
-  /// fill(c, column) is called for each column c < m, and the column is normalised and
-  /// activated right away, while it is in cache (one pass over the widest activations instead
-  /// of one per operation).
-  template <class Fill>
-  const MatrixXT<S>& forward_fused_first(const Parameters<S>& p, Index m, Fill&& fill) {
-    z0_.resize(cfg_.hidden[0], m);
-    h_[0].resize(cfg_.hidden[0], m);
-    if (cfg_.layer_norm_first) inv_std_.resize(m);
-    for (Index c = 0; c < m; ++c) {
-      auto z = z0_.col(c);
-      auto h = h_[0].col(c);
-      fill(c, z);
-      if (cfg_.layer_norm_first) {
-        if (training_) inv_std_(c) = norm_.template forward_column<true, true>(p, z, h);  // z becomes x_hat
-        else norm_.template forward_column<true, false>(p, z, h);  // inference: nothing kept for backward
-      } else {
-        h = z;
-        Elu::forward(h);
-      }
-    }
-    for (std::size_t l = 1; l < linear_.size(); ++l) {
-      linear_[l].forward(p, h_[l - 1], h_[l], ws_);
-      Elu::forward(h_[l]);
-    }
-    return h_.back();
+  /// fill(c, column) is called for each column c < m. The batch runs through all layers a chunk
+  /// of columns at a time (chunk_columns()), so each layer reads its input while the previous
+  /// layer's output for those columns is still in cache; within a chunk, layer 0's columns are
+  /// normalised and activated right after they are filled. When given, epilogue(c0, nc, h) is
+  /// called after each chunk with the last layer's output for columns c0 .. c0+nc-1 (a caller's
+  /// output layer can run on it while it is in cache). All layers' outputs are kept for backward.
+  template <class Fill, class Epilogue = NoEpilogue>
+  const MatrixXT<S>& forward_fused_first(const Parameters<S>& p, Index m, Fill&& fill, Epilogue&& epilogue = {}) {
+    return run(p, m, [](Index, Index) {}, fill, epilogue);
+  }
+
+  /// Columns per chunk in forward_fused_first(): about 128 KiB of the widest layer (so a chunk's
+  /// input and output stay in the L2 cache) but at least 256 (each chunk's GEMM packs the
+  /// weights again; 256 columns keep that below 1% of its work), a multiple of LayerNorm's block.
+  Index chunk_columns() const {
+    constexpr Index W = LayerNorm<S>::block_columns;
+    Index widest = 1;
+    for (Index h : cfg_.hidden) widest = std::max(widest, h);
+    const Index cols = std::max(Index(256), (Index(128 * 1024) / static_cast<Index>(sizeof(S))) / widest);
+    return std::max(W, (cols / W) * W);
   }
 
   const MatrixXT<S>& output_value() const { return h_.back(); }
@@ -153,6 +156,56 @@ class Mlp {
   bool training() const { return training_; }
 
  private:
+  template <class Prologue, class Fill, class Epilogue>
+  const MatrixXT<S>& run(const Parameters<S>& p, Index m, Prologue&& prologue, Fill&& fill, Epilogue&& epilogue) {
+    z0_.resize(cfg_.hidden[0], m);
+    for (std::size_t l = 0; l < h_.size(); ++l) h_[l].resize(cfg_.hidden[l], m);
+    if (cfg_.layer_norm_first) inv_std_.resize(m);
+    const Index chunk = chunk_columns();
+    for (Index c0 = 0; c0 < m; c0 += chunk) {
+      const Index nc = std::min(chunk, m - c0);
+      prologue(c0, nc);
+      first_layer(p, c0, nc, fill);
+      for (std::size_t l = 1; l < linear_.size(); ++l) {
+        auto y = h_[l].middleCols(c0, nc);
+        linear_[l].forward_into(p, h_[l - 1].middleCols(c0, nc), y, ws_);
+        Elu::forward(y);
+      }
+      epilogue(c0, nc, std::as_const(h_.back()).middleCols(c0, nc));
+    }
+    return h_.back();
+  }
+
+  // Layer 0 for columns c0 .. c0+nc-1: fill, then LayerNorm + tanh a packet of columns at a time
+  // (or ELU column by column).
+  template <class Fill>
+  void first_layer(const Parameters<S>& p, Index c0, Index nc, Fill& fill) {
+    if (!cfg_.layer_norm_first) {
+      for (Index c = c0; c < c0 + nc; ++c) {
+        auto z = z0_.col(c);
+        auto h = h_[0].col(c);
+        fill(c, z);
+        h = z;
+        Elu::forward(h);
+      }
+      return;
+    }
+    constexpr Index W = LayerNorm<S>::block_columns;
+    for (Index b0 = c0; b0 < c0 + nc; b0 += W) {
+      const Index nb = std::min(W, c0 + nc - b0);
+      for (Index c = b0; c < b0 + nb; ++c) {
+        auto z = z0_.col(c);
+        fill(c, z);
+      }
+      S* x = z0_.data() + b0 * z0_.rows();
+      S* y = h_[0].data() + b0 * h_[0].rows();
+      if (training_)  // x becomes x_hat
+        norm_.template forward_block<true, true>(p, x, z0_.rows(), y, h_[0].rows(), nb, inv_std_.data() + b0);
+      else  // inference: nothing kept for backward
+        norm_.template forward_block<true, false>(p, x, z0_.rows(), y, h_[0].rows(), nb, nullptr);
+    }
+  }
+
   MlpConfig cfg_;
   std::vector<Linear<S>> linear_;
   LayerNorm<S> norm_;
