@@ -57,13 +57,12 @@ void sample(const MatrixXT<S>& log_probs, const std::array<int, D>& choices, con
       const Index c = b * n + k;
       for (std::size_t j = 0; j < D; ++j) {
         const double u = rng.uniform();
-        int pick = choices[j] - 1;  // rounding: a u beyond the summed probabilities takes the last
-        for (int a = 0; a < choices[j]; ++a) {
-          if (u < cdf[offsets[j] + a]) {
-            pick = a;
-            break;
-          }
-        }
+        // The first a with u < cdf[a], counted without branches (the CDF is nondecreasing, so
+        // the entries <= u form a prefix); a u beyond the summed probabilities (rounding) takes
+        // the last choice.
+        const double* cj = cdf + offsets[j];
+        int pick = 0;
+        for (int a = 0; a + 1 < choices[j]; ++a) pick += static_cast<int>(u >= cj[a]);
         out(static_cast<Index>(j), c) = pick;
       }
     }

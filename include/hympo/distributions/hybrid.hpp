@@ -142,9 +142,11 @@ WeightedLogLik<S> weighted_log_likelihood(const HybridDistribution<Space, S>& ol
       log_so[static_cast<std::size_t>(i)] = std::log(old.std(i, b));
       log_s[static_cast<std::size_t>(i)] = std::log(cur.std(i, b));
     }
+    [[maybe_unused]] S w_sum = 0;  // the softmax part of d log Cat / d logits is -p per unit weight: once per state
     for (int k = 0; k < n; ++k) {
       const Index c = b * n + k;
       const S w = weights(c);
+      w_sum += w;
       if constexpr (Dc > 0) {
         for (Index i = 0; i < Dc; ++i) {
           const S a = actions.continuous(i, c);
@@ -160,13 +162,17 @@ WeightedLogLik<S> weighted_log_likelihood(const HybridDistribution<Space, S>& ol
       if constexpr (Dd > 0) {
         for (std::size_t j = 0; j < static_cast<std::size_t>(Dd); ++j) {
           const Index off = logits_offsets<Space>[j];
-          const int K = Space::choices[j];
           const int a = actions.discrete(static_cast<Index>(j), c);
           v.categorical += w * cur.log_probs(off + a, b);
-          for (int q = 0; q < K; ++q)
-            grad.logits(off + q, b) -= scale * w * std::exp(cur.log_probs(off + q, b));
           grad.logits(off + a, b) += scale * w;
         }
+      }
+    }
+    if constexpr (Dd > 0) {
+      for (std::size_t j = 0; j < static_cast<std::size_t>(Dd); ++j) {
+        const Index off = logits_offsets<Space>[j];
+        for (int q = 0; q < Space::choices[j]; ++q)
+          grad.logits(off + q, b) -= scale * w_sum * std::exp(cur.log_probs(off + q, b));
       }
     }
   }

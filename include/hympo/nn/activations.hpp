@@ -4,7 +4,10 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <algorithm>
 #include <cmath>
+
+#include <Eigen/Core>
 
 #include "hympo/core/types.hpp"
 
@@ -37,6 +40,29 @@ struct Elu {
   static void backward(const Y& y, D& d) {
     using S = typename Y::Scalar;
     d.array() *= y.array().min(S(0)) + S(1);
+  }
+
+  /// y = ELU(y + b) for one column of n entries: a SIMD packet at a time through fixed-size
+  /// expressions and a zero-padded last packet, so every entry takes the same path wherever the
+  /// column sits in memory. Lets a layer add its bias in the activation pass.
+  template <class S>
+  static void forward_bias(S* y, const S* b, Index n) {
+    constexpr Index w = Eigen::internal::packet_traits<S>::size;
+    using A = Eigen::Array<S, w, 1>;
+    auto apply = [](S* yp, const S* bp) {
+      Eigen::Map<A> yv(yp);
+      const A z = yv + Eigen::Map<const A>(bp);
+      yv = z.max(S(0)) + z.min(S(0)).exp() - S(1);
+    };
+    const Index full = (n / w) * w;
+    for (Index i = 0; i < full; i += w) apply(y + i, b + i);
+    if (full < n) {
+      S ty[w] = {}, tb[w] = {};
+      std::copy(y + full, y + n, ty);
+      std::copy(b + full, b + n, tb);
+      apply(ty, tb);
+      std::copy(ty, ty + (n - full), y + full);
+    }
   }
 };
 

@@ -167,9 +167,12 @@ class Mlp {
       prologue(c0, nc);
       first_layer(p, c0, nc, fill);
       for (std::size_t l = 1; l < linear_.size(); ++l) {
+        // W x into a zeroed block, then bias and ELU in one pass per column.
         auto y = h_[l].middleCols(c0, nc);
-        linear_[l].forward_into(p, h_[l - 1].middleCols(c0, nc), y, ws_);
-        Elu::forward(y);
+        y.setZero();
+        gemm(y, linear_[l].weight(p.value), false, h_[l - 1].middleCols(c0, nc), false, S(1), ws_);
+        const S* b = linear_[l].bias(p.value).data();
+        for (Index c = 0; c < nc; ++c) Elu::forward_bias(y.col(c).data(), b, y.rows());
       }
       epilogue(c0, nc, std::as_const(h_.back()).middleCols(c0, nc));
     }
