@@ -11,7 +11,7 @@ hympo_target_defaults(hympo_test_main)
 set(HYMPO_UNIT_TESTS
   rng spaces action gaussian categorical hybrid_distribution
   gemm linear layer_norm activations mlp adam parameters
-  policy_network q_network no_alloc
+  policy_network q_network no_alloc meta
   retrace estep replay learner env agent)
 foreach(name IN LISTS HYMPO_UNIT_TESTS)
   add_executable(test_${name} unit/${name}.test.cpp $<TARGET_OBJECTS:hympo_test_main>)

@@ -97,6 +97,11 @@ int run(const std::string& name, Env& env, Env& eval_env, const hympo::AgentConf
   j["wall_s"] = r.wall_s;
   j["updates_per_s"] = r.wall_s > 0 ? static_cast<double>(r.learner_steps) / r.wall_s : 0.0;
   j["train_return"] = std::isnan(r.train_return) ? nlohmann::json() : nlohmann::json(r.train_return);
+  // A meta-action wrapper's figures (repeat rate, actuator or mode use, ...) for the last
+  // evaluation episode.
+  nlohmann::json stats = nlohmann::json::object();
+  for (const auto& [key, value] : hympo::episode_stats_of(eval_env)) stats[key] = value;
+  if (!stats.empty()) j["last_eval_episode"] = stats;
   if (!std::isnan(o.threshold)) {
     j["threshold"] = o.threshold;
     j["first_env_steps_to_threshold"] = first ? nlohmann::json(first->env_steps) : nlohmann::json();

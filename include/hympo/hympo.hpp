@@ -13,6 +13,7 @@
 #include "hympo/nn/nn.hpp"
 #include "hympo/networks/networks.hpp"
 #include "hympo/env/env.hpp"
+#include "hympo/meta/meta.hpp"
 #include "hympo/replay/replay.hpp"
 #include "hympo/mpo/mpo.hpp"
 #include "hympo/agent/agent.hpp"

@@ -111,12 +111,14 @@ class Agent {
   using S = Scalar;
   using Clock = std::chrono::steady_clock;
 
+  /// The environment's suggested categorical prior (EnvSpec::initial_probs, e.g. ActOrRepeat's
+  /// 95% repeat) is used when cfg.policy.initial_probs is empty.
   Agent(const EnvSpec& spec, const AgentConfig& cfg, std::uint64_t seed)
-      : cfg_((cfg.validate(), cfg)),
+      : cfg_(with_spec_prior((cfg.validate(), cfg), spec)),
         spec_(spec),
-        learner_(spec, cfg.mpo, cfg.policy, cfg.critic, seed),
-        actor_policy_(spec.observation_dims, cfg.policy),
-        act_policy_(spec.observation_dims, cfg.policy),
+        learner_(spec, cfg_.mpo, cfg_.policy, cfg_.critic, seed),
+        actor_policy_(spec.observation_dims, cfg_.policy),
+        act_policy_(spec.observation_dims, cfg_.policy),
         replay_(spec.observation_dims, cfg.replay.capacity, cfg.replay.sequence_length),
         limiter_(cfg.replay.max_transition_use, std::max<std::int64_t>(cfg.warmup_steps, 1)),
         env_rng_(seed, 0xe4),
@@ -191,6 +193,19 @@ class Agent {
   const EnvSpec& spec() const { return spec_; }
 
  private:
+  static AgentConfig with_spec_prior(AgentConfig cfg, const EnvSpec& spec) {
+    if (cfg.policy.initial_probs.empty() && !spec.initial_probs.empty()) {
+      cfg.policy.initial_probs = spec.initial_probs;
+      cfg.policy.initial_probs.resize(static_cast<std::size_t>(Space::discrete_dims));
+      try {
+        PolicyNetwork<Space, S>::validate(cfg.policy);
+      } catch (const ConfigError& e) {
+        throw ConfigError(spec.name + ": EnvSpec::initial_probs: " + e.what());
+      }
+    }
+    return cfg;
+  }
+
   // One exploratory action from the acting policy: unclipped sample and its log-prob.
   template <class Obs>
   void explore(const Obs& observation, Action<Space, S>& sampled, double& log_prob) {

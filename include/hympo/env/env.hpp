@@ -19,6 +19,7 @@
 #include <concepts>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "hympo/core/error.hpp"
 #include "hympo/core/rng.hpp"
@@ -60,6 +61,10 @@ struct EnvSpec {
   VectorX action_low;   ///< one entry per continuous action dimension
   VectorX action_high;  ///< one entry per continuous action dimension
   std::string name = "environment";
+  /// Optional prior for the policy's categorical dims, one row per discrete dim (an empty row
+  /// or no rows: uniform), e.g. ActOrRepeat's 95% "repeat". Used when the agent's
+  /// PolicyConfig::initial_probs is empty.
+  std::vector<std::vector<double>> initial_probs{};
 };
 
 namespace env_detail {

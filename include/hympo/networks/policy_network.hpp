@@ -28,7 +28,8 @@ struct PolicyConfig {
   double min_std = 1e-6;          ///< sigma = softplus(x) + min_std (appendix: "min variance zero"; 1e-6 keeps KLs finite)
   double head_init_scale = 1e-4;  ///< head weights ~ U(+-scale/sqrt(fan_in)): initial mean ~ 0
   /// Initial probabilities per discrete dimension (empty: uniform), e.g. {{0.05, 0.95}} for a
-  /// 95% "repeat" prior. Each row must have the dimension's number of choices and sum to 1.
+  /// 95% "repeat" prior. Each row must have the dimension's number of choices and sum to 1;
+  /// an empty row leaves that dimension uniform.
   std::vector<std::vector<double>> initial_probs{};
 };
 
@@ -64,6 +65,7 @@ class PolicyNetwork {
                           " rows; the action space has " + std::to_string(Dd) + " discrete dimensions");
       for (std::size_t j = 0; j < cfg.initial_probs.size(); ++j) {
         const auto& row = cfg.initial_probs[j];
+        if (row.empty()) continue;  // uniform
         if (row.size() != static_cast<std::size_t>(Space::choices[j]))
           throw ConfigError("PolicyConfig::initial_probs[" + std::to_string(j) + "] has " +
                             std::to_string(row.size()) + " entries; dimension " + std::to_string(j) + " has " +
@@ -92,7 +94,9 @@ class PolicyNetwork {
     for (std::size_t j = 0; j < static_cast<std::size_t>(Dd); ++j)
       for (int q = 0; q < Space::choices[j]; ++q)
         b(2 * Dc + logits_offsets<Space>[j] + q) =
-            cfg_.initial_probs.empty() ? S(0) : static_cast<S>(std::log(cfg_.initial_probs[j][static_cast<std::size_t>(q)]));
+            cfg_.initial_probs.empty() || cfg_.initial_probs[j].empty()
+                ? S(0)
+                : static_cast<S>(std::log(cfg_.initial_probs[j][static_cast<std::size_t>(q)]));
   }
 
   /// The policy at each column of `obs` (observation_dims x B) into `out` (resized to B).

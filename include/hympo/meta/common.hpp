@@ -1,0 +1,87 @@
+/// @file common.hpp
+/// What the meta-action wrappers share: building a space type from a continuous count and a
+/// list of choices, per-episode statistics, the neutral action of an environment, and the
+/// initial categorical prior an environment suggests to the policy.
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "hympo/env/env.hpp"
+#include "hympo/spaces/action.hpp"
+#include "hympo/spaces/hybrid.hpp"
+
+namespace hympo {
+
+/// Named figures of the current episode (since the last reset; after the last step they
+/// describe the finished episode until the next reset), e.g. {"repeat_rate", 0.93}. Wrappers
+/// append the figures of the environment they wrap.
+using EpisodeStats = std::vector<std::pair<std::string, double>>;
+
+namespace meta_detail {
+
+template <int Dc, auto Choices, std::size_t... I>
+auto make_space_impl(std::index_sequence<I...>) {
+  if constexpr (Dc > 0) return HybridSpace<Continuous<Dc>, Categorical<Choices[I]>...>{};
+  else return HybridSpace<Categorical<Choices[I]>...>{};
+}
+
+/// HybridSpace<Continuous<Dc>, Categorical<Choices[0]>, ...> (no continuous part when Dc = 0).
+template <int Dc, auto Choices>
+using make_space = decltype(make_space_impl<Dc, Choices>(std::make_index_sequence<Choices.size()>{}));
+
+template <std::size_t A, std::size_t B>
+constexpr std::array<int, A + B> concat(const std::array<int, A>& a, const std::array<int, B>& b) {
+  std::array<int, A + B> out{};
+  for (std::size_t i = 0; i < A; ++i) out[i] = a[i];
+  for (std::size_t i = 0; i < B; ++i) out[A + i] = b[i];
+  return out;
+}
+
+template <class E>
+concept HasEpisodeStats = requires(const E& e) {
+  { e.episode_stats() } -> std::convertible_to<EpisodeStats>;
+};
+
+template <class E>
+concept HasNeutralAction = requires(const E& e) {
+  { e.neutral_action() } -> std::convertible_to<Action<typename E::action_space>>;
+};
+
+}  // namespace meta_detail
+
+/// The figures an environment reports for its current episode (empty when it reports none).
+template <class E>
+EpisodeStats episode_stats_of(const E& env) {
+  if constexpr (meta_detail::HasEpisodeStats<E>) return env.episode_stats();
+  else return {};
+}
+
+/// The action that "does nothing" in `env`: its neutral_action() when it has one, else zero in
+/// every continuous dimension (clipped to the bounds) and choice 0 in every discrete one.
+template <class E>
+Action<typename E::action_space> neutral_action_of(const E& env) {
+  if constexpr (meta_detail::HasNeutralAction<E>) {
+    return env.neutral_action();
+  } else {
+    Action<typename E::action_space> a;
+    clip_to_bounds(env.spec(), a);
+    return a;
+  }
+}
+
+/// The spec's prior for the policy's categorical dims with one row per discrete dim of
+/// `Space` (an empty row: uniform), padded when the spec gives fewer rows.
+template <ActionSpace Space>
+std::vector<std::vector<double>> prior_rows(const EnvSpec& spec) {
+  std::vector<std::vector<double>> rows = spec.initial_probs;
+  rows.resize(static_cast<std::size_t>(Space::discrete_dims));
+  return rows;
+}
+
+}  // namespace hympo
