@@ -15,6 +15,26 @@ endfunction()
 
 hympo_example(hympo_pendulum pendulum/main.cpp)
 
+# Box2D tasks (Debian: libbox2d-dev) and the validation experiments.
+find_package(box2d CONFIG QUIET)
+find_package(Threads REQUIRED)
+if(box2d_FOUND)
+  hympo_example(hympo_validate control/validate.cpp control/experiments_cartpole.cpp
+                control/experiments_cartpole_bins.cpp control/experiments_cartpole_argmax.cpp
+                control/experiments_lander.cpp control/experiments_reacher.cpp)
+  target_link_libraries(hympo_validate PRIVATE box2d::box2d Threads::Threads)
+  if(HYMPO_BUILD_TESTS)
+    find_package(Catch2 2 REQUIRED)
+    include(Catch)
+    add_executable(test_control control/control.test.cpp $<TARGET_OBJECTS:hympo_test_main>)
+    target_link_libraries(test_control PRIVATE hympo::hympo Catch2::Catch2 box2d::box2d)
+    hympo_target_defaults(test_control)
+    catch_discover_tests(test_control TEST_PREFIX "control: ")
+  endif()
+else()
+  message(STATUS "hympo: Box2D not found (Debian: libbox2d-dev); hympo_validate skipped")
+endif()
+
 if(HYMPO_BUILD_TESTS)
   # The example conventions, checked by ctest: --config overrides, --out files, last stdout line
   # is one JSON object with the required keys; a typo in a config file is an error naming it.

@@ -1,0 +1,65 @@
+// SPDX-License-Identifier: Apache-2.0
+// Small helpers shared by the Box2D tasks: an owned world, the process-wide warm-up that
+// Box2D 2.4 needs before worlds are used from several threads (its contact registry is
+// initialised lazily and without synchronisation on the first contact ever created), and the
+// dm_control reward shaping function `tolerance`.
+#pragma once
+
+#include <box2d/box2d.h>
+
+#include <cmath>
+#include <memory>
+#include <mutex>
+
+namespace control {
+
+/// Steps a tiny world with one contact, once per process (call before starting threads).
+inline void box2d_warm_up() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    b2World w(b2Vec2(0.0f, -10.0f));
+    b2BodyDef gd;
+    b2Body* ground = w.CreateBody(&gd);
+    b2PolygonShape gs;
+    gs.SetAsBox(5.0f, 0.5f);
+    ground->CreateFixture(&gs, 0.0f);
+    b2BodyDef bd;
+    bd.type = b2_dynamicBody;
+    bd.position.Set(0.0f, 0.6f);
+    b2Body* box = w.CreateBody(&bd);
+    b2PolygonShape bs;
+    bs.SetAsBox(0.1f, 0.1f);
+    box->CreateFixture(&bs, 1.0f);
+    for (int i = 0; i < 10; ++i) w.Step(0.01f, 8, 3);
+  });
+}
+
+/// A world with its bodies; rebuilt on every reset (Box2D keeps warm-starting impulses and
+/// contact caches, so reusing a world would make an episode depend on the previous one).
+inline std::unique_ptr<b2World> make_world(b2Vec2 gravity) {
+  box2d_warm_up();
+  auto w = std::make_unique<b2World>(gravity);
+  w->SetAllowSleeping(false);
+  return w;
+}
+
+/// dm_control.utils.rewards.tolerance for bounds (lo, hi): 1 inside, outside a sigmoid of the
+/// distance d to the nearest bound over `margin`, equal to `value_at_margin` at d = margin.
+/// Gaussian: exp(-(d s)^2 / 2) with s = sqrt(-2 ln v); quadratic: 1 - (d s)^2 clipped at 0
+/// with s = sqrt(1 - v). (dm_control/utils/rewards.py.)
+enum class Sigmoid { gaussian, quadratic };
+inline double tolerance(double x, double lo, double hi, double margin, double value_at_margin = 0.1,
+                        Sigmoid sigmoid = Sigmoid::gaussian) {
+  if (x >= lo && x <= hi) return 1.0;
+  if (margin <= 0) return 0.0;
+  const double d = (x < lo ? lo - x : x - hi) / margin;
+  if (sigmoid == Sigmoid::gaussian) {
+    const double s = std::sqrt(-2.0 * std::log(value_at_margin));
+    return std::exp(-0.5 * (d * s) * (d * s));
+  }
+  const double s = std::sqrt(1.0 - value_at_margin);
+  const double v = 1.0 - (d * s) * (d * s);
+  return v > 0 ? v : 0.0;
+}
+
+}  // namespace control

@@ -1,0 +1,167 @@
+// SPDX-License-Identifier: Apache-2.0
+// Sanity tests of the Box2D models against independent physics.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "cartpole.hpp"
+#include "lunar_lander.hpp"
+#include "reacher.hpp"
+
+using control::Cartpole;
+using control::LunarLander;
+
+TEST_CASE("Cartpole: small oscillations of the hanging pole have the analytic period", "[control]") {
+  // Free cart (mass M) with a hanging uniform box pole (mass m, length L, width w): linearising
+  // the Lagrangian about the hanging state gives
+  //   omega^2 = m g L/2 / (I + m L^2/4 - m^2 L^2 / (4 (M + m))),  I = m (L^2 + w^2) / 12.
+  const double M = Cartpole::cart_mass, m = Cartpole::pole_mass, L = Cartpole::pole_length,
+               w = 2 * Cartpole::pole_radius, g = 9.81;
+  const double I = m * (L * L + w * w) / 12;
+  const double omega = std::sqrt(m * g * L / 2 / (I + m * L * L / 4 - m * m * L * L / (4 * (M + m))));
+  const double period = 2 * std::numbers::pi / omega;  // about 1.583 s
+  Cartpole env;
+  env.reset_to(0, std::numbers::pi + 0.05, 0, 0);
+  hympo::Action<Cartpole::action_space> zero;
+  std::vector<double> crossings;  // upward zero crossings of the swing angle, interpolated
+  double prev = env.angle() - std::numbers::pi;
+  for (int k = 1; k <= 800; ++k) {
+    env.step(zero);
+    const double a = env.angle() - std::numbers::pi;
+    if (prev < 0 && a >= 0) crossings.push_back((k - 1 + prev / (prev - a)) * Cartpole::dt);
+    prev = a;
+  }
+  REQUIRE(crossings.size() >= 4);
+  const double measured = (crossings.back() - crossings.front()) / static_cast<double>(crossings.size() - 1);
+  INFO("measured " << measured << " s, analytic " << period << " s");
+  CHECK(std::abs(measured - period) / period < 0.01);
+}
+
+TEST_CASE("Cartpole: without force the swing keeps its energy (within the integrator's loss)", "[control]") {
+  // Box2D's semi-implicit Euler loses energy in proportion to the step: at 1 ms it measured
+  // 2.4% of this swing's energy over 5 s (11% at 5 ms); the joint damping (5e-4, 2e-6) adds
+  // far less. Energy is measured above the hanging rest state.
+  Cartpole env;
+  env.reset_to(0, 2.0, 0, 0);  // a large swing, 115 degrees from hanging
+  const double rest = -Cartpole::pole_mass * 9.81 * Cartpole::pole_length / 2;
+  const double e0 = env.energy() - rest;
+  hympo::Action<Cartpole::action_space> zero;
+  double worst = 0;
+  for (int k = 0; k < 500; ++k) {
+    env.step(zero);
+    worst = std::max(worst, std::abs(env.energy() - rest - e0));
+  }
+  INFO("swing energy " << e0 << " J, worst deviation " << worst << " J");
+  CHECK(worst < 0.03 * e0);
+  CHECK(worst > 0);  // and it is really measured
+}
+
+TEST_CASE("Cartpole: reset follows dm_control's start states, and runs are deterministic", "[control]") {
+  Cartpole a(Cartpole::Task::swingup), b(Cartpole::Task::swingup);
+  hympo::Rng ra(3), rb(3);
+  hympo::TimeStep ta = a.reset(ra), tb = b.reset(rb);
+  CHECK(ta.first());
+  CHECK(ta.observation(1) < -0.99);  // cos angle: hanging down
+  CHECK(std::abs(ta.observation(0)) < 0.05);
+  hympo::Rng act(9);
+  for (int k = 0; k < 1000; ++k) {
+    hympo::Action<Cartpole::action_space> u;
+    u.continuous(0) = static_cast<float>(act.uniform(-1, 1));
+    ta = a.step(u);
+    tb = b.step(u);
+    REQUIRE(ta.observation == tb.observation);
+    REQUIRE(ta.reward == tb.reward);
+    CHECK(ta.reward >= 0);
+    CHECK(ta.reward <= 1);
+    CHECK(std::abs(ta.observation(0)) <= Cartpole::slider_limit + 0.02);
+  }
+  CHECK(ta.last());  // 1000 steps, time limit (discount 1)
+  CHECK(ta.discount == 1.0);
+  Cartpole c(Cartpole::Task::balance);
+  hympo::Rng rc(4);
+  const hympo::TimeStep tc = c.reset(rc);
+  CHECK(tc.observation(1) > 0.999);  // upright
+  // Upright, centred and still: reward close to 1 (small_control is 1 at u = 0).
+  CHECK(c.reward(0.0) > 0.99);
+}
+
+TEST_CASE("LunarLander: deterministic, crashes when idle, the main engine slows the fall", "[control]") {
+  LunarLander a, b;
+  hympo::Rng ra(5), rb(5);
+  hympo::TimeStep ta = a.reset(ra), tb = b.reset(rb);
+  REQUIRE(ta.observation == tb.observation);
+  hympo::Action<LunarLander::action_space> idle;
+  idle.discrete[0] = LunarLander::none;
+  double total = 0;
+  int k = 0;
+  for (; k < 1000 && !ta.last(); ++k) {
+    ta = a.step(idle);
+    tb = b.step(idle);
+    REQUIRE(ta.observation == tb.observation);
+    total += ta.reward;
+  }
+  CHECK(ta.last());
+  CHECK(k < 1000);  // free fall ends long before the time limit
+  CHECK(ta.discount == 0.0);
+  CHECK(ta.reward == -100.0);  // the hull hit the moon (legs first, then the hull)
+  CHECK(a.episode_stats()[1].second == 1.0);  // crashed
+  // Thrust: after 20 steps of full main engine the lander falls slower than idle.
+  LunarLander idle_env, burn_env;
+  hympo::Rng r1(6), r2(6);
+  idle_env.reset(r1);
+  burn_env.reset(r2);
+  hympo::Action<LunarLander::action_space> burn;
+  burn.discrete[0] = LunarLander::main;
+  burn.continuous(0) = 1;
+  for (int i = 0; i < 20; ++i) {
+    idle_env.step(idle);
+    burn_env.step(burn);
+  }
+  CHECK(burn_env.last_state()[3] > idle_env.last_state()[3] + 0.1);  // vertical velocity (scaled)
+  burn.discrete[0] = 4;
+  CHECK_THROWS_WITH(burn_env.step(burn), Catch::Contains("engine 4 outside [0, 4)"));
+}
+
+TEST_CASE("Reacher: dm_control's masses, the reward radius, conserved angular momentum", "[control]") {
+  using control::Reacher;
+  CHECK(Reacher::capsule_mass(0.12) == Approx(0.0419).epsilon(0.01));
+  CHECK(Reacher::capsule_mass(0.10) == Approx(0.0356).epsilon(0.01));
+  Reacher env;
+  // Arm along +x: finger at 0.12 + 0.12 = 0.24 m. A target 0.05 m beyond it is inside the
+  // reward radius (0.05 + 0.01), 0.07 m beyond is not.
+  env.reset_to(0, 0, 0.29, 0);
+  CHECK(env.finger().x == Approx(0.24).margin(1e-5));
+  hympo::Action<Reacher::action_space> zero;
+  CHECK(env.step(zero).reward == 1.0);
+  env.reset_to(0, 0, 0.31, 0);
+  CHECK(env.step(zero).reward == 0.0);
+  // No gravity and no actuation: the wrist's damping is internal, the shoulder's is the only
+  // external torque, so the angular momentum about the shoulder changes by exactly its
+  // integral (up to the integrator).
+  env.reset_to(0.3, 0.5, 0.1, 0.1);
+  env.set_velocities(2.0, -1.0);
+  const double l0 = env.angular_momentum();
+  double impulse = 0, w_prev = 2.0;
+  for (int k = 0; k < 10; ++k) {  // the damping time constant is about 0.06 s: look at 0.2 s
+    const hympo::TimeStep ts = env.step(zero);
+    const double w = ts.observation(4);
+    impulse += -Reacher::damping * 0.5 * (w_prev + w) * Reacher::dt;  // trapezoid rule
+    w_prev = w;
+  }
+  INFO("L0 " << l0 << ", L " << env.angular_momentum() << ", damping impulse " << impulse);
+  CHECK(env.angular_momentum() - l0 == Approx(impulse).epsilon(0.02));
+  // Torque drives the shoulder the right way, and runs are deterministic.
+  Reacher a, b;
+  hympo::Rng ra(2), rb(2);
+  a.reset(ra);
+  b.reset(rb);
+  hympo::Action<Reacher::action_space> push;
+  push.continuous << 1.0f, 0.0f;
+  const double s0 = a.shoulder_angle();
+  for (int k = 0; k < 25; ++k) {
+    REQUIRE(a.step(push).observation == b.step(push).observation);
+  }
+  CHECK(a.shoulder_angle() > s0);
+}
