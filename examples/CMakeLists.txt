@@ -30,6 +30,11 @@ if(box2d_FOUND)
     target_link_libraries(test_control PRIVATE hympo::hympo Catch2::Catch2 box2d::box2d)
     hympo_target_defaults(test_control)
     catch_discover_tests(test_control TEST_PREFIX "control: ")
+    add_test(NAME "example: hympo_validate runs, writes --out, ends with a JSON line"
+             COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_validate> -DCONFIG=${PROJECT_SOURCE_DIR}/tests/data/pendulum_tiny.json
+                     -DOUT=${CMAKE_CURRENT_BINARY_DIR}/validate_out -DSUBDIR=cartpole-swingup
+                     "-DFILES=curves.csv;config.json;result.json;results.md" "-DEXTRA=--experiments continuous --jobs 1"
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/check_example.cmake)
   endif()
 else()
   message(STATUS "hympo: Box2D not found (Debian: libbox2d-dev); hympo_validate skipped")

@@ -1,14 +1,24 @@
 # Runs an example briefly and checks the conventions: exit 0, --out holds curve.csv,
-# config.json and result.json, and the last stdout line is a JSON object with the required keys.
+# config.json and result.json (in SUBDIR of it when given; FILES overrides the names), and the
+# last stdout line is a JSON object with the required keys. EXTRA: more arguments.
+if(NOT DEFINED FILES)
+  set(FILES curve.csv config.json result.json)
+endif()
+separate_arguments(extra_args UNIX_COMMAND "${EXTRA}")
 execute_process(COMMAND ${EXE} --seed 3 --steps 600 --eval-every 300 --periodic-eval-episodes 1 --eval-episodes 2
-                        --config ${CONFIG} --out ${OUT}
+                        --config ${CONFIG} --out ${OUT} ${extra_args}
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "exit code ${rc}\n${err}")
 endif()
-foreach(f curve.csv config.json result.json)
-  if(NOT EXISTS ${OUT}/${f})
-    message(FATAL_ERROR "--out ${OUT} has no ${f}")
+set(dir ${OUT})
+if(DEFINED SUBDIR)
+  set(dir ${OUT}/${SUBDIR})
+endif()
+list(GET FILES 0 curve)
+foreach(f IN LISTS FILES)
+  if(NOT EXISTS ${dir}/${f})
+    message(FATAL_ERROR "${dir} has no ${f}")
   endif()
 endforeach()
 string(STRIP "${out}" out)
@@ -23,9 +33,9 @@ string(JSON steps GET "${last}" env_steps)
 if(NOT steps EQUAL 600)
   message(FATAL_ERROR "env_steps is ${steps}, expected 600")
 endif()
-file(STRINGS ${OUT}/curve.csv rows)
+file(STRINGS ${dir}/${curve} rows)
 list(LENGTH rows n)
 if(n LESS 3)
-  message(FATAL_ERROR "curve.csv has ${n} lines; expected a header and at least two rows")
+  message(FATAL_ERROR "${curve} has ${n} lines; expected a header and at least two rows")
 endif()
 message(STATUS "ok: ${last}")

@@ -133,7 +133,7 @@ int main(int argc, char** argv) {
     std::string config;
     std::int64_t steps = 300000, eval_every = 10000;
     std::uint64_t seed = 0;
-    int jobs = 2, eval_episodes = 5, final_episodes = 20;
+    int jobs = 2, eval_episodes = 5, final_episodes = 20;  // periodic / final evaluation episodes
     bool quick = false;
     app.add_option("--task", task, "cartpole-swingup, cartpole-balance, reacher-easy or lunar-lander")
         ->check(CLI::IsMember({"cartpole-swingup", "cartpole-balance", "reacher-easy", "lunar-lander"}))
@@ -144,8 +144,8 @@ int main(int argc, char** argv) {
     app.add_option("--seed", seed, "a single seed (overrides --seeds)");
     app.add_option("--steps", steps, "environment steps per run")->capture_default_str();
     app.add_option("--eval-every", eval_every, "env steps between evaluations")->capture_default_str();
-    app.add_option("--eval-episodes", eval_episodes, "episodes per periodic evaluation")->capture_default_str();
-    app.add_option("--final-eval-episodes", final_episodes, "episodes of the final evaluation")->capture_default_str();
+    app.add_option("--periodic-eval-episodes", eval_episodes, "episodes per periodic evaluation")->capture_default_str();
+    app.add_option("--eval-episodes", final_episodes, "episodes of the final evaluation (policy mode)")->capture_default_str();
     app.add_option("--jobs", jobs, "runs trained at the same time (one thread each)")->capture_default_str();
     app.add_option("--out", out, "output directory")->capture_default_str();
     app.add_option("--config", config, "JSON file overriding AgentConfig fields");
@@ -159,7 +159,7 @@ int main(int argc, char** argv) {
       if (app.count("--steps") == 0) steps = 20000;
       if (app.count("--seeds") == 0 && app.count("--seed") == 0) seeds_arg = "1";
       if (app.count("--eval-every") == 0) eval_every = 5000;
-      if (app.count("--final-eval-episodes") == 0) final_episodes = 5;
+      if (app.count("--eval-episodes") == 0) final_episodes = 5;
     }
     std::vector<std::uint64_t> seeds;
     if (seed) seeds.push_back(seed);
@@ -295,6 +295,7 @@ int main(int argc, char** argv) {
                      {"learner_steps", learner_total},
                      {"wall_s", wall},
                      {"results", results}};
+    { std::ofstream f(dir / "result.json"); f << j.dump(2) << "\n"; }
     std::cout << j.dump() << std::endl;
     return 0;
   } catch (const std::exception& e) {

@@ -146,6 +146,12 @@ TEST_CASE("ActOrRepeat: repeat resends the applied action, which is appended to 
   CHECK(s[0].first == "repeat_rate");
   CHECK(s[0].second == Approx(2.0 / 3.0));
   CHECK(s[1].second == 1);  // decisions
+  env.reset(rng);  // until the new episode takes a step, the figures are the finished episode's
+  CHECK(env.episode_stats()[0].second == Approx(2.0 / 3.0));
+  a.discrete = {1, Env::act};
+  env.step(a);
+  CHECK(env.episode_stats()[0].second == 0.0);
+  CHECK(env.episode_stats()[2].second == 1.0);
   a.discrete = {1, 2};
   CHECK_THROWS_WITH(env.step(a), Catch::Contains("choice 2 is not 0 or 1"));
   CHECK_THROWS_AS(Env(Inner(), 1.0), ConfigError);

@@ -47,6 +47,7 @@ class ActOrRepeat {
 
   TimeStep reset(Rng& rng) {
     previous_ = neutral_action_of(env_);
+    if (steps_ > 0) finished_ = {steps_, repeats_};
     steps_ = repeats_ = 0;
     return augment(env_.reset(rng));
   }
@@ -67,9 +68,10 @@ class ActOrRepeat {
 
   /// repeat_rate (fraction of steps that repeated), decisions (steps that acted), steps.
   EpisodeStats episode_stats() const {
-    EpisodeStats s{{"repeat_rate", steps_ ? static_cast<double>(repeats_) / static_cast<double>(steps_) : 0.0},
-                   {"decisions", static_cast<double>(steps_ - repeats_)},
-                   {"steps", static_cast<double>(steps_)}};
+    const auto [steps, repeats] = steps_ > 0 ? std::pair{steps_, repeats_} : finished_;
+    EpisodeStats s{{"repeat_rate", steps ? static_cast<double>(repeats) / static_cast<double>(steps) : 0.0},
+                   {"decisions", static_cast<double>(steps - repeats)},
+                   {"steps", static_cast<double>(steps)}};
     for (auto& kv : episode_stats_of(env_)) s.push_back(std::move(kv));
     return s;
   }
@@ -98,6 +100,7 @@ class ActOrRepeat {
   EnvSpec spec_;
   Action<Inner> previous_{};
   std::int64_t steps_ = 0, repeats_ = 0;
+  std::pair<std::int64_t, std::int64_t> finished_{0, 0};  // steps, repeats of the last finished episode
 };
 
 }  // namespace hympo

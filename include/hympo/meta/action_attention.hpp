@@ -42,6 +42,10 @@ class ActionAttention {
 
   EnvSpec spec() const { return spec_; }
   TimeStep reset(Rng& rng) {
+    if (steps_ > 0) {
+      finished_uses_ = uses_;
+      finished_steps_ = steps_;
+    }
     uses_.fill(0);
     steps_ = 0;
     return env_.reset(rng);
@@ -65,10 +69,12 @@ class ActionAttention {
 
   /// use_<i>: fraction of this episode's steps that drove actuator i.
   EpisodeStats episode_stats() const {
+    const auto& uses = steps_ > 0 ? uses_ : finished_uses_;
+    const std::int64_t steps = steps_ > 0 ? steps_ : finished_steps_;
     EpisodeStats s;
     for (int i = 0; i < N; ++i)
       s.emplace_back("use_" + std::to_string(i),
-                     steps_ ? static_cast<double>(uses_[static_cast<std::size_t>(i)]) / static_cast<double>(steps_) : 0.0);
+                     steps ? static_cast<double>(uses[static_cast<std::size_t>(i)]) / static_cast<double>(steps) : 0.0);
     for (auto& kv : episode_stats_of(env_)) s.push_back(std::move(kv));
     return s;
   }
@@ -81,6 +87,8 @@ class ActionAttention {
   EnvSpec inner_spec_, spec_;
   std::array<std::int64_t, static_cast<std::size_t>(N)> uses_{};
   std::int64_t steps_ = 0;
+  std::array<std::int64_t, static_cast<std::size_t>(N)> finished_uses_{};  // of the last finished episode
+  std::int64_t finished_steps_ = 0;
 };
 
 }  // namespace hympo

@@ -18,9 +18,9 @@
 
 namespace hympo {
 
-/// Named figures of the current episode (since the last reset; after the last step they
-/// describe the finished episode until the next reset), e.g. {"repeat_rate", 0.93}. Wrappers
-/// append the figures of the environment they wrap.
+/// Named figures of the current episode, or of the last finished one while the current one has
+/// no steps yet (an agent resets right after an episode ends), e.g. {"repeat_rate", 0.93}.
+/// Wrappers append the figures of the environment they wrap.
 using EpisodeStats = std::vector<std::pair<std::string, double>>;
 
 namespace meta_detail {

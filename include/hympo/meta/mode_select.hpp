@@ -44,6 +44,10 @@ class ModeSelect {
 
   EnvSpec spec() const { return spec_; }
   TimeStep reset(Rng& rng) {
+    if (steps_ > 0) {
+      finished_uses_ = uses_;
+      finished_steps_ = steps_;
+    }
     uses_.fill(0);
     steps_ = 0;
     return env_.reset(rng);
@@ -62,10 +66,12 @@ class ModeSelect {
 
   /// mode_<m>: fraction of this episode's steps in mode m.
   EpisodeStats episode_stats() const {
+    const auto& uses = steps_ > 0 ? uses_ : finished_uses_;
+    const std::int64_t steps = steps_ > 0 ? steps_ : finished_steps_;
     EpisodeStats s;
     for (int m = 0; m < M; ++m)
       s.emplace_back("mode_" + std::to_string(m),
-                     steps_ ? static_cast<double>(uses_[static_cast<std::size_t>(m)]) / static_cast<double>(steps_) : 0.0);
+                     steps ? static_cast<double>(uses[static_cast<std::size_t>(m)]) / static_cast<double>(steps) : 0.0);
     for (auto& kv : episode_stats_of(env_)) s.push_back(std::move(kv));
     return s;
   }
@@ -80,6 +86,8 @@ class ModeSelect {
   EnvSpec spec_;
   std::array<std::int64_t, static_cast<std::size_t>(M)> uses_{};
   std::int64_t steps_ = 0;
+  std::array<std::int64_t, static_cast<std::size_t>(M)> finished_uses_{};  // of the last finished episode
+  std::int64_t finished_steps_ = 0;
 };
 
 }  // namespace hympo
