@@ -42,12 +42,7 @@ class ActionAttention {
 
   EnvSpec spec() const { return spec_; }
   TimeStep reset(Rng& rng) {
-    if (steps_ > 0) {
-      finished_uses_ = uses_;
-      finished_steps_ = steps_;
-    }
-    uses_.fill(0);
-    steps_ = 0;
+    counter_.new_episode();
     return env_.reset(rng);
   }
   TimeStep step(const Action<action_space>& a) { return env_.step(to_inner(a)); }
@@ -62,19 +57,13 @@ class ActionAttention {
     const double v = std::min(std::max(static_cast<double>(a.continuous(0)), -1.0), 1.0);
     out.continuous(k) = static_cast<Scalar>(inner_spec_.action_low(k) +
                                             (v + 1.0) * 0.5 * (inner_spec_.action_high(k) - inner_spec_.action_low(k)));
-    ++uses_[static_cast<std::size_t>(k)];
-    ++steps_;
+    counter_.count(k);
     return out;
   }
 
   /// use_<i>: fraction of this episode's steps that drove actuator i.
   EpisodeStats episode_stats() const {
-    const auto& uses = steps_ > 0 ? uses_ : finished_uses_;
-    const std::int64_t steps = steps_ > 0 ? steps_ : finished_steps_;
-    EpisodeStats s;
-    for (int i = 0; i < N; ++i)
-      s.emplace_back("use_" + std::to_string(i),
-                     steps ? static_cast<double>(uses[static_cast<std::size_t>(i)]) / static_cast<double>(steps) : 0.0);
+    EpisodeStats s = counter_.fractions("use_");
     for (auto& kv : episode_stats_of(env_)) s.push_back(std::move(kv));
     return s;
   }
@@ -85,10 +74,7 @@ class ActionAttention {
  private:
   E env_;
   EnvSpec inner_spec_, spec_;
-  std::array<std::int64_t, static_cast<std::size_t>(N)> uses_{};
-  std::int64_t steps_ = 0;
-  std::array<std::int64_t, static_cast<std::size_t>(N)> finished_uses_{};  // of the last finished episode
-  std::int64_t finished_steps_ = 0;
+  ChoiceCounter<N> counter_;
 };
 
 }  // namespace hympo

@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
@@ -54,6 +55,39 @@ concept HasNeutralAction = requires(const E& e) {
 };
 
 }  // namespace meta_detail
+
+/// How often each of N choices was taken in the current episode, and in the last finished one
+/// (what episode_stats() reports until the new episode takes a step).
+template <int N>
+class ChoiceCounter {
+ public:
+  void new_episode() {
+    if (steps_ > 0) {
+      finished_ = uses_;
+      finished_steps_ = steps_;
+    }
+    uses_.fill(0);
+    steps_ = 0;
+  }
+  void count(int k) {
+    ++uses_[static_cast<std::size_t>(k)];
+    ++steps_;
+  }
+  /// {prefix + "0", fraction}, ... for the current episode (or the last finished one).
+  EpisodeStats fractions(const std::string& prefix) const {
+    const auto& uses = steps_ > 0 ? uses_ : finished_;
+    const std::int64_t steps = steps_ > 0 ? steps_ : finished_steps_;
+    EpisodeStats s;
+    for (int k = 0; k < N; ++k)
+      s.emplace_back(prefix + std::to_string(k),
+                     steps ? static_cast<double>(uses[static_cast<std::size_t>(k)]) / static_cast<double>(steps) : 0.0);
+    return s;
+  }
+
+ private:
+  std::array<std::int64_t, static_cast<std::size_t>(N)> uses_{}, finished_{};
+  std::int64_t steps_ = 0, finished_steps_ = 0;
+};
 
 /// The figures an environment reports for its current episode (empty when it reports none).
 template <class E>

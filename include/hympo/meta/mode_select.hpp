@@ -44,12 +44,7 @@ class ModeSelect {
 
   EnvSpec spec() const { return spec_; }
   TimeStep reset(Rng& rng) {
-    if (steps_ > 0) {
-      finished_uses_ = uses_;
-      finished_steps_ = steps_;
-    }
-    uses_.fill(0);
-    steps_ = 0;
+    counter_.new_episode();
     return env_.reset(rng);
   }
   TimeStep step(const Action<action_space>& a) {
@@ -59,19 +54,13 @@ class ModeSelect {
     Action<Inner> out;
     out.continuous = a.continuous * static_cast<Scalar>(scales_[static_cast<std::size_t>(m)]);
     for (std::size_t j = 0; j < static_cast<std::size_t>(Ddi); ++j) out.discrete[j] = a.discrete[j];
-    ++uses_[static_cast<std::size_t>(m)];
-    ++steps_;
+    counter_.count(m);
     return env_.step(out);
   }
 
   /// mode_<m>: fraction of this episode's steps in mode m.
   EpisodeStats episode_stats() const {
-    const auto& uses = steps_ > 0 ? uses_ : finished_uses_;
-    const std::int64_t steps = steps_ > 0 ? steps_ : finished_steps_;
-    EpisodeStats s;
-    for (int m = 0; m < M; ++m)
-      s.emplace_back("mode_" + std::to_string(m),
-                     steps ? static_cast<double>(uses[static_cast<std::size_t>(m)]) / static_cast<double>(steps) : 0.0);
+    EpisodeStats s = counter_.fractions("mode_");
     for (auto& kv : episode_stats_of(env_)) s.push_back(std::move(kv));
     return s;
   }
@@ -84,10 +73,7 @@ class ModeSelect {
   E env_;
   std::array<double, M> scales_;
   EnvSpec spec_;
-  std::array<std::int64_t, static_cast<std::size_t>(M)> uses_{};
-  std::int64_t steps_ = 0;
-  std::array<std::int64_t, static_cast<std::size_t>(M)> finished_uses_{};  // of the last finished episode
-  std::int64_t finished_steps_ = 0;
+  ChoiceCounter<M> counter_;
 };
 
 }  // namespace hympo
