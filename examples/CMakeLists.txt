@@ -21,7 +21,8 @@ find_package(Threads REQUIRED)
 if(box2d_FOUND)
   hympo_example(hympo_validate control/validate.cpp control/experiments_cartpole.cpp
                 control/experiments_cartpole_bins.cpp control/experiments_cartpole_argmax.cpp
-                control/experiments_lander.cpp control/experiments_reacher.cpp)
+                control/experiments_lander.cpp control/experiments_reacher.cpp
+                control/experiments_acrobot.cpp)
   target_link_libraries(hympo_validate PRIVATE box2d::box2d Threads::Threads)
   if(HYMPO_BUILD_TESTS)
     find_package(Catch2 2 REQUIRED)

@@ -6,6 +6,7 @@
 #include <numbers>
 #include <vector>
 
+#include "acrobot.hpp"
 #include "cartpole.hpp"
 #include "lunar_lander.hpp"
 #include "reacher.hpp"
@@ -164,4 +165,33 @@ TEST_CASE("Reacher: dm_control's masses, the reward radius, conserved angular mo
     REQUIRE(a.step(push).observation == b.step(push).observation);
   }
   CHECK(a.shoulder_angle() > s0);
+}
+
+TEST_CASE("Acrobot: undamped swing keeps its energy, the elbow motor works, target at the top", "[control]") {
+  using control::Acrobot;
+  Acrobot up;
+  up.reset_to(0, 0);  // stretched straight up: the tip is on the target
+  CHECK(up.tip_to_target() < 1e-5);
+  CHECK(up.reward() == 1.0);
+  // Without damping or torque, energy stays within the integrator's loss (1 ms steps).
+  Acrobot free(0.0);
+  free.reset_to(2.0, 0.5);
+  const double e0 = free.energy();
+  const double rest = -(0.5 + 1.5) * Acrobot::link_mass * 9.81;  // both links hanging
+  hympo::Action<Acrobot::action_space> zero;
+  double worst = 0;
+  for (int k = 0; k < 300; ++k) {
+    free.step(zero);
+    worst = std::max(worst, std::abs(free.energy() - e0));
+  }
+  INFO("energy above rest " << e0 - rest << " J, worst deviation " << worst << " J");
+  CHECK(worst < 0.03 * (e0 - rest));
+  // The elbow motor bends the elbow its way (from hanging at rest).
+  Acrobot a;
+  hympo::TimeStep ts = a.reset_to(std::numbers::pi, 0);
+  hympo::Action<Acrobot::action_space> push;
+  push.continuous(0) = 1;
+  for (int k = 0; k < 10; ++k) ts = a.step(push);
+  CHECK(ts.observation(5) > 0.5);  // elbow velocity
+  CHECK(ts.reward < 0.1);
 }

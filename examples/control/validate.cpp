@@ -10,7 +10,8 @@
 //
 // Variants: continuous (MPO), discrete / hybrid (Discretize<..., 3>), bins3..bins61,
 // argmax3..argmax61 (ArgmaxRelax<Discretize<..., K>>), repeat (ActOrRepeat); for the reacher
-// also hybrid (wrist discretized) and attention (ActionAttention); for the lunar lander: hybrid
+// also hybrid (wrist discretized) and attention (ActionAttention); the acrobot has continuous,
+// discrete and repeat; for the lunar lander: hybrid
 // (native), argmax, repeat. Groups: comparison, bins, argmax.
 #include <CLI/CLI.hpp>
 #include <hympo/hympo.hpp>
@@ -77,8 +78,9 @@ std::vector<std::string> expand(const std::string& task, const std::vector<std::
 RunResult dispatch(const RunArgs& a) {
   if (a.task == "lunar-lander") return control::run_lander(a);
   if (a.task == "reacher-easy") return control::run_reacher(a);
-  if (a.variant.rfind("bins", 0) == 0) return control::run_cartpole_bins(a);
-  if (a.variant.rfind("argmax", 0) == 0) return control::run_cartpole_argmax(a);
+  if (a.task == "acrobot-swingup") return control::run_acrobot(a);
+  if (a.variant.rfind("bins", 0) == 0 && a.task.rfind("cartpole", 0) == 0) return control::run_cartpole_bins(a);
+  if (a.variant.rfind("argmax", 0) == 0 && a.task.rfind("cartpole", 0) == 0) return control::run_cartpole_argmax(a);
   return control::run_cartpole(a);
 }
 
@@ -135,8 +137,8 @@ int main(int argc, char** argv) {
     std::uint64_t seed = 0;
     int jobs = 2, eval_episodes = 5, final_episodes = 20;  // periodic / final evaluation episodes
     bool quick = false;
-    app.add_option("--task", task, "cartpole-swingup, cartpole-balance, reacher-easy or lunar-lander")
-        ->check(CLI::IsMember({"cartpole-swingup", "cartpole-balance", "reacher-easy", "lunar-lander"}))
+    app.add_option("--task", task, "cartpole-swingup, cartpole-balance, acrobot-swingup, reacher-easy or lunar-lander")
+        ->check(CLI::IsMember({"cartpole-swingup", "cartpole-balance", "acrobot-swingup", "reacher-easy", "lunar-lander"}))
         ->capture_default_str();
     app.add_option("--experiments", experiments, "comma list of groups (comparison, bins, argmax) and variants")
         ->capture_default_str();
