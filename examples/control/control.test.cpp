@@ -95,13 +95,11 @@ TEST_CASE("LunarLander: deterministic, crashes when idle, the main engine slows 
   REQUIRE(ta.observation == tb.observation);
   hympo::Action<LunarLander::action_space> idle;
   idle.discrete[0] = LunarLander::none;
-  double total = 0;
   int k = 0;
   for (; k < 1000 && !ta.last(); ++k) {
     ta = a.step(idle);
     tb = b.step(idle);
     REQUIRE(ta.observation == tb.observation);
-    total += ta.reward;
   }
   CHECK(ta.last());
   CHECK(k < 1000);  // free fall ends long before the time limit
