@@ -90,3 +90,37 @@ TEST_CASE("QNetwork rejects mismatched inputs", "[q]") {
   MatrixX obs4(4, 2);
   CHECK_THROWS_WITH(q.forward(obs4, a, 3), Catch::Contains("actions (columns) has 4, expected 6"));
 }
+
+TEST_CASE("Q-network, many continuous dims (W_c a_c as a GEMM per chunk): backward matches", "[q][gradient]") {
+  static_assert(QNetwork<Continuous<6>, double>::fused_continuous_dims < 6);
+  check_q_gradient<HybridSpace<Continuous<6>, Categorical<3>>>();
+  check_q_gradient<Continuous<7>>();
+}
+
+// A batch larger than one chunk (Mlp::chunk_columns()) gives every column the Q it gets in a
+// small batch: chunk offsets, the prologue GEMM and the per-chunk output layer line up.
+template <class Sp>
+void check_chunked_batch() {
+  QNetwork<Sp, double> q(4, {.hidden = {8, 8}});
+  Rng rng(4);
+  q.init(rng);
+  q.params().value += 0.1 * VectorXT<double>::Random(q.params().size());
+  const int n = 5;
+  const Index states = 2000;  // 10000 columns: more than one chunk of 4096
+  const Mat obs = Mat::Random(4, states);
+  const auto a = random_actions<Sp>(states * n, rng);
+  const Mat big = q.forward(obs, a, n);
+  for (Index s : {Index(0), Index(818), Index(819), Index(1638), Index(1999)}) {  // around chunk edges
+    ActionBatch<Sp, double> one(n);
+    one.continuous = a.continuous.middleCols(s * n, n);
+    one.discrete = a.discrete.middleCols(s * n, n);
+    const Mat small = q.forward(obs.col(s), one, n);
+    INFO("state " << s);
+    CHECK((small - big.middleCols(s * n, n)).cwiseAbs().maxCoeff() < 1e-10);
+  }
+}
+
+TEST_CASE("Q-network: a batch of several chunks matches small batches", "[q]") {
+  check_chunked_batch<Space>();
+  check_chunked_batch<HybridSpace<Continuous<6>, Categorical<3>>>();
+}

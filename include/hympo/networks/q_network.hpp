@@ -35,6 +35,9 @@ class QNetwork {
   static constexpr int Dc = Space::continuous_dims;
   static constexpr int Dd = Space::discrete_dims;
   static constexpr int L = Space::onehot_dims;
+  /// Up to this many continuous dims, W_c a_c is summed column by column inside the fused
+  /// first-layer pass; beyond it, one GEMM per chunk computes it first.
+  static constexpr int fused_continuous_dims = 4;
 
   QNetwork() = default;
   QNetwork(Index observation_dims, const QConfig& cfg) : cfg_(cfg), obs_dims_(observation_dims) {
@@ -84,15 +87,30 @@ class QNetwork {
     const Eigen::Map<const MatrixXT<S>> wc(params_.value.data() + wc_off_, h0, Dc);
     // Layer 0 built column by column (observation product + bias + one-hot columns + W_c a_c)
     // in one expression, so each column is written once; fused with its LayerNorm and tanh.
+    // With more than a few continuous dims, W_c a_c is a GEMM per chunk instead (a sum of Dc
+    // scaled columns per column costs Dc passes: 61 dims made the step 30x slower).
     q_.resize(1, m);
-    torso_.forward_fused_first(params_, m, [&](Index c, auto& z) {
-      [&]<std::size_t... J, std::size_t... I>(std::index_sequence<J...>, std::index_sequence<I...>) {
-        z = ((obs_proj_.col(c / n) + ... + wd.col(logits_offsets<Space>[J] + actions.discrete(Index(J), c))) + ... +
-             (actions.continuous(Index(I), c) * wc.col(Index(I))));
-      }(std::make_index_sequence<static_cast<std::size_t>(Dd)>{}, std::make_index_sequence<static_cast<std::size_t>(Dc)>{});
-    }, [&](Index c0, Index nc, const auto& h) {  // output layer on each chunk while it is in cache
+    auto output = [&](Index c0, Index nc, const auto& h) {  // output layer on each chunk while it is in cache
       out_.forward_into(params_, h, q_.middleCols(c0, nc), ws);
-    });
+    };
+    if constexpr (Dc <= fused_continuous_dims) {
+      torso_.forward_fused_first(params_, m, [&](Index c, auto& z) {
+        [&]<std::size_t... J, std::size_t... I>(std::index_sequence<J...>, std::index_sequence<I...>) {
+          z = ((obs_proj_.col(c / n) + ... + wd.col(logits_offsets<Space>[J] + actions.discrete(Index(J), c))) + ... +
+               (actions.continuous(Index(I), c) * wc.col(Index(I))));
+        }(std::make_index_sequence<static_cast<std::size_t>(Dd)>{}, std::make_index_sequence<static_cast<std::size_t>(Dc)>{});
+      }, output);
+    } else {
+      auto gemm_continuous = [&](Index c0, Index nc, auto&& z) {  // z = W_c a_c for the chunk
+        z.setZero();
+        nn::gemm(z, wc, false, actions.continuous.middleCols(c0, nc), false, S(1), ws);
+      };
+      torso_.forward_fused_first(params_, m, [&](Index c, auto& z) {
+        [&]<std::size_t... J>(std::index_sequence<J...>) {
+          z += (obs_proj_.col(c / n) + ... + wd.col(logits_offsets<Space>[J] + actions.discrete(Index(J), c)));
+        }(std::make_index_sequence<static_cast<std::size_t>(Dd)>{});
+      }, output, gemm_continuous);
+    }
     return q_;
   }
 

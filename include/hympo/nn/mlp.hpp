@@ -69,6 +69,12 @@ class Mlp {
     if (cfg_.layer_norm_first) norm_.init(p);
   }
 
+  /// The default prologue of forward_fused_first(): nothing (fill writes each column whole).
+  struct NoPrologue {
+    template <class Z>
+    void operator()(Index, Index, Z&&) const {}
+  };
+
   /// The default epilogue of forward_fused_first(): nothing.
   struct NoEpilogue {
     template <class H>
@@ -95,9 +101,13 @@ class Mlp {
   /// normalised and activated right after they are filled. When given, epilogue(c0, nc, h) is
   /// called after each chunk with the last layer's output for columns c0 .. c0+nc-1 (a caller's
   /// output layer can run on it while it is in cache). All layers' outputs are kept for backward.
-  template <class Fill, class Epilogue = NoEpilogue>
-  const MatrixXT<S>& forward_fused_first(const Parameters<S>& p, Index m, Fill&& fill, Epilogue&& epilogue = {}) {
-    return run(p, m, [](Index, Index) {}, fill, epilogue);
+  /// When given, prologue(c0, nc, z) first writes a chunk's pre-activation block z (hidden[0] x
+  /// nc) with whatever is cheaper as a product (e.g. a GEMM), and fill then adds to it.
+  template <class Fill, class Epilogue = NoEpilogue, class Prologue = NoPrologue>
+  const MatrixXT<S>& forward_fused_first(const Parameters<S>& p, Index m, Fill&& fill, Epilogue&& epilogue = {},
+                                         Prologue&& prologue = {}) {
+    z0_.resize(cfg_.hidden[0], m);
+    return run(p, m, [&](Index c0, Index nc) { prologue(c0, nc, z0_.middleCols(c0, nc)); }, fill, epilogue);
   }
 
   /// Columns per chunk in forward_fused_first(): about 128 KiB of the widest layer (so a chunk's
