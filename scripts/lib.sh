@@ -36,7 +36,8 @@ ensure_packages() {
   fi
 }
 
-# configure_build DIR [cmake args...]: configure (once) and build DIR.
+# configure_build DIR [cmake args...]: configure (once) and build DIR (only the targets in
+# $HYMPO_TARGETS when it is set, e.g. HYMPO_TARGETS=hympo_pendulum).
 configure_build() {
   local dir="$1"
   shift
@@ -49,5 +50,6 @@ configure_build() {
     echo "cmake configure failed for $dir (log above)" >&2
     exit 1
   }
-  cmake --build "$dir" -j "$JOBS"
+  # shellcheck disable=SC2086  # HYMPO_TARGETS is a space-separated list
+  cmake --build "$dir" -j "$JOBS" ${HYMPO_TARGETS:+--target $HYMPO_TARGETS}
 }

@@ -35,13 +35,15 @@ struct Options {
 };
 
 inline void add_common_options(CLI::App& app, Options& o) {
-  app.add_option("--seed", o.seed, "random seed (same seed + binary = same run)")->capture_default_str();
-  app.add_option("--steps", o.steps, "environment steps to train")->capture_default_str();
-  app.add_option("--out", o.out, "directory for curve.csv, config.json and result.json");
+  // Given twice, the last value wins (scripts/demo passes its defaults before the user's).
+  app.add_option("--seed", o.seed, "random seed (same seed + binary = same run)")->capture_default_str()->take_last();
+  app.add_option("--steps", o.steps, "environment steps to train")->capture_default_str()->take_last();
+  app.add_option("--out", o.out, "directory for curve.csv, config.json and result.json")->take_last();
   app.add_option("--config", o.config, "JSON file overriding AgentConfig fields (strict: unknown keys are errors)");
   app.add_flag("--quick", o.quick, "a short run (a few minutes at most)");
   app.add_option("--eval-episodes", o.eval_episodes, "episodes of the final evaluation (policy mode)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->take_last();
   app.add_option("--eval-every", o.eval_every, "env steps between periodic evaluations (0: none)")
       ->capture_default_str();
   app.add_option("--periodic-eval-episodes", o.periodic_eval_episodes, "episodes per periodic evaluation")
