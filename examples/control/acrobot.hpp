@@ -102,26 +102,9 @@ class Acrobot {
   }
 
  private:
-  // A uniform rod from `origin` along the body's +y axis, rotated by `angle` (0: up).
+  // A link from `origin` along the body's +y axis, rotated by `angle` (0: up).
   b2Body* link(b2Vec2 origin, double angle) {
-    b2BodyDef bd;
-    bd.type = b2_dynamicBody;
-    bd.position = origin;
-    bd.angle = static_cast<float>(angle);
-    b2Body* b = world_->CreateBody(&bd);
-    b2PolygonShape shape;
-    shape.SetAsBox(0.05f, static_cast<float>(link_length / 2), b2Vec2(0, static_cast<float>(link_length / 2)), 0);
-    b2FixtureDef f;
-    f.shape = &shape;
-    f.density = 0;
-    f.filter.groupIndex = -1;  // dm_control disables constraints and contacts
-    b->CreateFixture(&f);
-    b2MassData md;
-    md.mass = static_cast<float>(link_mass);
-    md.center.Set(0, static_cast<float>(link_length / 2));
-    md.I = static_cast<float>(link_mass * link_length * link_length / 3);  // about the joint (body origin)
-    b->SetMassData(&md);
-    return b;
+    return make_rod(*world_, origin, angle, b2Vec2(0, 1), link_length, 0.05, link_mass);
   }
 
   hympo::VectorX observation() const {

@@ -43,6 +43,36 @@ inline std::unique_ptr<b2World> make_world(b2Vec2 gravity) {
   return w;
 }
 
+/// A dynamic body at `origin` rotated by `angle`: a uniform rod of `length` and `mass` from the
+/// body origin along the local unit `axis` ((1, 0) or (0, 1)), `half_width` thick, plus a point
+/// mass `tip_mass` at `tip_offset` along the axis. Mass data are set explicitly (inertia about
+/// the origin, the joint: m L^2 / 3 + m_tip d^2); the fixture never collides (dm_control
+/// disables contacts).
+inline b2Body* make_rod(b2World& world, b2Vec2 origin, double angle, b2Vec2 axis, double length, double half_width,
+                        double mass, double tip_mass = 0, double tip_offset = 0) {
+  b2BodyDef bd;
+  bd.type = b2_dynamicBody;
+  bd.position = origin;
+  bd.angle = static_cast<float>(angle);
+  b2Body* b = world.CreateBody(&bd);
+  const auto half = static_cast<float>(length / 2), w = static_cast<float>(half_width);
+  b2PolygonShape shape;
+  shape.SetAsBox(axis.x != 0 ? half : w, axis.y != 0 ? half : w, b2Vec2(axis.x * half, axis.y * half), 0);
+  b2FixtureDef f;
+  f.shape = &shape;
+  f.density = 0;
+  f.filter.groupIndex = -1;
+  b->CreateFixture(&f);
+  const double m = mass + tip_mass;
+  const auto c = static_cast<float>((mass * length / 2 + tip_mass * tip_offset) / m);
+  b2MassData md;
+  md.mass = static_cast<float>(m);
+  md.center.Set(axis.x * c, axis.y * c);
+  md.I = static_cast<float>(mass * length * length / 3 + tip_mass * tip_offset * tip_offset);
+  b->SetMassData(&md);
+  return b;
+}
+
 /// dm_control.utils.rewards.tolerance for bounds (lo, hi): 1 inside, outside a sigmoid of the
 /// distance d to the nearest bound over `margin`, equal to `value_at_margin` at d = margin.
 /// Gaussian: exp(-(d s)^2 / 2) with s = sqrt(-2 ln v); quadratic: 1 - (d s)^2 clipped at 0

@@ -137,31 +137,8 @@ class Reacher {
     world_->CreateJoint(&w);
   }
 
-  // A link from `origin` along `angle`: a uniform rod of `length` and `mass`, plus a point mass
-  // at the fingertip; mass data set explicitly (no fixture density).
   b2Body* link(b2Vec2 origin, double angle, double length, double mass, double tip_mass) {
-    b2BodyDef bd;
-    bd.type = b2_dynamicBody;
-    bd.position = origin;
-    bd.angle = static_cast<float>(angle);
-    b2Body* b = world_->CreateBody(&bd);
-    b2PolygonShape shape;
-    shape.SetAsBox(static_cast<float>(length / 2), static_cast<float>(radius), b2Vec2(static_cast<float>(length / 2), 0), 0);
-    b2FixtureDef f;
-    f.shape = &shape;
-    f.density = 0;
-    f.filter.groupIndex = -1;  // dm_control disables contacts
-    b->CreateFixture(&f);
-    const double m = mass + tip_mass;
-    const double cx = (mass * length / 2 + tip_mass * finger_offset) / m;
-    // Inertia about the body origin (the joint): rod m L^2 / 3 plus the tip's m d^2.
-    const double i0 = mass * length * length / 3 + tip_mass * finger_offset * finger_offset;
-    b2MassData md;
-    md.mass = static_cast<float>(m);
-    md.center.Set(static_cast<float>(cx), 0);
-    md.I = static_cast<float>(i0);
-    b->SetMassData(&md);
-    return b;
+    return make_rod(*world_, origin, angle, b2Vec2(1, 0), length, radius, mass, tip_mass, finger_offset);
   }
 
   hympo::VectorX observation() const {
