@@ -22,7 +22,7 @@ if(box2d_FOUND)
   hympo_example(hympo_validate control/validate.cpp control/experiments_cartpole.cpp
                 control/experiments_cartpole_bins.cpp control/experiments_cartpole_argmax.cpp
                 control/experiments_lander.cpp control/experiments_reacher.cpp
-                control/experiments_acrobot.cpp)
+                control/experiments_acrobot.cpp control/experiments_swimmer.cpp)
   target_link_libraries(hympo_validate PRIVATE box2d::box2d Threads::Threads)
   if(HYMPO_BUILD_TESTS)
     find_package(Catch2 2 REQUIRED)

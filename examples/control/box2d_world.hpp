@@ -76,8 +76,9 @@ inline b2Body* make_rod(b2World& world, b2Vec2 origin, double angle, b2Vec2 axis
 /// dm_control.utils.rewards.tolerance for bounds (lo, hi): 1 inside, outside a sigmoid of the
 /// distance d to the nearest bound over `margin`, equal to `value_at_margin` at d = margin.
 /// Gaussian: exp(-(d s)^2 / 2) with s = sqrt(-2 ln v); quadratic: 1 - (d s)^2 clipped at 0
-/// with s = sqrt(1 - v). (dm_control/utils/rewards.py.)
-enum class Sigmoid { gaussian, quadratic };
+/// with s = sqrt(1 - v); long tail: 1 / ((d s)^2 + 1) with s = sqrt(1 / v - 1).
+/// (dm_control/utils/rewards.py.)
+enum class Sigmoid { gaussian, quadratic, long_tail };
 inline double tolerance(double x, double lo, double hi, double margin, double value_at_margin = 0.1,
                         Sigmoid sigmoid = Sigmoid::gaussian) {
   if (x >= lo && x <= hi) return 1.0;
@@ -86,6 +87,10 @@ inline double tolerance(double x, double lo, double hi, double margin, double va
   if (sigmoid == Sigmoid::gaussian) {
     const double s = std::sqrt(-2.0 * std::log(value_at_margin));
     return std::exp(-0.5 * (d * s) * (d * s));
+  }
+  if (sigmoid == Sigmoid::long_tail) {
+    const double s = std::sqrt(1.0 / value_at_margin - 1.0);
+    return 1.0 / ((d * s) * (d * s) + 1.0);
   }
   const double s = std::sqrt(1.0 - value_at_margin);
   const double v = 1.0 - (d * s) * (d * s);

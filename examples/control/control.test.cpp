@@ -2,7 +2,9 @@
 // Sanity tests of the Box2D models against independent physics.
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -10,6 +12,7 @@
 #include "cartpole.hpp"
 #include "lunar_lander.hpp"
 #include "reacher.hpp"
+#include "swimmer.hpp"
 
 using control::Cartpole;
 using control::LunarLander;
@@ -192,4 +195,119 @@ TEST_CASE("Acrobot: undamped swing keeps its energy, the elbow motor works, targ
   for (int k = 0; k < 10; ++k) ts = a.step(push);
   CHECK(ts.observation(5) > 0.5);  // elbow velocity
   CHECK(ts.reward < 0.1);
+}
+
+// ---- Swimmer ----------------------------------------------------------------------------
+
+namespace {
+using control::Swimmer6;
+// An open-loop travelling wave down the body: joint i lags joint i-1 by a fixed phase.
+hympo::Action<Swimmer6::action_space> wave(int t) {
+  hympo::Action<Swimmer6::action_space> a;
+  for (int i = 0; i < Swimmer6::joints; ++i)
+    a.continuous(i) = static_cast<float>(std::sin(2 * std::numbers::pi * (t * Swimmer6::dt / 1.0 - i / 5.0)));
+  return a;
+}
+double distance(b2Vec2 a, b2Vec2 b) { return std::hypot(a.x - b.x, a.y - b.y); }
+}  // namespace
+
+TEST_CASE("Swimmer: internal torques alone cannot move the centre of mass; the fluid makes the wave swim", "[control]") {
+  const std::array<double, 5> straight{};
+  // Without fluid the motors are internal forces: the chain starts at rest, so its linear
+  // momentum stays zero and its centre of mass stays where it was (up to float round-off).
+  Swimmer6 dry(0.0);
+  dry.reset_to(0.3, straight, 1, 1);
+  const b2Vec2 c0 = dry.centre_of_mass();
+  double worst_p = 0;
+  for (int t = 0; t < 200; ++t) {
+    dry.step(wave(t));
+    const b2Vec2 p = dry.linear_momentum();
+    worst_p = std::max(worst_p, static_cast<double>(p.Length()));
+  }
+  INFO("dry: centre of mass moved " << distance(dry.centre_of_mass(), c0) << " m, worst |p| " << worst_p);
+  CHECK(distance(dry.centre_of_mass(), c0) < 2e-3);
+  CHECK(worst_p < 1e-6);  // 6 x 0.01 kg: |p| 1e-6 is a mean speed of 1.7e-5 m/s
+  // In the fluid the same wave swims: the centre of mass travels more than 0.1 m in 6 s.
+  Swimmer6 wet;
+  wet.reset_to(0.3, straight, 1, 1);
+  const b2Vec2 w0 = wet.centre_of_mass();
+  for (int t = 0; t < 200; ++t) wet.step(wave(t));
+  const double moved = distance(wet.centre_of_mass(), w0);
+  INFO("wet: centre of mass moved " << moved << " m in 6 s");
+  CHECK(moved > 0.1);
+}
+
+TEST_CASE("Swimmer: the fluid brings a coasting swimmer to rest, anisotropically", "[control]") {
+  // A straight swimmer pushed sideways loses speed much faster than one pushed along its
+  // axis: the lateral drag coefficient 2 rho r_y r_z is 50 times the axial one 2 rho r_x r_z.
+  // With quadratic drag alone, v(t) = v0 / (1 + k v0 t / m) per segment.
+  const std::array<double, 5> straight{};
+  hympo::Action<Swimmer6::action_space> zero;
+  auto speed_after = [&](b2Vec2 v0, int steps) {
+    Swimmer6 s;
+    s.reset_to(0.0, straight, 5, 5);  // heading 0: the body lies along y
+    s.push(v0);
+    const double e0 = s.kinetic_energy();
+    double prev = e0;
+    bool monotone = true;
+    for (int t = 0; t < steps; ++t) {
+      s.step(zero);
+      monotone = monotone && s.kinetic_energy() <= prev + 1e-12;
+      prev = s.kinetic_energy();
+    }
+    CHECK(monotone);
+    return s.linear_momentum().Length() / (6 * Swimmer6::segment_mass);
+  };
+  const double lateral = speed_after(b2Vec2(0.1f, 0.0f), 10), axial = speed_after(b2Vec2(0.0f, 0.1f), 10);
+  const double t = 10 * Swimmer6::dt, m = Swimmer6::segment_mass;
+  const double k_lat = 2 * Swimmer6::density * Swimmer6::half_y * Swimmer6::half_z;
+  const double k_ax = 2 * Swimmer6::density * Swimmer6::half_x * Swimmer6::half_z;
+  const double lat_expected = 0.1 / (1 + k_lat * 0.1 * t / m), ax_expected = 0.1 / (1 + k_ax * 0.1 * t / m);
+  INFO("lateral " << lateral << " (analytic " << lat_expected << "), axial " << axial << " (analytic " << ax_expected << ")");
+  CHECK(std::abs(lateral - lat_expected) / lat_expected < 0.02);
+  CHECK(std::abs(axial - ax_expected) / ax_expected < 0.02);
+  CHECK(lateral < 0.2 * axial);
+}
+
+TEST_CASE("Swimmer: joint limits hold, reward and observation follow dm_control", "[control]") {
+  Swimmer6 s;
+  const std::array<double, 5> straight{};
+  // Heading 0: the head's front end at (0, -0.05), the nose 1 cm ahead of it at (0, -0.06).
+  s.reset_to(0.0, straight, 0.0, -0.06 - 0.05);  // the nose 5 cm inside the target's radius
+  CHECK(s.reward() == Approx(1.0).margin(1e-6));
+  s.reset_to(0.0, straight, 0.0, -0.06 - 0.6);  // radius 0.1 + margin 0.5 from the nose
+  CHECK(s.reward() == Approx(0.1).epsilon(1e-4));
+  hympo::Action<Swimmer6::action_space> full;
+  for (int i = 0; i < Swimmer6::joints; ++i) full.continuous(i) = 1.0f;
+  double worst = 0;
+  hympo::TimeStep ts;
+  for (int t = 0; t < 100; ++t) {
+    ts = s.step(full);
+    for (int i = 0; i < Swimmer6::joints; ++i) worst = std::max(worst, std::abs(s.joint_angle(i)));
+  }
+  INFO("worst joint angle " << worst << " rad, limit " << Swimmer6::joint_limit);
+  CHECK(worst > 0.9 * Swimmer6::joint_limit);  // full torque does reach the limit
+  CHECK(worst < Swimmer6::joint_limit + 0.05);  // Box2D's angular slop is 2 degrees
+  REQUIRE(ts.observation.size() == Swimmer6::observation_dims);
+  for (int i = 0; i < Swimmer6::joints; ++i) CHECK(ts.observation(i) == Approx(s.joint_angle(i)).margin(1e-6));
+  CHECK(std::hypot(ts.observation(5), ts.observation(6)) == Approx(s.nose_distance()).epsilon(1e-4));
+  hympo::Action<Swimmer6::action_space> bad;
+  bad.continuous(2) = std::numeric_limits<float>::quiet_NaN();
+  CHECK_THROWS_AS(s.step(bad), hympo::EnvironmentError);
+}
+
+TEST_CASE("Swimmer: the same seed gives the same episodes", "[control]") {
+  auto run = [](std::uint64_t seed) {
+    Swimmer6 s;
+    hympo::Rng rng(seed);
+    s.reset(rng);
+    for (int t = 0; t < 20; ++t) s.step(wave(t));
+    s.reset(rng);  // a new world: nothing of the first episode (warm starts, velocities) is left
+    hympo::VectorX last;
+    for (int t = 0; t < 50; ++t) last = s.step(wave(t)).observation;
+    return last;
+  };
+  const hympo::VectorX a = run(4), b = run(4), c = run(5);
+  CHECK(a == b);
+  CHECK(a != c);
 }

@@ -16,7 +16,7 @@
 namespace control {
 
 struct RunArgs {
-  std::string task;     ///< cartpole-swingup, cartpole-balance, acrobot-swingup, reacher-easy, lunar-lander
+  std::string task;     ///< cartpole-swingup, cartpole-balance, acrobot-swingup, reacher-easy, swimmer6, lunar-lander
   std::string variant;  ///< continuous, hybrid, discrete, bins<K>, argmax<K>, attention, repeat
   std::uint64_t seed = 1;
   std::int64_t steps = 100000;
@@ -97,5 +97,6 @@ RunResult run_cartpole_argmax(const RunArgs& args);
 RunResult run_lander(const RunArgs& args);
 RunResult run_reacher(const RunArgs& args);
 RunResult run_acrobot(const RunArgs& args);
+RunResult run_swimmer(const RunArgs& args);
 
 }  // namespace control

@@ -10,9 +10,10 @@
 //
 // Variants: continuous (MPO), discrete / hybrid (Discretize<..., 3>), bins3..bins61,
 // argmax3..argmax61 (ArgmaxRelax<Discretize<..., K>>), repeat (ActOrRepeat); for the reacher
-// also hybrid (wrist discretized) and attention (ActionAttention); the acrobot has continuous,
-// discrete and repeat; for the lunar lander: hybrid
-// (native), argmax, repeat. Groups: comparison, bins, argmax.
+// also hybrid (wrist discretized) and attention (ActionAttention); swimmer6 has continuous,
+// hybrid (last two motors discretized), attention and repeat; the acrobot has continuous,
+// discrete and repeat; for the lunar lander: hybrid (native), argmax, repeat. Groups:
+// comparison, bins, argmax.
 #include <CLI/CLI.hpp>
 #include <hympo/hympo.hpp>
 #include <nlohmann/json.hpp>
@@ -53,7 +54,7 @@ std::vector<std::string> split(const std::string& s) {
 }
 
 std::vector<std::string> expand(const std::string& task, const std::vector<std::string>& names) {
-  const bool lander = task == "lunar-lander", reacher = task == "reacher-easy";
+  const bool lander = task == "lunar-lander", reacher = task == "reacher-easy", swimmer = task == "swimmer6";
   std::vector<std::string> v;
   auto add = [&](const std::string& x) {
     if (std::find(v.begin(), v.end(), x) == v.end()) v.push_back(x);
@@ -62,6 +63,7 @@ std::vector<std::string> expand(const std::string& task, const std::vector<std::
     if (n == "comparison") {
       if (lander) add("hybrid");
       else if (reacher) for (const char* x : {"continuous", "hybrid", "discrete"}) add(x);
+      else if (swimmer) for (const char* x : {"continuous", "hybrid"}) add(x);
       else for (const char* x : {"continuous", "discrete"}) add(x);
     } else if (n == "bins") {
       for (const char* x : {"bins3", "bins11", "bins21", "bins61"}) add(x);
@@ -79,6 +81,7 @@ RunResult dispatch(const RunArgs& a) {
   if (a.task == "lunar-lander") return control::run_lander(a);
   if (a.task == "reacher-easy") return control::run_reacher(a);
   if (a.task == "acrobot-swingup") return control::run_acrobot(a);
+  if (a.task == "swimmer6") return control::run_swimmer(a);
   if (a.variant.rfind("bins", 0) == 0 && a.task.rfind("cartpole", 0) == 0) return control::run_cartpole_bins(a);
   if (a.variant.rfind("argmax", 0) == 0 && a.task.rfind("cartpole", 0) == 0) return control::run_cartpole_argmax(a);
   return control::run_cartpole(a);
@@ -137,8 +140,8 @@ int main(int argc, char** argv) {
     std::uint64_t seed = 0;
     int jobs = 2, eval_episodes = 5, final_episodes = 20;  // periodic / final evaluation episodes
     bool quick = false;
-    app.add_option("--task", task, "cartpole-swingup, cartpole-balance, acrobot-swingup, reacher-easy or lunar-lander")
-        ->check(CLI::IsMember({"cartpole-swingup", "cartpole-balance", "acrobot-swingup", "reacher-easy", "lunar-lander"}))
+    app.add_option("--task", task, "cartpole-swingup, cartpole-balance, acrobot-swingup, reacher-easy, swimmer6 or lunar-lander")
+        ->check(CLI::IsMember({"cartpole-swingup", "cartpole-balance", "acrobot-swingup", "reacher-easy", "swimmer6", "lunar-lander"}))
         ->capture_default_str();
     app.add_option("--experiments", experiments, "comma list of groups (comparison, bins, argmax) and variants")
         ->capture_default_str();
