@@ -41,6 +41,34 @@ else()
   message(STATUS "hympo: Box2D not found (Debian: libbox2d-dev); hympo_validate skipped")
 endif()
 
+# ODE robot tasks (Debian: libode-dev; no CMake config, so pkg-config). -ffp-contract=off keeps
+# ODE examples reproducible across -march (FMA contraction in our code changed grasp results).
+find_package(PkgConfig QUIET)
+if(PKG_CONFIG_FOUND)
+  pkg_check_modules(ODE QUIET IMPORTED_TARGET ode)
+endif()
+if(ODE_FOUND)
+  hympo_example(hympo_furuta furuta/main.cpp)
+  target_link_libraries(hympo_furuta PRIVATE PkgConfig::ODE Threads::Threads)
+  target_compile_options(hympo_furuta PRIVATE -ffp-contract=off)
+  if(HYMPO_BUILD_TESTS)
+    find_package(Catch2 2 REQUIRED)
+    include(Catch)
+    add_executable(test_furuta furuta/furuta.test.cpp $<TARGET_OBJECTS:hympo_test_main>)
+    target_link_libraries(test_furuta PRIVATE hympo::hympo Catch2::Catch2 PkgConfig::ODE Threads::Threads)
+    hympo_target_defaults(test_furuta)
+    target_compile_options(test_furuta PRIVATE -ffp-contract=off)
+    catch_discover_tests(test_furuta TEST_PREFIX "furuta: ")
+    add_test(NAME "example: hympo_furuta runs, writes --out, ends with a JSON line"
+             COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_furuta> -DCONFIG=${PROJECT_SOURCE_DIR}/tests/data/pendulum_tiny.json
+                     -DOUT=${CMAKE_CURRENT_BINARY_DIR}/furuta_out -DSUBDIR=furuta-shaped
+                     "-DFILES=curves.csv;config.json;result.json;results.md" "-DEXTRA=--task furuta-shaped --experiments repeat --jobs 1"
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/check_example.cmake)
+  endif()
+else()
+  message(STATUS "hympo: ODE not found (Debian: libode-dev); the Furuta, arm-lift and peg-in-hole examples skipped")
+endif()
+
 if(HYMPO_BUILD_TESTS)
   # The example conventions, checked by ctest: --config overrides, --out files, last stdout line
   # is one JSON object with the required keys; a typo in a config file is an error naming it.

@@ -42,6 +42,7 @@ struct SweepSpec {
   std::int64_t default_steps = 300000, default_eval_every = 10000;
   std::string quick_help;
   std::string quick_experiments;  ///< empty: keep --experiments
+  std::string quick_task;         ///< empty: keep --task
   std::int64_t quick_steps = 20000, quick_eval_every = 5000;
   hympo::AgentConfig base = hympo::AgentConfig::small();
   std::function<std::vector<std::string>(const std::string& task, const std::vector<std::string>& names)> expand;
@@ -143,6 +144,7 @@ inline int run_sweep(int argc, char** argv, const SweepSpec& spec) {
     if (quick) {
       if (app.count("--steps") == 0) steps = spec.quick_steps;
       if (app.count("--experiments") == 0 && !spec.quick_experiments.empty()) experiments = spec.quick_experiments;
+      if (app.count("--task") == 0 && !spec.quick_task.empty()) task = spec.quick_task;
       if (app.count("--seeds") == 0 && app.count("--seed") == 0) seeds_arg = "1";
       if (app.count("--eval-every") == 0) eval_every = spec.quick_eval_every;
       if (app.count("--eval-episodes") == 0) final_episodes = 5;
