@@ -51,6 +51,9 @@ if(ODE_FOUND)
   hympo_example(hympo_furuta furuta/main.cpp)
   target_link_libraries(hympo_furuta PRIVATE PkgConfig::ODE Threads::Threads)
   target_compile_options(hympo_furuta PRIVATE -ffp-contract=off)
+  hympo_example(hympo_arm_lift arm_lift/main.cpp)
+  target_link_libraries(hympo_arm_lift PRIVATE PkgConfig::ODE Threads::Threads)
+  target_compile_options(hympo_arm_lift PRIVATE -ffp-contract=off)
   if(HYMPO_BUILD_TESTS)
     find_package(Catch2 2 REQUIRED)
     include(Catch)
@@ -59,6 +62,16 @@ if(ODE_FOUND)
     hympo_target_defaults(test_furuta)
     target_compile_options(test_furuta PRIVATE -ffp-contract=off)
     catch_discover_tests(test_furuta TEST_PREFIX "furuta: ")
+    add_executable(test_arm_lift arm_lift/arm_lift.test.cpp $<TARGET_OBJECTS:hympo_test_main>)
+    target_link_libraries(test_arm_lift PRIVATE hympo::hympo Catch2::Catch2 PkgConfig::ODE)
+    hympo_target_defaults(test_arm_lift)
+    target_compile_options(test_arm_lift PRIVATE -ffp-contract=off)
+    catch_discover_tests(test_arm_lift TEST_PREFIX "arm_lift: ")
+    add_test(NAME "example: hympo_arm_lift runs, writes --out, ends with a JSON line"
+             COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_arm_lift> -DCONFIG=${PROJECT_SOURCE_DIR}/tests/data/pendulum_tiny.json
+                     -DOUT=${CMAKE_CURRENT_BINARY_DIR}/arm_lift_out -DSUBDIR=arm-lift
+                     "-DFILES=curves.csv;config.json;result.json;results.md" "-DEXTRA=--experiments both --jobs 1"
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/check_example.cmake)
     add_test(NAME "example: hympo_furuta runs, writes --out, ends with a JSON line"
              COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_furuta> -DCONFIG=${PROJECT_SOURCE_DIR}/tests/data/pendulum_tiny.json
                      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/furuta_out -DSUBDIR=furuta-shaped

@@ -1,0 +1,82 @@
+// SPDX-License-Identifier: Apache-2.0
+// The arm-lift model: a scripted grasp lifts and holds the cube (and the wrist sensor reads its
+// weight), pushing into the floor trips the force limit, the reward terms, determinism.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "arm_lift.hpp"
+
+using arm_lift::ArmLift;
+
+namespace {
+hympo::Action<ArmLift::action_space> cmd(double vx, double vy, double vz, double yaw, double grip) {
+  hympo::Action<ArmLift::action_space> a;
+  a.continuous << static_cast<float>(vx), static_cast<float>(vy), static_cast<float>(vz), static_cast<float>(yaw),
+      static_cast<float>(grip);
+  return a;
+}
+}  // namespace
+
+TEST_CASE("ArmLift: a scripted descend-close-lift holds the cube, and the wrist reads its weight", "[arm_lift]") {
+  ArmLift env;
+  // The hand 15 cm above the cube's centre line, aligned with it, gripper open.
+  env.reset_to({0.02, -0.01, 0.17}, 0.0, 0.08, {0.02, -0.01, 0}, 0.0);
+  CHECK(env.reward() > 0);
+  CHECK_FALSE(env.grasp());
+  hympo::TimeStep ts;
+  // Descend until the pinch point is at the cube's centre (0.07 m/s = 3.5 mm per step).
+  int k = 0;
+  while (env.pinch().z > 0.025 + 0.002 && k++ < 200) ts = env.step(cmd(0, 0, -1, 0, 1));
+  REQUIRE(ts.type != hympo::StepType::last);
+  const double reach_before = env.reach_reward();
+  CHECK(reach_before > 0.95);
+  for (int i = 0; i < 20; ++i) ts = env.step(cmd(0, 0, 0, 0, -1));  // close: 1 s
+  CHECK(env.grasp());
+  CHECK(env.opening() == Approx(0.05).margin(0.003));  // stopped by the 5 cm cube
+  for (int i = 0; i < 40; ++i) ts = env.step(cmd(0, 0, 1, 0, -1));  // lift 14 cm
+  for (int i = 0; i < 40; ++i) ts = env.step(cmd(0, 0, 0, 0, -1));  // hold 2 s
+  REQUIRE(ts.type == hympo::StepType::mid);
+  INFO("cube bottom at " << env.cube_height() << " m, wrist Fz " << env.wrist_force().z << " N");
+  CHECK(env.cube_height() > 0.12);
+  CHECK(env.grasp());
+  // Holding, the flange carries the cube's weight on top of the tared tool weight.
+  CHECK(env.wrist_force().z == Approx(env.params().cube_mass * 9.81).margin(0.1));
+  CHECK(env.reward() > 0.9);  // reach ~1, grasp 1, lift ~0.9
+  CHECK(env.lift_reward() == Approx(robot::tanh_reward(env.cube_height() - 0.15, 0.15)));
+}
+
+TEST_CASE("ArmLift: pushing into the floor exceeds the 15 N force limit and ends the episode", "[arm_lift]") {
+  ArmLift env;
+  env.reset_to({-0.06, 0.06, 0.12}, 0.0, 0.08, {0.05, -0.05, 0}, 0.0);
+  hympo::TimeStep ts;
+  int k = 0;
+  do ts = env.step(cmd(0, 0, -1, 0, 0));
+  while (ts.type == hympo::StepType::mid && ++k < 300);
+  INFO("ended after " << k << " steps, hand at z " << env.hand().z);
+  CHECK(ts.type == hympo::StepType::last);
+  CHECK(ts.discount == 0.0);
+  CHECK(k < 100);  // long before the 600-step limit
+}
+
+TEST_CASE("ArmLift: episodes are reproducible, observations finite, bad actions rejected", "[arm_lift]") {
+  auto run = [](std::uint64_t seed) {
+    ArmLift env;
+    hympo::Rng rng(seed);
+    hympo::TimeStep ts = env.reset(rng);
+    REQUIRE(ts.observation.size() == ArmLift::observation_dims);
+    hympo::VectorX sum = ts.observation;
+    for (int t = 0; t < 60 && ts.type != hympo::StepType::last; ++t) {
+      ts = env.step(cmd(std::sin(0.3 * t), std::cos(0.2 * t), -0.3, 0.5, t % 20 < 10 ? 1 : -1));
+      REQUIRE(ts.observation.allFinite());
+      sum += ts.observation;
+    }
+    return sum;
+  };
+  CHECK(run(7) == run(7));
+  CHECK(run(7) != run(8));
+  ArmLift env;
+  hympo::Rng rng(1);
+  env.reset(rng);
+  CHECK_THROWS_AS(env.step(cmd(std::nan(""), 0, 0, 0, 0)), hympo::EnvironmentError);
+}

@@ -1,0 +1,271 @@
+// SPDX-License-Identifier: Apache-2.0
+// A Sawyer-like Cartesian-velocity end effector in ODE for the arm-lift and peg-in-hole tasks,
+// wired as ../shared/notes/physics-engines.md sections 4 and appendix B measured it:
+//  - a 0.2 kg flange body (no geometry) driven by an LMotor on 3 global axes (the commanded
+//    Cartesian velocity, FMax 100 N) and a user-mode AMotor that holds it upright and turns it
+//    about the vertical at the commanded yaw rate (FMax 10 N m): the robot's Cartesian velocity
+//    controller with finite force, not a kinematic body;
+//  - a tool (the palm with two fingers, or a peg) fixed to the flange with joint feedback: the
+//    wrist force/torque sensor, tared at reset;
+//  - velocity set-points ramped over the physics steps of a control period (an unramped
+//    0.07 m/s stop gave 16-34 N wrist spikes, ramped at most 1.7 N);
+//  - contacts: soft (kp 1e6 N/m, kd 1e3 N s/m as ERP/CFM for the physics step), mu 1,
+//    Approx1; static-static pairs, jointed pairs and finger-finger pairs are skipped.
+// The robot's reach is a box: a command that would leave it is cut on that axis.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <vector>
+
+#include "ode_world.hpp"
+
+namespace robot {
+
+struct Vec3 {
+  double x = 0, y = 0, z = 0;
+};
+
+/// Contact surface for physics step h from a spring-damper (notes section 2.4).
+inline void soft_contact(dContact& c, double h, double mu = 1.0, double kp = 1e6, double kd = 1e3) {
+  c.surface.mode = dContactSoftERP | dContactSoftCFM | dContactApprox1;
+  c.surface.mu = mu;
+  c.surface.soft_erp = h * kp / (h * kp + kd);
+  c.surface.soft_cfm = 1.0 / (h * kp + kd);
+}
+
+/// The scene's ODE objects: world, collision space, contact group, and the near callback's
+/// bookkeeping (which tool bodies touched which object in the last physics step).
+class Scene {
+ public:
+  Scene() = default;
+  Scene(const Scene&) = delete;
+  Scene& operator=(const Scene&) = delete;
+  ~Scene() { destroy(); }
+
+  dWorldID create(double gravity = 9.81) {
+    destroy();
+    const dWorldID w = world_.create();
+    dWorldSetGravity(w, 0, 0, -gravity);
+    dWorldSetCFM(w, 1e-6);  // a harmless margin against redundant rows (notes 2.4); set before joints
+    dWorldSetContactSurfaceLayer(w, 0.0005);
+    dWorldSetContactMaxCorrectingVel(w, 0.5);
+    space_ = dHashSpaceCreate(nullptr);
+    contacts_ = dJointGroupCreate(0);
+    ground_ = dCreatePlane(space_, 0, 0, 1, 0);
+    ignored_.clear();
+    watched_ = nullptr;
+    touchers_.clear();
+    touched_.clear();
+    return w;
+  }
+  void destroy() {
+    if (contacts_) dJointGroupDestroy(contacts_);
+    if (space_) dSpaceDestroy(space_);  // destroys its geoms
+    contacts_ = nullptr;
+    space_ = nullptr;
+    world_.destroy();
+  }
+  /// After an ODE error: the world is abandoned, collision objects freed.
+  void poison() {
+    if (contacts_) dJointGroupDestroy(contacts_);
+    if (space_) dSpaceDestroy(space_);
+    contacts_ = nullptr;
+    space_ = nullptr;
+    world_.poison();
+  }
+  explicit operator bool() const { return static_cast<bool>(world_); }
+  dWorldID world() const { return world_.id(); }
+  dSpaceID space() const { return space_; }
+  dGeomID ground() const { return ground_; }
+
+  /// Pairs that never collide (e.g. the two fingers: redundant constraints, LCP errors).
+  void ignore_pair(dBodyID a, dBodyID b) { ignored_.push_back({a, b}); }
+  /// Bodies whose contacts with `watched` are recorded per physics step.
+  void watch(dBodyID watched, std::vector<dBodyID> touchers) {
+    watched_ = watched;
+    touchers_ = std::move(touchers);
+    touched_.assign(touchers_.size(), false);
+  }
+  bool touched(std::size_t i) const { return touched_[i]; }
+
+  /// One physics step of h: collide, step, clear contacts. Throws ode_support::OdeError.
+  void step(double h) {
+    h_ = h;
+    std::fill(touched_.begin(), touched_.end(), false);
+    dSpaceCollide(space_, this, &Scene::near);
+    try {
+      world_.step(h);
+    } catch (...) {  // world_ poisoned itself; free the collision objects too
+      if (contacts_) dJointGroupDestroy(contacts_);
+      if (space_) dSpaceDestroy(space_);
+      contacts_ = nullptr;
+      space_ = nullptr;
+      throw;
+    }
+    dJointGroupEmpty(contacts_);
+  }
+
+ private:
+  static void near(void* data, dGeomID o1, dGeomID o2) {
+    auto* s = static_cast<Scene*>(data);
+    const dBodyID b1 = dGeomGetBody(o1), b2 = dGeomGetBody(o2);
+    if (!b1 && !b2) return;  // static vs static (basket walls vs ground)
+    if (b1 && b2 && dAreConnectedExcluding(b1, b2, dJointTypeContact)) return;  // jointed
+    for (const auto& [a, b] : s->ignored_)
+      if ((b1 == a && b2 == b) || (b1 == b && b2 == a)) return;
+    dContact c[4];
+    const int n = dCollide(o1, o2, 4, &c[0].geom, sizeof(dContact));
+    if (n > 0 && s->watched_ && (b1 == s->watched_ || b2 == s->watched_)) {
+      const dBodyID other = b1 == s->watched_ ? b2 : b1;
+      for (std::size_t i = 0; i < s->touchers_.size(); ++i)
+        if (other == s->touchers_[i]) s->touched_[i] = true;
+    }
+    for (int i = 0; i < n; ++i) {
+      soft_contact(c[i], s->h_);
+      dJointAttach(dJointCreateContact(s->world_.id(), s->contacts_, &c[i]), b1, b2);
+    }
+  }
+
+  ode_support::World world_;
+  dSpaceID space_ = nullptr;
+  dJointGroupID contacts_ = nullptr;
+  dGeomID ground_ = nullptr;
+  double h_ = 0.005;
+  std::vector<std::array<dBodyID, 2>> ignored_;
+  dBodyID watched_ = nullptr;
+  std::vector<dBodyID> touchers_;
+  std::vector<bool> touched_;
+};
+
+/// The flange with its Cartesian velocity and orientation motors and the wrist sensor joint.
+class Flange {
+ public:
+  static constexpr double mass = 0.2;
+  Vec3 reach_lo{-0.15, -0.15, 0.02}, reach_hi{0.15, 0.15, 0.35};
+
+  /// Creates the flange at `p` with heading `yaw`; `tool` is fixed to it through the sensor.
+  void build(dWorldID w, Vec3 p, double yaw, dBodyID tool) {
+    body_ = dBodyCreate(w);
+    dMass m;
+    dMassSetSphereTotal(&m, mass, 0.03);
+    dBodySetMass(body_, &m);
+    dBodySetPosition(body_, p.x, p.y, p.z);
+    dMatrix3 R;
+    dRFromAxisAndAngle(R, 0, 0, 1, yaw);
+    dBodySetRotation(body_, R);
+    yaw_target_ = yaw;
+    lmotor_ = dJointCreateLMotor(w, nullptr);
+    dJointAttach(lmotor_, body_, nullptr);
+    dJointSetLMotorNumAxes(lmotor_, 3);
+    dJointSetLMotorAxis(lmotor_, 0, 0, 1, 0, 0);
+    dJointSetLMotorAxis(lmotor_, 1, 0, 0, 1, 0);
+    dJointSetLMotorAxis(lmotor_, 2, 0, 0, 0, 1);
+    for (int p_ : {dParamFMax, dParamFMax2, dParamFMax3}) dJointSetLMotorParam(lmotor_, p_, 100.0);
+    amotor_ = dJointCreateAMotor(w, nullptr);
+    dJointAttach(amotor_, body_, nullptr);
+    dJointSetAMotorMode(amotor_, dAMotorUser);
+    dJointSetAMotorNumAxes(amotor_, 3);
+    dJointSetAMotorAxis(amotor_, 0, 0, 1, 0, 0);
+    dJointSetAMotorAxis(amotor_, 1, 0, 0, 1, 0);
+    dJointSetAMotorAxis(amotor_, 2, 0, 0, 0, 1);
+    for (int p_ : {dParamFMax, dParamFMax2, dParamFMax3}) dJointSetAMotorParam(amotor_, p_, 10.0);
+    sensor_ = dJointCreateFixed(w, nullptr);
+    dJointAttach(sensor_, body_, tool);
+    dJointSetFixed(sensor_);
+    dJointSetFeedback(sensor_, &feedback_);
+    from_ = to_ = {};
+    yaw_rate_from_ = yaw_rate_to_ = 0;
+    tare_ = {};
+  }
+
+  /// The next control period's command (m/s, rad/s); the set-point is ramped to it.
+  void command(Vec3 v, double yaw_rate) {
+    from_ = to_;
+    yaw_rate_from_ = yaw_rate_to_;
+    const dReal* p = dBodyGetPosition(body_);
+    auto cut = [](double v_, double x, double lo, double hi) { return (x <= lo && v_ < 0) || (x >= hi && v_ > 0) ? 0.0 : v_; };
+    to_ = {cut(v.x, p[0], reach_lo.x, reach_hi.x), cut(v.y, p[1], reach_lo.y, reach_hi.y), cut(v.z, p[2], reach_lo.z, reach_hi.z)};
+    yaw_rate_to_ = yaw_rate;
+  }
+
+  /// Motor set-points for physics step k of n in the control period (k = 1..n).
+  void apply(int k, int n, double h) {
+    const double f = static_cast<double>(k) / n;
+    dJointSetLMotorParam(lmotor_, dParamVel, from_.x + f * (to_.x - from_.x));
+    dJointSetLMotorParam(lmotor_, dParamVel2, from_.y + f * (to_.y - from_.y));
+    dJointSetLMotorParam(lmotor_, dParamVel3, from_.z + f * (to_.z - from_.z));
+    const double yaw_rate = yaw_rate_from_ + f * (yaw_rate_to_ - yaw_rate_from_);
+    yaw_target_ += yaw_rate * h;
+    // Orientation error q_err = q q_target^-1 (world frame); drive its vector part to zero
+    // (gain 20 /s) on top of the commanded yaw rate.
+    const dReal* q = dBodyGetQuaternion(body_);  // w, x, y, z
+    const double cw = std::cos(yaw_target_ / 2), sz = std::sin(yaw_target_ / 2);
+    // q * conj(t) with t = (cw, 0, 0, sz)
+    const double ew = q[0] * cw + q[3] * sz, ex = q[1] * cw - q[2] * sz, ey = q[2] * cw + q[1] * sz,
+                 ez = q[3] * cw - q[0] * sz;
+    const double sgn = ew < 0 ? -1.0 : 1.0, k_ = 20.0;
+    dJointSetAMotorParam(amotor_, dParamVel, -k_ * 2 * sgn * ex);
+    dJointSetAMotorParam(amotor_, dParamVel2, -k_ * 2 * sgn * ey);
+    dJointSetAMotorParam(amotor_, dParamVel3, yaw_rate - k_ * 2 * sgn * ez);
+  }
+
+  /// Force on the tool from the flange (N), world frame, minus the tare.
+  Vec3 force() const { return {feedback_.f2[0] - tare_.x, feedback_.f2[1] - tare_.y, feedback_.f2[2] - tare_.z}; }
+  Vec3 torque() const { return {feedback_.t2[0] - tare_t_.x, feedback_.t2[1] - tare_t_.y, feedback_.t2[2] - tare_t_.z}; }
+  void tare() {
+    tare_ = {feedback_.f2[0], feedback_.f2[1], feedback_.f2[2]};
+    tare_t_ = {feedback_.t2[0], feedback_.t2[1], feedback_.t2[2]};
+  }
+  Vec3 position() const {
+    const dReal* p = dBodyGetPosition(body_);
+    return {p[0], p[1], p[2]};
+  }
+  Vec3 velocity() const {
+    const dReal* v = dBodyGetLinearVel(body_);
+    return {v[0], v[1], v[2]};
+  }
+  double yaw() const {
+    const dReal* R = dBodyGetRotation(body_);
+    return std::atan2(R[4], R[0]);
+  }
+  dBodyID body() const { return body_; }
+
+ private:
+  dBodyID body_ = nullptr;
+  dJointID lmotor_ = nullptr, amotor_ = nullptr, sensor_ = nullptr;
+  dJointFeedback feedback_{};
+  Vec3 from_, to_, tare_, tare_t_;
+  double yaw_rate_from_ = 0, yaw_rate_to_ = 0, yaw_target_ = 0;
+};
+
+/// A static box in the scene (basket walls, the peg block).
+inline dGeomID static_box(dSpaceID space, Vec3 size, Vec3 centre, double tilt_axis_x = 0, double tilt_axis_y = 0,
+                          double tilt = 0) {
+  const dGeomID g = dCreateBox(space, size.x, size.y, size.z);
+  dGeomSetPosition(g, centre.x, centre.y, centre.z);
+  if (tilt != 0) {
+    dMatrix3 R;
+    dRFromAxisAndAngle(R, tilt_axis_x, tilt_axis_y, 0, tilt);
+    dGeomSetRotation(g, R);
+  }
+  return g;
+}
+
+inline bool finite_body(dBodyID b) {
+  const dReal* x = dBodyGetPosition(b);
+  const dReal* v = dBodyGetLinearVel(b);
+  const dReal* w = dBodyGetAngularVel(b);
+  for (int i = 0; i < 3; ++i)
+    if (!std::isfinite(x[i]) || !std::isfinite(v[i]) || !std::isfinite(w[i])) return false;
+  return true;
+}
+
+/// 1 - tanh^2(atanh(sqrt(0.95)) / scale * |d|): 1 at d = 0, 0.05 at |d| = scale (the paper's
+/// reach, lift and Furuta r_pos terms).
+inline double tanh_reward(double d, double scale) {
+  const double t = std::tanh(std::atanh(std::sqrt(0.95)) / scale * std::abs(d));
+  return 1.0 - t * t;
+}
+
+}  // namespace robot
