@@ -54,6 +54,9 @@ if(ODE_FOUND)
   hympo_example(hympo_arm_lift arm_lift/main.cpp)
   target_link_libraries(hympo_arm_lift PRIVATE PkgConfig::ODE Threads::Threads)
   target_compile_options(hympo_arm_lift PRIVATE -ffp-contract=off)
+  hympo_example(hympo_peg_in_hole peg_in_hole/main.cpp)
+  target_link_libraries(hympo_peg_in_hole PRIVATE PkgConfig::ODE Threads::Threads)
+  target_compile_options(hympo_peg_in_hole PRIVATE -ffp-contract=off)
   if(HYMPO_BUILD_TESTS)
     find_package(Catch2 2 REQUIRED)
     include(Catch)
@@ -71,6 +74,16 @@ if(ODE_FOUND)
              COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_arm_lift> -DCONFIG=${PROJECT_SOURCE_DIR}/tests/data/pendulum_tiny.json
                      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/arm_lift_out -DSUBDIR=arm-lift
                      "-DFILES=curves.csv;config.json;result.json;results.md" "-DEXTRA=--experiments both --jobs 1"
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/check_example.cmake)
+    add_executable(test_peg_in_hole peg_in_hole/peg_in_hole.test.cpp $<TARGET_OBJECTS:hympo_test_main>)
+    target_link_libraries(test_peg_in_hole PRIVATE hympo::hympo Catch2::Catch2 PkgConfig::ODE)
+    hympo_target_defaults(test_peg_in_hole)
+    target_compile_options(test_peg_in_hole PRIVATE -ffp-contract=off)
+    catch_discover_tests(test_peg_in_hole TEST_PREFIX "peg: ")
+    add_test(NAME "example: hympo_peg_in_hole runs, writes --out, ends with a JSON line"
+             COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_peg_in_hole> -DCONFIG=${PROJECT_SOURCE_DIR}/tests/data/pendulum_tiny.json
+                     -DOUT=${CMAKE_CURRENT_BINARY_DIR}/peg_out -DSUBDIR=peg-in-hole
+                     "-DFILES=curves.csv;config.json;result.json;results.md" "-DEXTRA=--experiments hybrid --jobs 1"
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/check_example.cmake)
     add_test(NAME "example: hympo_furuta runs, writes --out, ends with a JSON line"
              COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_furuta> -DCONFIG=${PROJECT_SOURCE_DIR}/tests/data/pendulum_tiny.json

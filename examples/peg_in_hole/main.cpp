@@ -1,0 +1,74 @@
+// SPDX-License-Identifier: Apache-2.0
+// hympo_peg_in_hole: the paper's peg-in-hole experiment (section 5.3.3): Hybrid MPO choosing
+// between a coarse (0.07 m/s) and a fine (0.01 m/s) Cartesian velocity mode each step
+// (ModeSelect<PegInHole, 2>) against MPO with the coarse mode only and with the fine mode only.
+// After training each agent runs the paper's evaluation: 100 episodes of 200 steps with the
+// policy mean, counting successes (full reward at least once) and early terminations (wrist
+// force over 15 N); they go into results.md and the JSON line's "metrics".
+//
+//   hympo_peg_in_hole --seeds 1,2,3 --steps 200000 --jobs 2
+//   hympo_peg_in_hole --quick     (the three agents, seed 1, 20k steps)
+#include <string>
+#include <vector>
+
+#include "../common/sweep.hpp"
+#include "peg_in_hole.hpp"
+
+namespace {
+
+using peg_in_hole::PegInHole;
+
+std::vector<std::string> expand(const std::string&, const std::vector<std::string>& names) {
+  std::vector<std::string> v;
+  for (const auto& n : names) {
+    if (n == "comparison") v.insert(v.end(), {"hybrid", "coarse", "fine"});
+    else v.push_back(n);
+  }
+  return v;
+}
+
+struct Protocol {
+  std::uint64_t seed;
+  template <class Agent, class Env>
+  void operator()(Agent& agent, Env& env, hympo_examples::RunResult& r) const {
+    const peg_in_hole::Evaluation e = peg_in_hole::evaluate_protocol(agent, env, seed);
+    r.metrics["successes"] = e.successes;
+    r.metrics["early_terminations"] = e.early_terminations;
+    r.metrics["mean_return_200"] = e.mean_return;
+    // How often the hybrid agent's policy picks the fine mode (last evaluation episode).
+    for (const auto& [k, x] : hympo::episode_stats_of(env)) r.metrics[k] = x;
+  }
+};
+
+hympo_examples::RunResult dispatch(const hympo_examples::RunArgs& a) {
+  using hympo_examples::run_experiment;
+  const Protocol protocol{1000003 * a.seed + 17};  // its own stream, the same for every agent of a seed
+  if (a.variant == "hybrid")
+    return run_experiment(hympo::ModeSelect<PegInHole, 2>(PegInHole{}, {1.0, 1.0 / 7.0}), a, protocol);
+  if (a.variant == "coarse") return run_experiment(PegInHole{}, a, protocol);
+  if (a.variant == "fine") {
+    peg_in_hole::Params p;
+    p.max_speed = 0.01;
+    return run_experiment(PegInHole{p}, a, protocol);
+  }
+  throw hympo::ConfigError("hympo_peg_in_hole: variant \"" + a.variant + "\" is not hybrid, coarse or fine");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  hympo_examples::SweepSpec spec;
+  spec.program = "hympo_peg_in_hole";
+  spec.description = "peg-in-hole: coarse/fine mode selection vs coarse-only vs fine-only (ODE)";
+  spec.tasks = {"peg-in-hole"};
+  spec.default_out = "out/peg_in_hole";
+  spec.default_steps = 200000;
+  spec.default_eval_every = 20000;
+  spec.quick_help = "the three agents, seed 1, 20k steps (a few minutes)";
+  spec.base.warmup_steps = 2000;
+  spec.expand = expand;
+  spec.dispatch = dispatch;
+  spec.group_of = [](const std::string&) { return std::string("comparison"); };
+  spec.before_threads = [] { ode_support::init(); };
+  return hympo_examples::run_sweep(argc, argv, spec);
+}

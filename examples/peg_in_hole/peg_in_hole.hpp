@@ -1,0 +1,206 @@
+// SPDX-License-Identifier: Apache-2.0
+// Peg-in-hole with a Cartesian-velocity arm (the paper's section 5.3.3 "Peg-in-Hole with
+// Coarse and Fine Control Modes") in ODE, with the flange and wrist sensor of ../ode/gripper.hpp.
+//
+// From the paper: Cartesian velocity control; a coarse mode of 0.07 m/s and a fine mode of
+// 0.01 m/s; 20 Hz; episodes end early when the wrist force exceeds 15 N on any axis; the
+// insertion is measured from the known, fixed position of the hole, with no observation of it;
+// evaluation: 100 episodes of 200 steps with the policy mean, success = full reward at least
+// once, early terminations counted.
+// Our choices: a square peg of 20 mm x 20 mm x 60 mm (0.1 kg) held rigidly by the flange; a
+// square hole of 22 mm (1 mm clearance per side, no chamfer), 30 mm deep, in a 20 x 20 cm block
+// whose top is 5 cm above the floor, centred at the origin; the peg's tip starts 3-6 cm above
+// the block within +-4 cm of the hole's axis. The notes measured with this geometry that an
+// offset within the clearance inserts, and one beyond it is blocked on the top face with more
+// than 100 N. Reward, with d the distance from the peg's tip to the goal point 20 mm deep on
+// the hole's axis: 1 when d < 2 mm, else 1 - tanh^2(atanh(sqrt 0.95) / 0.1 d).
+// Observation: the tip's position (3), the flange velocity / max speed (3), the wrist force / 15 N
+// (3) and torque (3). Physics: dWorldStep, 25 steps of 2 ms per control step (QuickStep let the
+// peg tunnel through the block's edge in the notes' tests).
+#pragma once
+
+#include <hympo/hympo.hpp>
+
+#include <cmath>
+#include <string>
+
+#include "../ode/gripper.hpp"
+
+namespace peg_in_hole {
+
+struct Params {
+  double max_speed = 0.07;  ///< command u = 1 (m/s); ModeSelect scales it, the fine-only agent uses 0.01
+  double peg_side = 0.020, peg_length = 0.060, peg_mass = 0.1;
+  double clearance = 0.001, hole_depth = 0.030, block_top = 0.05;
+  double goal_depth = 0.020, goal_tolerance = 0.002;
+  double force_limit = 15.0;
+  double physics_dt = 0.002;
+  int substeps = 25;
+  int episode_steps = 600;
+};
+
+class PegInHole {
+ public:
+  using action_space = hympo::Continuous<3>;
+  static constexpr double dt = 0.05;
+  static constexpr int observation_dims = 12;
+
+  explicit PegInHole(Params p = {}) : p_(p) {}
+  PegInHole(const PegInHole& o) : p_(o.p_) {}  // a copy starts unbuilt
+  PegInHole& operator=(const PegInHole& o) {
+    p_ = o.p_;
+    scene_.destroy();
+    return *this;
+  }
+  const Params& params() const { return p_; }
+
+  hympo::EnvSpec spec() const {
+    hympo::EnvSpec s;
+    s.name = "peg-in-hole";
+    s.observation_dims = observation_dims;
+    s.action_low = hympo::VectorX::Constant(3, -1);
+    s.action_high = hympo::VectorX::Constant(3, 1);
+    return s;
+  }
+
+  hympo::TimeStep reset(hympo::Rng& rng) {
+    return reset_to({rng.uniform(-0.04, 0.04), rng.uniform(-0.04, 0.04), p_.block_top + rng.uniform(0.03, 0.06)});
+  }
+
+  /// The peg's tip placed directly (tests).
+  hympo::TimeStep reset_to(robot::Vec3 tip) {
+    build(tip);
+    t_ = 0;
+    hympo::Action<action_space> hold;
+    physics(hold);  // settle one control period, then tare the wrist sensor
+    flange_.tare();
+    return {hympo::StepType::first, 0.0, 1.0, observation()};
+  }
+
+  hympo::TimeStep step(const hympo::Action<action_space>& a) {
+    if (!scene_) throw hympo::EnvironmentError("peg-in-hole: step() before reset() (or after an ODE error)");
+    for (int i = 0; i < 3; ++i)
+      if (!std::isfinite(a.continuous(i)))
+        throw hympo::EnvironmentError("peg-in-hole: action " + std::to_string(i) + " is NaN or inf");
+    physics(a);
+    ++t_;
+    const double r = reward();
+    if (over_force()) return {hympo::StepType::last, r, 0.0, observation()};
+    return {t_ >= p_.episode_steps ? hympo::StepType::last : hympo::StepType::mid, r, 1.0, observation()};
+  }
+
+  bool over_force() const {
+    const robot::Vec3 f = flange_.force();
+    return std::abs(f.x) > p_.force_limit || std::abs(f.y) > p_.force_limit || std::abs(f.z) > p_.force_limit;
+  }
+  robot::Vec3 tip() const {
+    dVector3 w;
+    dBodyGetRelPointPos(peg_, 0, 0, -p_.peg_length / 2, w);
+    return {w[0], w[1], w[2]};
+  }
+  double goal_distance() const {
+    const robot::Vec3 t = tip();
+    const double gz = p_.block_top - p_.goal_depth;
+    return std::sqrt(t.x * t.x + t.y * t.y + (t.z - gz) * (t.z - gz));
+  }
+  /// How far the tip is below the block's top (m; negative above it).
+  double depth() const { return p_.block_top - tip().z; }
+  double reward() const {
+    const double d = goal_distance();
+    return d < p_.goal_tolerance ? 1.0 : robot::tanh_reward(d, 0.1);
+  }
+  robot::Vec3 wrist_force() const { return flange_.force(); }
+
+ private:
+  void build(robot::Vec3 tip) {
+    const dWorldID w = scene_.create();
+    const dSpaceID s = scene_.space();
+    // Block with a square hole: a base under the hole and four walls around it.
+    const double hole = p_.peg_side + 2 * p_.clearance, outer = 0.20, bottom = p_.block_top - p_.hole_depth;
+    robot::static_box(s, {outer, outer, bottom}, {0, 0, bottom / 2});
+    const double wall = (outer - hole) / 2, zc = bottom + p_.hole_depth / 2;
+    robot::static_box(s, {wall, outer, p_.hole_depth}, {hole / 2 + wall / 2, 0, zc});
+    robot::static_box(s, {wall, outer, p_.hole_depth}, {-hole / 2 - wall / 2, 0, zc});
+    robot::static_box(s, {hole, wall, p_.hole_depth}, {0, hole / 2 + wall / 2, zc});
+    robot::static_box(s, {hole, wall, p_.hole_depth}, {0, -hole / 2 - wall / 2, zc});
+    // Peg, held by the flange at its top.
+    peg_ = dBodyCreate(w);
+    dMass m;
+    dMassSetBoxTotal(&m, p_.peg_mass, p_.peg_side, p_.peg_side, p_.peg_length);
+    dBodySetMass(peg_, &m);
+    dBodySetPosition(peg_, tip.x, tip.y, tip.z + p_.peg_length / 2);
+    dGeomSetBody(dCreateBox(s, p_.peg_side, p_.peg_side, p_.peg_length), peg_);
+    flange_.reach_lo = {-0.10, -0.10, 0.0};
+    flange_.reach_hi = {0.10, 0.10, 0.25};
+    flange_.build(w, {tip.x, tip.y, tip.z + p_.peg_length}, 0.0, peg_);
+  }
+
+  void physics(const hympo::Action<action_space>& a) {
+    auto clip = [](float x) { return std::fmin(std::fmax(static_cast<double>(x), -1.0), 1.0); };
+    flange_.command({clip(a.continuous(0)) * p_.max_speed, clip(a.continuous(1)) * p_.max_speed,
+                     clip(a.continuous(2)) * p_.max_speed},
+                    0.0);
+    try {
+      for (int k = 1; k <= p_.substeps; ++k) {
+        flange_.apply(k, p_.substeps, p_.physics_dt);
+        scene_.step(p_.physics_dt);
+      }
+    } catch (const ode_support::OdeError& e) {
+      throw hympo::EnvironmentError(std::string("peg-in-hole: ") + e.what() + " (the world is rebuilt on reset)");
+    }
+    for (dBodyID b : {peg_, flange_.body()})
+      if (!robot::finite_body(b)) {
+        scene_.poison();
+        throw hympo::EnvironmentError("peg-in-hole: the simulated state became NaN or inf (the world is rebuilt on reset)");
+      }
+  }
+
+  hympo::VectorX observation() const {
+    hympo::VectorX o(observation_dims);
+    const robot::Vec3 t = tip(), v = flange_.velocity(), f = flange_.force(), tq = flange_.torque();
+    const double values[observation_dims] = {t.x, t.y, t.z, v.x / 0.07, v.y / 0.07, v.z / 0.07,
+                                             f.x / p_.force_limit, f.y / p_.force_limit, f.z / p_.force_limit,
+                                             tq.x, tq.y, tq.z};
+    for (int i = 0; i < observation_dims; ++i) o(i) = static_cast<float>(values[i]);
+    return o;
+  }
+
+  Params p_;
+  robot::Scene scene_;
+  robot::Flange flange_;
+  dBodyID peg_ = nullptr;
+  int t_ = 0;
+};
+
+/// The paper's evaluation protocol on any environment over PegInHole (plain or ModeSelect):
+/// `episodes` episodes of `steps` steps with the policy mode; success = reward 1 at least once.
+struct Evaluation {
+  int episodes = 0, successes = 0, early_terminations = 0;
+  double mean_return = 0;
+};
+
+template <class Agent, class Env>
+Evaluation evaluate_protocol(Agent& agent, Env& env, std::uint64_t seed, int episodes = 100, int steps = 200) {
+  Evaluation e;
+  e.episodes = episodes;
+  hympo::Rng rng(seed);
+  double total = 0;
+  for (int k = 0; k < episodes; ++k) {
+    hympo::TimeStep ts = env.reset(rng);
+    bool success = false;
+    for (int t = 0; t < steps; ++t) {
+      ts = env.step(agent.act(ts.observation));
+      total += ts.reward;
+      success = success || ts.reward >= 1.0;
+      if (ts.last()) {
+        if (ts.discount == 0.0) ++e.early_terminations;
+        break;
+      }
+    }
+    if (success) ++e.successes;
+  }
+  e.mean_return = total / episodes;
+  return e;
+}
+
+}  // namespace peg_in_hole

@@ -1,0 +1,100 @@
+// SPDX-License-Identifier: Apache-2.0
+// The peg-in-hole model: an aligned peg inserts and earns the full reward; one offset beyond
+// the clearance is blocked on the block's top and trips the force limit; ModeSelect's modes
+// move it at the paper's two speeds; determinism.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <limits>
+
+#include "peg_in_hole.hpp"
+
+using peg_in_hole::Params;
+using peg_in_hole::PegInHole;
+
+namespace {
+hympo::Action<PegInHole::action_space> down(double u = -1) {
+  hympo::Action<PegInHole::action_space> a;
+  a.continuous << 0.0f, 0.0f, static_cast<float>(u);
+  return a;
+}
+Params fine() {
+  Params p;
+  p.max_speed = 0.01;
+  return p;
+}
+}  // namespace
+
+TEST_CASE("PegInHole: an aligned peg inserts and reaches the full reward", "[peg]") {
+  PegInHole env(fine());
+  env.reset_to({0.0003, 0.0, 0.055});  // 0.3 mm off the axis: within the 1 mm clearance
+  hympo::TimeStep ts;
+  int k = 0;
+  double worst = 0;
+  while (env.reward() < 1.0 && k++ < 200) {
+    ts = env.step(down());
+    worst = std::max(worst, std::abs(env.wrist_force().z));
+    REQUIRE(ts.type == hympo::StepType::mid);
+  }
+  INFO("depth " << env.depth() << " m after " << k << " steps, worst |Fz| " << worst << " N");
+  CHECK(env.reward() == 1.0);
+  CHECK(env.depth() > 0.017);
+  CHECK(worst < 15.0);
+}
+
+TEST_CASE("PegInHole: a peg offset beyond the clearance is blocked and trips the force limit", "[peg]") {
+  PegInHole env(fine());
+  env.reset_to({0.002, 0.0, 0.055});  // 2 mm off: the peg lands on the hole's edge
+  hympo::TimeStep ts;
+  int k = 0;
+  double deepest = -1;
+  do {
+    ts = env.step(down());
+    deepest = std::max(deepest, env.depth());
+  } while (ts.type == hympo::StepType::mid && ++k < 400);
+  INFO("deepest " << deepest << " m, ended after " << k << " steps");
+  CHECK(ts.type == hympo::StepType::last);
+  CHECK(ts.discount == 0.0);  // the force limit, not the time limit
+  CHECK(deepest < 0.001);
+  CHECK(env.reward() < 1.0);
+}
+
+TEST_CASE("PegInHole: ModeSelect's coarse and fine modes are the paper's 0.07 and 0.01 m/s", "[peg]") {
+  hympo::ModeSelect<PegInHole, 2> env(PegInHole{}, {1.0, 1.0 / 7.0});
+  hympo::Rng rng(2);
+  for (int mode : {0, 1}) {
+    env.reset(rng);
+    hympo::Action<hympo::ModeSelect<PegInHole, 2>::action_space> a;
+    a.continuous << 1.0f, 0.0f, 0.0f;
+    a.discrete[0] = mode;
+    for (int i = 0; i < 5; ++i) env.step(a);
+    const hympo::TimeStep ts = env.step(a);
+    INFO("mode " << mode);
+    CHECK(ts.observation(3) * 0.07 == Approx(mode == 0 ? 0.07 : 0.01).epsilon(0.02));
+  }
+}
+
+TEST_CASE("PegInHole: episodes are reproducible, bad actions rejected", "[peg]") {
+  auto run = [](std::uint64_t seed) {
+    PegInHole env;
+    hympo::Rng rng(seed);
+    hympo::TimeStep ts = env.reset(rng);
+    hympo::VectorX sum = ts.observation;
+    for (int t = 0; t < 40 && !ts.last(); ++t) {
+      hympo::Action<PegInHole::action_space> a;
+      a.continuous << static_cast<float>(std::sin(0.4 * t)), static_cast<float>(std::cos(0.3 * t)), -0.2f;
+      ts = env.step(a);
+      REQUIRE(ts.observation.allFinite());
+      sum += ts.observation;
+    }
+    return sum;
+  };
+  CHECK(run(3) == run(3));
+  CHECK(run(3) != run(4));
+  PegInHole env;
+  hympo::Rng rng(1);
+  env.reset(rng);
+  hympo::Action<PegInHole::action_space> bad;
+  bad.continuous(1) = std::numeric_limits<float>::infinity();
+  CHECK_THROWS_AS(env.step(bad), hympo::EnvironmentError);
+}
