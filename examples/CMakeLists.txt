@@ -95,6 +95,18 @@ else()
   message(STATUS "hympo: ODE not found (Debian: libode-dev); the Furuta, arm-lift and peg-in-hole examples skipped")
 endif()
 
+# Environment throughput of every model (needs both engines).
+if(box2d_FOUND AND ODE_FOUND)
+  hympo_example(hympo_env_bench env_bench.cpp)
+  target_link_libraries(hympo_env_bench PRIVATE box2d::box2d PkgConfig::ODE)
+  target_compile_options(hympo_env_bench PRIVATE -ffp-contract=off)
+  if(HYMPO_BUILD_TESTS)
+    add_test(NAME "example: hympo_env_bench measures every model" COMMAND hympo_env_bench --seconds 0.05)
+    set_tests_properties("example: hympo_env_bench measures every model" PROPERTIES
+                         PASS_REGULAR_EXPRESSION "\"peg-in-hole\":[0-9]")
+  endif()
+endif()
+
 if(HYMPO_BUILD_TESTS)
   # The example conventions, checked by ctest: --config overrides, --out files, last stdout line
   # is one JSON object with the required keys; a typo in a config file is an error naming it.
