@@ -114,6 +114,24 @@ if(HYMPO_BUILD_TESTS)
   add_test(NAME "example: hympo_pendulum runs, writes --out, ends with a JSON line"
            COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_pendulum> -DCONFIG=${data}/pendulum_tiny.json
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/pendulum_out -P ${CMAKE_CURRENT_SOURCE_DIR}/check_example.cmake)
+  # Checkpoints: --checkpoint-every writes <out>/checkpoint.hympo; --resume continues it to
+  # --steps in total; a file that is not a checkpoint is an error that says so.
+  add_test(NAME "example: hympo_pendulum writes a checkpoint"
+           COMMAND hympo_pendulum --steps 600 --eval-every 0 --eval-episodes 1 --config ${data}/pendulum_tiny.json
+                   --checkpoint-every 200 --out ${CMAKE_CURRENT_BINARY_DIR}/pendulum_ckpt)
+  set_tests_properties("example: hympo_pendulum writes a checkpoint" PROPERTIES FIXTURES_SETUP pendulum_ckpt)
+  add_test(NAME "example: hympo_pendulum resumes from its checkpoint to --steps in total"
+           COMMAND hympo_pendulum --resume ${CMAKE_CURRENT_BINARY_DIR}/pendulum_ckpt/checkpoint.hympo --steps 800
+                   --eval-every 0 --eval-episodes 1 --config ${data}/pendulum_tiny.json)
+  set_tests_properties("example: hympo_pendulum resumes from its checkpoint to --steps in total" PROPERTIES
+                       FIXTURES_REQUIRED pendulum_ckpt PASS_REGULAR_EXPRESSION "\"env_steps\":800.*\"resumed_at\":600")
+  add_test(NAME "example: hympo_pendulum --resume of a bad file exits non-zero"
+           COMMAND hympo_pendulum --resume ${data}/bad_key.json --steps 10)
+  set_tests_properties("example: hympo_pendulum --resume of a bad file exits non-zero" PROPERTIES WILL_FAIL TRUE)
+  add_test(NAME "example: hympo_pendulum --resume of a bad file says why"
+           COMMAND hympo_pendulum --resume ${data}/bad_key.json --steps 10)
+  set_tests_properties("example: hympo_pendulum --resume of a bad file says why" PROPERTIES
+                       PASS_REGULAR_EXPRESSION "not a hympo file")
   add_test(NAME "example: hympo_pendulum rejects an unknown config key"
            COMMAND hympo_pendulum --steps 10 --config ${data}/bad_key.json)
   set_tests_properties("example: hympo_pendulum rejects an unknown config key" PROPERTIES

@@ -32,6 +32,8 @@ struct Options {
   int periodic_eval_episodes = 10;
   bool threaded = false;
   double threshold = std::nan("");  ///< report the env steps of the first periodic eval >= this
+  std::int64_t checkpoint_every = 0;  ///< write <out>/checkpoint.hympo at episode ends every N env steps
+  std::string resume;                 ///< continue from this checkpoint up to --steps in total
 };
 
 inline void add_common_options(CLI::App& app, Options& o) {
@@ -49,6 +51,10 @@ inline void add_common_options(CLI::App& app, Options& o) {
   app.add_option("--periodic-eval-episodes", o.periodic_eval_episodes, "episodes per periodic evaluation")
       ->capture_default_str();
   app.add_flag("--threaded", o.threaded, "actor thread + learner thread (not bit-reproducible)");
+  app.add_option("--checkpoint-every", o.checkpoint_every,
+                 "write <out>/checkpoint.hympo at the first episode end after every N env steps (atomic)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--resume", o.resume, "continue training from this checkpoint up to --steps env steps in total");
 }
 
 /// Builds the config from the example's defaults, --config and the flags.
@@ -60,6 +66,11 @@ inline hympo::AgentConfig make_config(const Options& o, hympo::AgentConfig base)
   if (!o.out.empty()) {
     std::filesystem::create_directories(o.out);
     c.csv_path = (std::filesystem::path(o.out) / "curve.csv").string();
+  }
+  if (o.checkpoint_every > 0) {
+    if (o.out.empty()) throw hympo::ConfigError("--checkpoint-every needs --out (the checkpoint is <out>/checkpoint.hympo)");
+    c.checkpoint_every = o.checkpoint_every;
+    c.checkpoint_path = (std::filesystem::path(o.out) / "checkpoint.hympo").string();
   }
   c.validate();
   return c;
@@ -77,7 +88,12 @@ int run(const std::string& name, Env& env, Env& eval_env, const hympo::AgentConf
                name.c_str(), static_cast<unsigned long long>(o.seed), static_cast<long long>(o.steps),
                cfg.threaded ? "actor+learner threads" : "single thread", cfg.policy.hidden.size(),
                cfg.critic.hidden.size(), cfg.batch_size, cfg.replay.sequence_length);
-  hympo::Agent<Env> agent(env.spec(), cfg, o.seed);
+  // A new agent, or the one in --resume (its learning configuration must match this run's).
+  hympo::Agent<Env> agent = o.resume.empty() ? hympo::Agent<Env>(env.spec(), cfg, o.seed) : hympo::Agent<Env>::load(o.resume, &cfg);
+  const std::int64_t done = agent.total_env_steps();
+  if (!o.resume.empty())
+    std::fprintf(stderr, "[%s] resumed from %s at %lld env steps\n", name.c_str(), o.resume.c_str(), static_cast<long long>(done));
+  const std::int64_t to_go = o.steps > done ? o.steps - done : 0;
   std::optional<hympo::EvalInfo> first;
   struct Watch {
     double threshold;
@@ -86,14 +102,15 @@ int run(const std::string& name, Env& env, Env& eval_env, const hympo::AgentConf
       if (!first->has_value() && !std::isnan(threshold) && e.mean_return >= threshold) *first = e;
     }
   } watch{o.threshold, &first};
-  const hympo::TrainResult r = agent.train(env, eval_env, o.steps, watch);
+  const hympo::TrainResult r = agent.train(env, eval_env, to_go, watch);
   const double eval_return = agent.evaluate(eval_env, o.eval_episodes);
   nlohmann::json j = extra;
   j["example"] = name;
   j["seed"] = o.seed;
   j["eval_return"] = eval_return;
   j["eval_episodes"] = o.eval_episodes;
-  j["env_steps"] = r.env_steps;
+  j["env_steps"] = agent.total_env_steps();
+  if (!o.resume.empty()) j["resumed_at"] = done;
   j["learner_steps"] = r.learner_steps;
   j["episodes"] = r.episodes;
   j["wall_s"] = r.wall_s;
@@ -109,6 +126,7 @@ int run(const std::string& name, Env& env, Env& eval_env, const hympo::AgentConf
     j["first_env_steps_to_threshold"] = first ? nlohmann::json(first->env_steps) : nlohmann::json();
     j["first_wall_s_to_threshold"] = first ? nlohmann::json(first->wall_s) : nlohmann::json();
   }
+  if (o.checkpoint_every > 0) agent.save(cfg.checkpoint_path);  // the final state too
   if (!o.out.empty()) {
     std::ofstream f(std::filesystem::path(o.out) / "result.json");
     f << j.dump(2) << "\n";

@@ -40,6 +40,7 @@
 #include "hympo/core/rng.hpp"
 #include "hympo/core/types.hpp"
 #include "hympo/env/env.hpp"
+#include "hympo/io/checkpoint.hpp"
 #include "hympo/mpo/learner.hpp"
 #include "hympo/replay/replay.hpp"
 
@@ -188,9 +189,72 @@ class Agent {
   }
 
   Learner<Space, S>& learner() { return learner_; }
+  const Learner<Space, S>& learner() const { return learner_; }
   const SequenceReplay<Space, S>& replay() const { return replay_; }
   const AgentConfig& config() const { return cfg_; }
   const EnvSpec& spec() const { return spec_; }
+  /// Env steps taken by all train() calls of this agent (and of the run it was loaded from).
+  std::int64_t total_env_steps() const { return total_env_steps_; }
+
+  /// Writes everything needed to resume exactly (DESIGN section 7): the configuration, the
+  /// environment's spec and action-space signature, the learner (networks, targets, Adam
+  /// states, duals, RNG, counters), the acting policies, the replay contents, the rate
+  /// limiter, the agent's four RNG streams and its step count. Atomic: on failure IoError is
+  /// thrown and an existing file at `path` is left as it was.
+  ///
+  /// Resuming is exact for a checkpoint written between episodes: train(N) that ends at an
+  /// episode boundary (or a checkpoint_every save, always at one), save, load, train(M) gives
+  /// the same updates, returns and evaluations as the uninterrupted train(N + M), single-thread.
+  void save(const std::string& path) const {
+    io::Writer w;
+    w.str(space_signature<Space>());
+    w.template put<std::uint32_t>(sizeof(S));
+    io::put_spec(w, spec_);
+    io::put_config(w, cfg_);
+    learner_.save_state(w);
+    w.matrix(actor_policy_.params().value);
+    w.matrix(act_policy_.params().value);
+    replay_.save_state(w);
+    limiter_.save_state(w);
+    for (const Rng* g : {&env_rng_, &actor_rng_, &eval_rng_, &sample_rng_}) io::put_rng(w, *g);
+    w.template put<std::int64_t>(total_env_steps_);
+    io::atomic_write(path, io::seal(io::Kind::checkpoint, w.data()));
+  }
+
+  /// An agent restored from a checkpoint of save(). Throws CheckpointError when the file is
+  /// truncated, corrupt, of another format version, for another action space or scalar type,
+  /// and IoError when it cannot be read. With `run`, the run settings (evaluation, progress,
+  /// threading, checkpoint cadence and paths, CSV path) come from it; its learning fields must
+  /// equal the checkpoint's, else CheckpointError names the first that differs. Without `run`
+  /// the agent writes no files (no CSV, no checkpoints) until configured.
+  static Agent load(const std::string& path, const AgentConfig* run = nullptr) {
+    const std::string bytes = io::read_file(path);
+    io::Reader r(io::unseal(bytes, io::Kind::checkpoint, path), "checkpoint " + path);
+    const std::string sig = r.str("action space signature", 4096);
+    if (sig != space_signature<Space>())
+      r.fail("was written for action space \"" + sig + "\", this agent's is \"" + space_signature<Space>() + "\"");
+    if (r.template get<std::uint32_t>("scalar size") != sizeof(S)) r.fail("was written with another scalar type");
+    const EnvSpec spec = io::get_spec(r);
+    AgentConfig cfg = io::get_config(r);
+    if (run) cfg = io::merge_run_config(r, cfg, *run);
+    else cfg.checkpoint_every = 0;  // no paths are stored: without `run`, no files are written
+    try {
+      cfg.validate();
+    } catch (const ConfigError& e) {
+      r.fail(std::string("holds an invalid configuration: ") + e.what());
+    }
+    Agent a(spec, cfg, 0);
+    a.learner_.load_state(r);
+    r.matrix(a.actor_policy_.params().value, "actor policy parameters");
+    r.matrix(a.act_policy_.params().value, "evaluation policy parameters");
+    a.replay_.load_state(r);
+    a.limiter_.load_state(r);
+    for (Rng* g : {&a.env_rng_, &a.actor_rng_, &a.eval_rng_, &a.sample_rng_}) io::get_rng(r, *g);
+    a.total_env_steps_ = r.template get<std::int64_t>("env step count");
+    if (a.total_env_steps_ < 0) r.fail("negative env step count");
+    r.expect_end();
+    return a;
+  }
 
  private:
   static AgentConfig with_spec_prior(AgentConfig cfg, const EnvSpec& spec) {
@@ -239,7 +303,7 @@ class Agent {
     auto csv_row = [&](double eval_return) {
       if (!csv) return;
       const auto& s = r.last_stats;
-      csv << r.env_steps << ',' << r.learner_steps << ',' << r.episodes << ',' << prog.since(prog.start) << ','
+      csv << total_env_steps_ << ',' << learner_.steps() << ',' << r.episodes << ',' << prog.since(prog.start) << ','
           << r.train_return << ',' << eval_return << ',' << s.critic_loss << ',' << s.temperature << ','
           << s.kl_q_rel << ',' << s.kl_mean_rel << ',' << s.kl_std_rel << ',' << s.kl_discrete_rel << ','
           << s.std_min << ',' << s.std_max << ',' << s.q_mean << '\n';
@@ -258,7 +322,7 @@ class Agent {
     auto run_eval = [&]() -> bool {
       if (!eval_env) return false;
       EvalInfo e;
-      e.env_steps = r.env_steps;
+      e.env_steps = total_env_steps_;
       e.learner_steps = learner_.steps();
       e.mean_return = evaluate(*eval_env, cfg_.eval_episodes);
       e.wall_s = prog.since(prog.start);
@@ -305,14 +369,25 @@ class Agent {
   void train_single(Env& env, std::int64_t env_steps, TrainResult& r, FinishEpisode& finish_episode,
                     RunEval& run_eval, ProgressFn& progress, C&... cbs) {
     const std::int64_t per_step = static_cast<std::int64_t>(cfg_.batch_size * cfg_.replay.sequence_length);
-    TimeStep ts = env.reset(env_rng_);
-    validate_timestep(spec_, ts, total_env_steps_, true);
-    replay_.begin_episode(ts.observation);
+    // An episode starts at the top of the step that needs it, so that everything done after
+    // an episode's last step (learner updates, evaluation, a checkpoint) happens before the
+    // next reset: a run resumed from a checkpoint written there continues exactly as the
+    // uninterrupted run does.
+    TimeStep ts;
+    bool need_reset = true;
     EpisodeInfo ep;
     Action<Space, S> sampled;
     double budget = 0;
     bool stop = false;
+    const std::int64_t every = cfg_.checkpoint_every;
+    std::int64_t next_checkpoint = every > 0 ? (total_env_steps_ / every + 1) * every : 0;
     for (std::int64_t i = 0; i < env_steps && !stop; ++i) {
+      if (need_reset) {
+        ts = env.reset(env_rng_);
+        validate_timestep(spec_, ts, total_env_steps_, true);
+        replay_.begin_episode(ts.observation);
+        need_reset = false;
+      }
       double logp = 0;
       explore(ts.observation, sampled, logp);
       Action<Space, S> applied = sampled;
@@ -331,9 +406,7 @@ class Agent {
         ep.env_steps = r.env_steps;
         stop = finish_episode(ep) || stop;
         ep = EpisodeInfo{};
-        ts = env.reset(env_rng_);
-        validate_timestep(spec_, ts, total_env_steps_, true);
-        replay_.begin_episode(ts.observation);
+        need_reset = true;
       }
       if (total_env_steps_ >= cfg_.warmup_steps) {
         budget = std::min(budget + cfg_.updates_per_step, cfg_.updates_per_step + 1.0);
@@ -348,7 +421,11 @@ class Agent {
           stop = ((int(agent_detail::on_update(cbs, r.last_stats)) + ... + 0) > 0) || stop;
         }
       }
-      if (cfg_.eval_every > 0 && r.env_steps % cfg_.eval_every == 0) stop = run_eval() || stop;
+      if (cfg_.eval_every > 0 && total_env_steps_ % cfg_.eval_every == 0) stop = run_eval() || stop;
+      if (need_reset && every > 0 && total_env_steps_ >= next_checkpoint) {
+        save(cfg_.checkpoint_path);
+        next_checkpoint = (total_env_steps_ / every + 1) * every;
+      }
       progress(false);
     }
     r.stopped_by_callback = stop;

@@ -26,6 +26,7 @@
 #include "hympo/mpo/duals.hpp"
 #include "hympo/mpo/estep.hpp"
 #include "hympo/mpo/retrace.hpp"
+#include "hympo/io/binary.hpp"
 #include "hympo/networks/policy_network.hpp"
 #include "hympo/networks/q_network.hpp"
 #include "hympo/nn/adam.hpp"
@@ -225,6 +226,36 @@ class Learner {
     ++steps_;
     if (steps_ % cfg_.target_update_period == 0) sync_targets();
     return st;
+  }
+
+  /// Checkpoints: everything the next steps depend on: online and target networks, the three
+  /// Adam states, the duals, the sampling RNG and the step counter (W / R: io::Writer /
+  /// io::Reader). Loading needs a learner built with the same spec and configuration.
+  template <class W>
+  void save_state(W& w) const {
+    w.template put<std::int64_t>(steps_);
+    io::put_rng(w, rng_);
+    w.matrix(duals_raw_);
+    for (const auto* p : {&policy_.params(), &target_policy_.params()}) w.matrix(p->value);
+    for (const auto* p : {&critic_.params(), &target_critic_samples_.params(), &target_critic_replay_.params()})
+      w.matrix(p->value);
+    for (const auto* o : {&policy_opt_, &critic_opt_, &dual_opt_}) io::put_adam(w, *o);
+  }
+  template <class R>
+  void load_state(R& r) {
+    const auto steps = r.template get<std::int64_t>("learner steps");
+    if (steps < 0) r.fail("negative learner step count");
+    io::get_rng(r, rng_);
+    r.matrix(duals_raw_, "duals");
+    r.matrix(policy_.params().value, "policy parameters");
+    r.matrix(target_policy_.params().value, "target policy parameters");
+    r.matrix(critic_.params().value, "critic parameters");
+    r.matrix(target_critic_samples_.params().value, "target critic parameters");
+    r.matrix(target_critic_replay_.params().value, "target critic parameters (replay)");
+    io::get_adam(r, policy_opt_, "policy optimizer");
+    io::get_adam(r, critic_opt_, "critic optimizer");
+    io::get_adam(r, dual_opt_, "dual optimizer");
+    steps_ = steps;
   }
 
   /// Copies the online networks into the target networks.

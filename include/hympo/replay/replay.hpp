@@ -11,6 +11,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -117,6 +118,67 @@ class SequenceReplay {
     return episode_[idx(g)] == episode_[idx(g + len_)];
   }
 
+  /// Checkpoints: the whole storage and its counters (W / R: io::Writer / io::Reader). Loading
+  /// needs a replay of the same observation size, capacity and sequence length.
+  template <class W>
+  void save_state(W& w) const {
+    w.template put<std::int64_t>(obs_dims_);
+    w.template put<std::int64_t>(cap_);
+    w.template put<std::int64_t>(len_);
+    w.template put<std::int64_t>(head_);
+    w.template put<std::int64_t>(episode_id_);
+    w.template put<std::int64_t>(valid_);
+    w.template put<std::int64_t>(transitions_added_);
+    w.template put<std::uint8_t>(open_ ? 1 : 0);
+    // Only the slots in use: a fresh replay of capacity 1e6 holding 5000 transitions stays small.
+    const Index used = size();
+    w.matrix(obs_.leftCols(used));
+    w.matrix(cont_.leftCols(used));
+    w.matrix(disc_.leftCols(used));
+    w.matrix(reward_.leftCols(used));
+    w.matrix(discount_.leftCols(used));
+    w.matrix(logp_.leftCols(used));
+    w.bytes(episode_.data(), sizeof(std::int64_t) * static_cast<std::size_t>(used));
+  }
+  template <class R>
+  void load_state(R& r) {
+    const auto od = r.template get<std::int64_t>("replay observation size"), cap = r.template get<std::int64_t>("replay capacity"),
+               len = r.template get<std::int64_t>("replay sequence length");
+    if (od != obs_dims_ || cap != cap_ || len != len_)
+      r.fail("the replay was saved with observation size " + std::to_string(od) + ", capacity " + std::to_string(cap) +
+             ", sequence length " + std::to_string(len) + "; this agent has " + std::to_string(obs_dims_) + ", " +
+             std::to_string(cap_) + ", " + std::to_string(len_));
+    const auto head = r.template get<std::int64_t>("replay head"), ep = r.template get<std::int64_t>("replay episode id"),
+               valid = r.template get<std::int64_t>("replay valid"), added = r.template get<std::int64_t>("replay transitions");
+    const auto open = r.template get<std::uint8_t>("replay open");
+    if (head < 0 || valid < 0 || valid > head || added < 0 || ep < -1 || open > 1) r.fail("inconsistent replay counters");
+    const Index used = static_cast<Index>(head < cap_ ? head : cap_);
+    MatrixXT<S> o(obs_dims_, used);
+    Eigen::Matrix<S, Dc, Eigen::Dynamic> c(Dc, used);
+    Eigen::Matrix<int, Dd, Eigen::Dynamic> d(Dd, used);
+    RowVectorXT<S> rw(used), dc(used), lp(used);
+    r.matrix(o, "replay observations");
+    r.matrix(c, "replay continuous actions");
+    r.matrix(d, "replay discrete actions");
+    r.matrix(rw, "replay rewards");
+    r.matrix(dc, "replay discounts");
+    r.matrix(lp, "replay behaviour log-probs");
+    std::vector<std::int64_t> e(static_cast<std::size_t>(used));
+    r.bytes(e.data(), sizeof(std::int64_t) * e.size(), "replay episode ids");
+    head_ = head;
+    episode_id_ = ep;
+    valid_ = valid;
+    transitions_added_ = added;
+    open_ = open != 0;
+    obs_.leftCols(used) = o;
+    cont_.leftCols(used) = c;
+    disc_.leftCols(used) = d;
+    reward_.leftCols(used) = rw;
+    discount_.leftCols(used) = dc;
+    logp_.leftCols(used) = lp;
+    std::copy(e.begin(), e.end(), episode_.begin());
+  }
+
   /// Fills `out` with `batch` sequences sampled uniformly (with replacement) among the valid ones.
   void sample(Rng& rng, Index batch, SequenceBatch<Space, S>& out) const {
     if (valid_ <= 0) throw Error("SequenceReplay::sample: no complete sequence stored yet");
@@ -188,6 +250,19 @@ class RateLimiter {
     return static_cast<double>(samples_ + per_step) <= spi_ * static_cast<double>(inserts_);
   }
   void sampled(std::int64_t n) { samples_ += n; }
+  /// Checkpoints (W / R: io::Writer / io::Reader).
+  template <class W>
+  void save_state(W& w) const {
+    w.template put<std::int64_t>(inserts_);
+    w.template put<std::int64_t>(samples_);
+  }
+  template <class R>
+  void load_state(R& r) {
+    const auto ins = r.template get<std::int64_t>("limiter inserts"), smp = r.template get<std::int64_t>("limiter samples");
+    if (ins < 0 || smp < 0) r.fail("negative rate-limiter counts");
+    inserts_ = ins;
+    samples_ = smp;
+  }
   std::int64_t inserts() const { return inserts_; }
   std::int64_t samples() const { return samples_; }
   double ratio() const { return inserts_ ? static_cast<double>(samples_) / static_cast<double>(inserts_) : 0.0; }

@@ -1,0 +1,304 @@
+/// @file binary.hpp
+/// hympo's file container and its building blocks: a bounds-checked binary writer and reader,
+/// the FNV-1a 64 checksum, and an atomic file write (temporary file, fsync, rename, fsync of
+/// the directory), so that a failed or interrupted save leaves the previous file intact.
+///
+/// Container layout (little-endian host order; the header records the byte order):
+///   0  char[8]  magic "HYMPO\x01\x02\x03"
+///   8  u32      format version (kFormatVersion)
+///  12  u32      kind (Kind: checkpoint, policy)
+///  16  u32      0x01020304 (byte-order mark)
+///  20  u32      reserved (0)
+///  24  u64      payload size in bytes
+///  32  u64      FNV-1a 64 of the payload
+///  40  ...      payload
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <string_view>
+#include <type_traits>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "hympo/core/error.hpp"
+
+namespace hympo {
+
+/// A checkpoint or policy file that cannot be used: truncated, corrupt (checksum), of another
+/// format version, kind or action space, or with data inconsistent with the agent.
+class CheckpointError : public Error {
+ public:
+  using Error::Error;
+};
+
+/// A file-system operation failed (the message names the file and the system's reason).
+class IoError : public Error {
+ public:
+  using Error::Error;
+};
+
+namespace io {
+
+inline constexpr char kMagic[8] = {'H', 'Y', 'M', 'P', 'O', '\x01', '\x02', '\x03'};
+inline constexpr std::uint32_t kFormatVersion = 1;
+inline constexpr std::uint32_t kByteOrderMark = 0x01020304u;
+inline constexpr std::size_t kHeaderBytes = 40;
+
+enum class Kind : std::uint32_t { checkpoint = 1, policy = 2 };
+inline const char* kind_name(std::uint32_t k) {
+  return k == 1 ? "checkpoint" : k == 2 ? "policy" : "unknown";
+}
+
+/// FNV-1a, 64 bit.
+inline std::uint64_t fnv1a64(const char* data, std::size_t n, std::uint64_t h = 0xcbf29ce484222325ull) {
+  for (std::size_t i = 0; i < n; ++i) {
+    h ^= static_cast<unsigned char>(data[i]);
+    h *= 0x100000001b3ull;
+  }
+  return h;
+}
+
+/// Appends values to a byte string.
+class Writer {
+ public:
+  template <class T>
+    requires std::is_trivially_copyable_v<T>
+  void put(const T& v) {
+    bytes(&v, sizeof(T));
+  }
+  void bytes(const void* p, std::size_t n) {
+    if (n > 0) buf_.append(static_cast<const char*>(p), n);
+  }
+  void str(const std::string& s) {
+    put<std::uint64_t>(s.size());
+    bytes(s.data(), s.size());
+  }
+  /// rows, cols, then the coefficients in column-major order.
+  template <class Derived>
+  void matrix(const Eigen::DenseBase<Derived>& m) {
+    using T = typename Derived::Scalar;
+    put<std::int64_t>(m.rows());
+    put<std::int64_t>(m.cols());
+    put<std::uint32_t>(sizeof(T));
+    const Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic> tmp = m;  // plain, column-major
+    bytes(tmp.data(), sizeof(T) * static_cast<std::size_t>(tmp.size()));
+  }
+  const std::string& data() const { return buf_; }
+  std::string& data() { return buf_; }
+
+ private:
+  std::string buf_;
+};
+
+/// Reads values back, checking every length against what is left; errors name the file and
+/// the field being read.
+class Reader {
+ public:
+  Reader(std::string_view data, std::string context) : d_(data), ctx_(std::move(context)) {}
+
+  template <class T>
+    requires std::is_trivially_copyable_v<T>
+  T get(const char* field) {
+    T v;
+    bytes(&v, sizeof(T), field);
+    return v;
+  }
+  void bytes(void* p, std::size_t n, const char* field) {
+    if (n > d_.size() - pos_) fail(std::string("ends inside ") + field + " (truncated?)");
+    if (n == 0) return;
+    std::memcpy(p, d_.data() + pos_, n);
+    pos_ += n;
+  }
+  std::string str(const char* field, std::size_t max_len = 1 << 20) {
+    const auto n = get<std::uint64_t>(field);
+    if (n > max_len || n > d_.size() - pos_) fail(std::string(field) + " has an impossible length " + std::to_string(n));
+    std::string s(d_.data() + pos_, static_cast<std::size_t>(n));
+    pos_ += static_cast<std::size_t>(n);
+    return s;
+  }
+  /// Reads a matrix written by Writer::matrix into `m`, which must already have the expected
+  /// dimensions (the agent's layout): a file of another layout is an error, not a resize.
+  template <class M>
+  void matrix(M& m, const char* field) {
+    using T = typename M::Scalar;
+    const auto rows = get<std::int64_t>(field), cols = get<std::int64_t>(field);
+    const auto size = get<std::uint32_t>(field);
+    if (size != sizeof(T)) fail(std::string(field) + " is stored with " + std::to_string(size) + "-byte scalars, expected " + std::to_string(sizeof(T)));
+    if (rows != m.rows() || cols != m.cols())
+      fail(std::string(field) + " is " + std::to_string(rows) + " x " + std::to_string(cols) + ", expected " +
+           std::to_string(m.rows()) + " x " + std::to_string(m.cols()));
+    Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic> tmp(rows, cols);
+    bytes(tmp.data(), sizeof(T) * static_cast<std::size_t>(tmp.size()), field);
+    m = tmp;
+  }
+  /// Like matrix(), for a destination whose size comes from the file (bounded by `max_size`).
+  template <class M>
+  void matrix_resize(M& m, const char* field, std::int64_t max_size) {
+    using T = typename M::Scalar;
+    const auto rows = get<std::int64_t>(field), cols = get<std::int64_t>(field);
+    const auto size = get<std::uint32_t>(field);
+    if (size != sizeof(T)) fail(std::string(field) + " has the wrong scalar size");
+    if (rows < 0 || cols < 0 || (cols > 0 && rows > max_size / std::max<std::int64_t>(cols, 1)) || rows * cols > max_size)
+      fail(std::string(field) + " has impossible dimensions " + std::to_string(rows) + " x " + std::to_string(cols));
+    if ((M::RowsAtCompileTime != Eigen::Dynamic && rows != M::RowsAtCompileTime) ||
+        (M::ColsAtCompileTime != Eigen::Dynamic && cols != M::ColsAtCompileTime))
+      fail(std::string(field) + " does not have the fixed dimension of this build");
+    m.resize(rows, cols);
+    bytes(m.data(), sizeof(T) * static_cast<std::size_t>(rows * cols), field);
+  }
+  void expect_end() const {
+    if (pos_ != d_.size()) fail(std::to_string(d_.size() - pos_) + " unexpected bytes after the last field");
+  }
+  [[noreturn]] void fail(const std::string& what) const {
+    throw CheckpointError(ctx_ + ": " + what + " (at byte " + std::to_string(pos_) + ")");
+  }
+  const std::string& context() const { return ctx_; }
+
+ private:
+  std::string_view d_;
+  std::size_t pos_ = 0;
+  std::string ctx_;
+};
+
+/// An Rng's state, field by field (no padding bytes in the file).
+template <class W, class G>
+void put_rng(W& w, const G& rng) {
+  const auto& st = rng.state();
+  for (auto x : st.s) w.template put<std::uint64_t>(x);
+  w.template put<double>(st.spare);
+  w.template put<std::uint8_t>(st.has_spare ? 1 : 0);
+}
+template <class R, class G>
+void get_rng(R& r, G& rng) {
+  auto st = rng.state();
+  for (auto& x : st.s) x = r.template get<std::uint64_t>("rng state");
+  st.spare = r.template get<double>("rng spare");
+  const auto h = r.template get<std::uint8_t>("rng flag");
+  if (h > 1) r.fail("corrupt rng state");
+  st.has_spare = h != 0;
+  rng.set_state(st);
+}
+/// An Adam optimizer's moments and step count.
+template <class W, class A>
+void put_adam(W& w, const A& a) {
+  w.template put<std::int64_t>(a.steps());
+  w.matrix(a.first_moment());
+  w.matrix(a.second_moment());
+}
+template <class R, class A>
+void get_adam(R& r, A& a, const char* field) {
+  const auto t = r.template get<std::int64_t>(field);
+  if (t < 0) r.fail(std::string(field) + ": negative step count");
+  auto m = a.first_moment();
+  auto v = a.second_moment();
+  r.matrix(m, field);
+  r.matrix(v, field);
+  a.set_state(m, v, t);
+}
+
+/// Header + payload.
+inline std::string seal(Kind kind, const std::string& payload) {
+  Writer w;
+  w.bytes(kMagic, sizeof kMagic);
+  w.put<std::uint32_t>(kFormatVersion);
+  w.put<std::uint32_t>(static_cast<std::uint32_t>(kind));
+  w.put<std::uint32_t>(kByteOrderMark);
+  w.put<std::uint32_t>(0);
+  w.put<std::uint64_t>(payload.size());
+  w.put<std::uint64_t>(fnv1a64(payload.data(), payload.size()));
+  w.bytes(payload.data(), payload.size());
+  return std::move(w.data());
+}
+
+/// The payload of a sealed file, after checking magic, version, kind, size and checksum.
+inline std::string_view unseal(std::string_view file, Kind kind, const std::string& path) {
+  const std::string ctx = "hympo file " + path;
+  if (file.size() < kHeaderBytes)
+    throw CheckpointError(ctx + ": " + std::to_string(file.size()) + " bytes, shorter than the " +
+                          std::to_string(kHeaderBytes) + "-byte header (truncated or not a hympo file)");
+  if (std::memcmp(file.data(), kMagic, sizeof kMagic) != 0) throw CheckpointError(ctx + ": not a hympo file (bad magic)");
+  Reader r(file.substr(8, kHeaderBytes - 8), ctx);
+  const auto version = r.get<std::uint32_t>("version");
+  const auto k = r.get<std::uint32_t>("kind");
+  const auto bom = r.get<std::uint32_t>("byte order");
+  r.get<std::uint32_t>("reserved");
+  const auto size = r.get<std::uint64_t>("payload size");
+  const auto sum = r.get<std::uint64_t>("checksum");
+  if (bom != kByteOrderMark) throw CheckpointError(ctx + ": written on a machine of the other byte order");
+  if (version != kFormatVersion)
+    throw CheckpointError(ctx + ": format version " + std::to_string(version) + ", this hympo reads version " +
+                          std::to_string(kFormatVersion));
+  if (k != static_cast<std::uint32_t>(kind))
+    throw CheckpointError(ctx + ": is a " + kind_name(k) + " file, expected a " + kind_name(static_cast<std::uint32_t>(kind)) + " file");
+  if (size != file.size() - kHeaderBytes)
+    throw CheckpointError(ctx + ": payload of " + std::to_string(file.size() - kHeaderBytes) + " bytes, the header says " +
+                          std::to_string(size) + " (truncated or appended to)");
+  const std::string_view payload = file.substr(kHeaderBytes);
+  if (fnv1a64(payload.data(), payload.size()) != sum) throw CheckpointError(ctx + ": checksum mismatch (corrupt file)");
+  return payload;
+}
+
+/// Writes `bytes` to `path` atomically: a temporary file in the same directory, fsync, rename
+/// over `path`, fsync of the directory. On any failure the temporary file is removed, `path`
+/// is untouched and IoError names the step that failed.
+inline void atomic_write(const std::string& path, const std::string& bytes) {
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  const std::string tmp = (dir / ("." + target.filename().string() + ".tmp." + std::to_string(::getpid()))).string();
+  auto fail = [&](const std::string& what, int err) {
+    ::unlink(tmp.c_str());
+    throw IoError("saving " + path + ": " + what + ": " + std::strerror(err));
+  };
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw IoError("saving " + path + ": cannot create " + tmp + ": " + std::strerror(errno));
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const int e = errno;
+      ::close(fd);
+      fail("write", e);
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0) {
+    const int e = errno;
+    ::close(fd);
+    fail("fsync", e);
+  }
+  if (::close(fd) != 0) fail("close", errno);
+  if (::rename(tmp.c_str(), path.c_str()) != 0) fail("rename", errno);
+  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd >= 0) {
+    ::fsync(dfd);  // best effort: the rename is durable once the directory is
+    ::close(dfd);
+  }
+}
+
+/// The whole file; IoError when it cannot be read.
+inline std::string read_file(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw IoError("cannot open " + path + ": " + std::strerror(errno));
+  std::ostringstream ss;
+  ss << f.rdbuf();
+  if (f.bad()) throw IoError("cannot read " + path);
+  return std::move(ss).str();
+}
+
+}  // namespace io
+}  // namespace hympo

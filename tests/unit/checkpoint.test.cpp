@@ -1,0 +1,206 @@
+// SPDX-License-Identifier: Apache-2.0
+// Checkpoints: exact resume (bit-identical updates against an uninterrupted run), periodic
+// checkpoints inside train(), clear errors for truncated, corrupt, wrong-version, wrong-space
+// and mismatched-config files, atomic saves that survive SIGKILL at random moments.
+#include <catch2/catch.hpp>
+
+#include <hympo/hympo.hpp>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "toy_envs.hpp"
+
+using namespace hympo;
+namespace fs = std::filesystem;
+
+namespace {
+AgentConfig tiny() {
+  AgentConfig c = AgentConfig::small();
+  c.policy.hidden = {16, 16};
+  c.critic.hidden = {16, 16};
+  c.batch_size = 16;
+  c.warmup_steps = 100;
+  c.mpo.target_update_period = 30;
+  c.progress_seconds = 0;
+  c.replay.capacity = 5000;
+  return c;
+}
+struct Recorder {
+  std::vector<UpdateStats> stats;
+  std::vector<double> returns;
+  void on_update(const UpdateStats& s) { stats.push_back(s); }
+  void on_episode(const EpisodeInfo& e) { returns.push_back(e.episode_return); }
+};
+fs::path temp_dir() {
+  const fs::path d = fs::temp_directory_path() / ("hympo_ckpt_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d;
+}
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(f), {}};
+}
+void spit(const fs::path& p, const std::string& s) {
+  std::ofstream f(p, std::ios::binary);
+  f << s;
+}
+/// The same task with a continuous-only action space: another space signature.
+struct PointMassContinuous {
+  using action_space = Continuous<1>;
+  toy::PointMass inner;
+  EnvSpec spec() const { return inner.spec(); }
+  TimeStep reset(Rng& rng) { return inner.reset(rng); }
+  TimeStep step(const Action<action_space>& a) {
+    Action<toy::PointMass::action_space> b;
+    b.continuous = a.continuous;
+    b.discrete[0] = 1;
+    return inner.step(b);
+  }
+};
+}  // namespace
+
+TEST_CASE("Resume is exact: train(N), save, load, train(M) equals train(N + M)", "[checkpoint]") {
+  const fs::path dir = temp_dir(), file = dir / "a.hympo";
+  toy::PointMass env_a, env_b, eval_a, eval_b;
+  AgentConfig cfg = tiny();
+  cfg.eval_every = 80;
+  cfg.eval_episodes = 2;
+  Agent<toy::PointMass> uninterrupted(env_a.spec(), cfg, 9);
+  Recorder ra;
+  const TrainResult full = uninterrupted.train(env_a, eval_a, 640, ra);
+
+  Agent<toy::PointMass> first(env_b.spec(), cfg, 9);
+  first.train(env_b, eval_b, 320);  // 320 = 8 episodes of 40 steps: ends between episodes
+  first.save(file.string());
+  Agent<toy::PointMass> resumed = Agent<toy::PointMass>::load(file.string());
+  CHECK(resumed.total_env_steps() == 320);
+  Recorder rb;
+  const TrainResult rest = resumed.train(env_b, eval_b, 320, rb);
+
+  // 640 - 100 + 1 updates in all; the resumed run made the last 320 of them.
+  REQUIRE(ra.stats.size() == 541);
+  REQUIRE(rb.stats.size() == 320);
+  CHECK(std::vector<UpdateStats>(ra.stats.end() - 320, ra.stats.end()) == rb.stats);
+  CHECK(std::vector<double>(ra.returns.end() - 8, ra.returns.end()) == rb.returns);
+  CHECK(uninterrupted.learner().policy().params().value == resumed.learner().policy().params().value);
+  // Periodic evaluations at the same absolute env steps with the same results.
+  REQUIRE(full.evals.size() == 8);
+  REQUIRE(rest.evals.size() == 4);
+  for (int i = 0; i < 4; ++i) {
+    CHECK(rest.evals[static_cast<std::size_t>(i)].env_steps == full.evals[static_cast<std::size_t>(i + 4)].env_steps);
+    CHECK(rest.evals[static_cast<std::size_t>(i)].mean_return == full.evals[static_cast<std::size_t>(i + 4)].mean_return);
+  }
+  fs::remove_all(dir);
+}
+
+TEST_CASE("checkpoint_every writes at episode ends; resuming the last one finishes the run identically", "[checkpoint]") {
+  const fs::path dir = temp_dir(), file = dir / "periodic.hympo";
+  AgentConfig cfg = tiny();
+  cfg.checkpoint_every = 150;
+  cfg.checkpoint_path = file.string();
+  toy::PointMass env_a, env_b;
+  Agent<toy::PointMass> a(env_a.spec(), cfg, 4);
+  a.train(env_a, 500);
+  // Checkpoints at the first episode end at or after 150, 300, 450: steps 160, 320, 480.
+  Agent<toy::PointMass> b = Agent<toy::PointMass>::load(file.string());
+  CHECK(b.total_env_steps() == 480);
+  b.train(env_b, 20);
+  CHECK(a.learner().policy().params().value == b.learner().policy().params().value);
+  CHECK(a.learner().critic().params().value == b.learner().critic().params().value);
+  AgentConfig bad = tiny();
+  bad.checkpoint_every = 10;
+  CHECK_THROWS_WITH(bad.validate(), Catch::Contains("checkpoint_path is empty"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("Bad checkpoint files fail with an error that says what is wrong", "[checkpoint]") {
+  const fs::path dir = temp_dir(), good = dir / "good.hympo", bad = dir / "bad.hympo";
+  toy::PointMass env;
+  Agent<toy::PointMass> a(env.spec(), tiny(), 2);
+  a.train(env, 200);
+  a.save(good.string());
+  const std::string bytes = slurp(good);
+  REQUIRE(bytes.size() > 100);
+  using A = Agent<toy::PointMass>;
+  auto fails_with = [&](const std::string& content, const std::string& what) {
+    spit(bad, content);
+    CHECK_THROWS_AS(A::load(bad.string()), CheckpointError);
+    CHECK_THROWS_WITH(A::load(bad.string()), Catch::Contains(what));
+  };
+  fails_with(bytes.substr(0, bytes.size() - 7), "truncated");
+  fails_with(bytes.substr(0, 20), "shorter than the 40-byte header");
+  std::string flipped = bytes;
+  flipped[bytes.size() / 2] = static_cast<char>(flipped[bytes.size() / 2] ^ 0x10);
+  fails_with(flipped, "checksum mismatch");
+  std::string version = bytes;
+  version[8] = 7;  // format version 7
+  fails_with(version, "format version 7");
+  fails_with("not a checkpoint at all, just some text that is long enough for a header", "bad magic");
+  CHECK_THROWS_AS(A::load((dir / "missing.hympo").string()), IoError);
+  // Another action space: the same observation size and bounds, no discrete gear.
+  CHECK_THROWS_WITH(Agent<PointMassContinuous>::load(good.string()), Catch::Contains("action space"));
+  // A resumed run whose learning configuration differs is refused, naming the field; run
+  // settings may change.
+  AgentConfig other = tiny();
+  other.batch_size = 32;
+  CHECK_THROWS_WITH(A::load(good.string(), &other), Catch::Contains("batch_size"));
+  AgentConfig run = tiny();
+  run.eval_every = 1000;
+  run.progress_seconds = 5;
+  const A b = A::load(good.string(), &run);
+  CHECK(b.config().eval_every == 1000);
+  CHECK(b.config().batch_size == tiny().batch_size);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("A failed save leaves the previous checkpoint intact and no temporary file", "[checkpoint]") {
+  const fs::path dir = temp_dir(), file = dir / "keep.hympo";
+  toy::PointMass env;
+  Agent<toy::PointMass> a(env.spec(), tiny(), 2);
+  a.save(file.string());
+  const std::string before = slurp(file);
+  // The target is a non-empty directory: the rename fails after the data were written.
+  const fs::path blocker = dir / "blocker.hympo";
+  fs::create_directories(blocker / "x");
+  CHECK_THROWS_AS(a.save(blocker.string()), IoError);
+  CHECK_THROWS_WITH(a.save(blocker.string()), Catch::Contains("rename"));
+  CHECK(fs::is_directory(blocker / "x"));
+  CHECK_THROWS_AS(a.save((dir / "no" / "such" / "dir.hympo").string()), IoError);
+  for (const auto& e : fs::directory_iterator(dir)) CHECK(e.path().filename().string().find(".tmp.") == std::string::npos);
+  CHECK(slurp(file) == before);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("A process killed (SIGKILL) while saving always leaves a checkpoint that loads", "[checkpoint][kill]") {
+  const fs::path dir = temp_dir(), file = dir / "killed.hympo";
+  toy::PointMass env;
+  Agent<toy::PointMass> a(env.spec(), tiny(), 6);
+  a.train(env, 300);  // a replay with content: a file of some size
+  a.save(file.string());
+  for (int round = 0; round < 8; ++round) {
+    const pid_t pid = ::fork();
+    REQUIRE(pid >= 0);
+    if (pid == 0) {  // child: save over and over until killed
+      for (;;) a.save(file.string());
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(3 + 7 * round));
+    ::kill(pid, SIGKILL);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    CHECK(WIFSIGNALED(status));
+    const Agent<toy::PointMass> b = Agent<toy::PointMass>::load(file.string());
+    CHECK(b.total_env_steps() == 300);
+    CHECK(b.learner().policy().params().value == a.learner().policy().params().value);
+  }
+  fs::remove_all(dir);
+}
