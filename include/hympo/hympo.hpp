@@ -16,4 +16,5 @@
 #include "hympo/meta/meta.hpp"
 #include "hympo/replay/replay.hpp"
 #include "hympo/mpo/mpo.hpp"
+#include "hympo/io/policy.hpp"
 #include "hympo/agent/agent.hpp"

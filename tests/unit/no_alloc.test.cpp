@@ -181,3 +181,22 @@ TEST_CASE("Agent::act allocates nothing after the first call", "[no_alloc][agent
                 }));
   CHECK(count == 0);
 }
+
+TEST_CASE("PolicyRunner::act and ::sample allocate nothing, from the first call", "[no_alloc][policy]") {
+  toy::PointMass env;
+  AgentConfig c = AgentConfig::small();
+  c.replay.capacity = 1000;
+  Agent<toy::PointMass> agent(env.spec(), c, 1);
+  PolicyRunner<toy::PointMass::action_space> runner(agent.learner().policy(), env.spec());
+  VectorX obs(2);
+  obs << 0.3f, -0.1f;
+  Rng rng(3);
+  long count = -1;
+  CHECK_NOTHROW(count = allocations_during([&] {
+                  for (int i = 0; i < 5; ++i) {
+                    runner.act(obs);
+                    runner.sample(obs, rng);
+                  }
+                }));
+  CHECK(count == 0);
+}

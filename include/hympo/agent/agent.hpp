@@ -41,6 +41,7 @@
 #include "hympo/core/types.hpp"
 #include "hympo/env/env.hpp"
 #include "hympo/io/checkpoint.hpp"
+#include "hympo/io/policy.hpp"
 #include "hympo/mpo/learner.hpp"
 #include "hympo/replay/replay.hpp"
 
@@ -176,11 +177,19 @@ class Agent {
     return total / episodes;
   }
 
-  /// The policy mode at one observation, clipped to the bounds; allocation-free.
+  /// The policy mode at one observation, clipped to the bounds; allocation-free. A NaN or
+  /// infinite observation entry raises EnvironmentError.
   template <class Obs>
   Action<Space, S> act(const Obs& observation) {
-    hympo::detail::check_dim("Agent::act", "observation (size)", observation.size(), spec_.observation_dims);
-    obs_.col(0) = observation.template cast<S>();
+    hympo::detail::check_dim("Agent::act", "observation (size)", static_cast<long>(observation.size()),
+                             static_cast<long>(spec_.observation_dims));
+    for (Index i = 0; i < spec_.observation_dims; ++i) {  // element-wise: also for fixed-size inputs
+      const auto v = observation(i);
+      if (!std::isfinite(static_cast<double>(v)))
+        throw EnvironmentError(spec_.name + ": Agent::act: observation[" + std::to_string(i) + "] is " +
+                               std::to_string(static_cast<double>(v)));
+      obs_(i, 0) = static_cast<S>(v);
+    }
     act_policy_.forward(obs_, act_dist_);
     act_dist_.mode(act_batch_);
     Action<Space, S> a = act_batch_.get(0);
@@ -220,6 +229,10 @@ class Agent {
     w.template put<std::int64_t>(total_env_steps_);
     io::atomic_write(path, io::seal(io::Kind::checkpoint, w.data()));
   }
+
+  /// Writes the latest policy for deployment with PolicyRunner<Space> (io/policy.hpp): the
+  /// network and the environment's spec only. Atomic; throws IoError.
+  void export_policy(const std::string& path) const { io::save_policy(path, learner_.policy(), spec_); }
 
   /// An agent restored from a checkpoint of save(). Throws CheckpointError when the file is
   /// truncated, corrupt, of another format version, for another action space or scalar type,

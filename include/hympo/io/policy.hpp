@@ -1,0 +1,173 @@
+/// @file policy.hpp
+/// Deployment: a trained policy as a small file (`save_policy`, `Agent::export_policy`) and
+/// `PolicyRunner<Space>`, which loads it and acts with no training code:
+///
+///   auto runner = hympo::PolicyRunner<MyEnv::action_space>::load("policy.hympo");
+///   const auto& a = runner.act(observation);           // mode: Gaussian mean, categorical argmax
+///   const auto& b = runner.sample(observation, rng);   // a draw from the policy
+///
+/// The file is the sealed container of binary.hpp (magic, format version, kind "policy",
+/// byte-order mark, size, FNV-1a checksum) holding the action-space signature, the scalar
+/// size, the environment's spec (observation size, action bounds, name), the network's shape
+/// (hidden sizes, layer norm, min std) and its parameters: for the paper's 200-200-200 policy
+/// on a 4-d observation about 340 kB; no optimiser state, no critic, no replay.
+///
+/// act() and sample() allocate nothing: every buffer is sized (and the network run once) when
+/// the runner is made. Both check the observation's size and that it is finite: a NaN sensor
+/// value raises EnvironmentError instead of producing a command.
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+#include "hympo/core/error.hpp"
+#include "hympo/core/rng.hpp"
+#include "hympo/core/types.hpp"
+#include "hympo/distributions/hybrid.hpp"
+#include "hympo/env/env.hpp"
+#include "hympo/io/binary.hpp"
+#include "hympo/io/checkpoint.hpp"
+#include "hympo/networks/policy_network.hpp"
+#include "hympo/spaces/action.hpp"
+#include "hympo/spaces/hybrid.hpp"
+
+namespace hympo {
+
+namespace io {
+
+/// The policy file's payload (sealed by the caller).
+template <ActionSpace Space, class S>
+std::string policy_payload(const PolicyNetwork<Space, S>& policy, const EnvSpec& spec) {
+  Writer w;
+  w.str(space_signature<Space>());
+  w.put<std::uint32_t>(sizeof(S));
+  put_spec(w, spec);
+  const PolicyConfig& c = policy.config();
+  detail::put_value(w, c.hidden);
+  detail::put_value(w, c.layer_norm_first);
+  detail::put_value(w, c.min_std);
+  w.matrix(policy.params().value);
+  return std::move(w.data());
+}
+
+/// Writes `policy` for `spec` to `path` atomically (an existing file is replaced only by a
+/// complete new one). Throws IoError.
+template <ActionSpace Space, class S>
+void save_policy(const std::string& path, const PolicyNetwork<Space, S>& policy, const EnvSpec& spec) {
+  atomic_write(path, seal(Kind::policy, policy_payload(policy, spec)));
+}
+
+}  // namespace io
+
+template <ActionSpace Space, class S = Scalar>
+class PolicyRunner {
+ public:
+  using space = Space;
+  using action_type = Action<Space, S>;
+
+  /// Loads a policy file. Throws IoError (unreadable) or CheckpointError (truncated, corrupt,
+  /// another format version, a checkpoint instead of a policy, another action space or scalar
+  /// type), naming the file.
+  static PolicyRunner load(const std::string& path) { return from_bytes(io::read_file(path), path); }
+
+  /// As load(), from the file's bytes; `name` is used in error messages.
+  static PolicyRunner from_bytes(std::string_view file, const std::string& name) {
+    io::Reader r(io::unseal(file, io::Kind::policy, name), "policy " + name);
+    const std::string sig = r.str("action space signature", 4096);
+    if (sig != space_signature<Space>())
+      r.fail("was written for action space \"" + sig + "\", this runner's is \"" + space_signature<Space>() + "\"");
+    if (r.template get<std::uint32_t>("scalar size") != sizeof(S)) r.fail("was written with another scalar type");
+    EnvSpec spec = io::get_spec(r);
+    try {
+      validate_spec<Space>(spec);
+    } catch (const ConfigError& e) {
+      r.fail(std::string("holds an invalid spec: ") + e.what());
+    }
+    PolicyConfig cfg;
+    io::detail::get_value(r, cfg.hidden, "hidden sizes");
+    io::detail::get_value(r, cfg.layer_norm_first, "layer norm flag");
+    io::detail::get_value(r, cfg.min_std, "min std");
+    for (Index h : cfg.hidden)
+      if (h < 1 || h > (1 << 16)) r.fail("holds an impossible hidden size " + std::to_string(h));
+    if (!(cfg.min_std >= 0) || !std::isfinite(cfg.min_std)) r.fail("holds an invalid min std");
+    cfg.init_std = cfg.min_std + 1;  // unused at inference; keeps validate() content
+    PolicyRunner p(std::move(spec), cfg);
+    r.matrix(p.net_.params().value, "policy parameters");
+    r.expect_end();
+    if (!p.net_.params().value.allFinite()) r.fail("holds non-finite parameters");
+    p.warm_up();
+    return p;
+  }
+
+  /// A runner around a network (copied), e.g. straight from a Learner in the same process.
+  PolicyRunner(const PolicyNetwork<Space, S>& net, EnvSpec spec) : spec_(std::move(spec)), net_(net) {
+    validate_spec<Space>(spec_);
+    net_.set_training(false);
+    warm_up();
+  }
+
+  const EnvSpec& spec() const { return spec_; }
+  Index observation_dims() const { return spec_.observation_dims; }
+
+  /// The policy mode (Gaussian mean, argmax of each categorical), clipped to the action bounds.
+  /// The reference stays valid until the next call.
+  template <class Obs>
+  const action_type& act(const Obs& observation) {
+    forward(observation);
+    dist_.mode(batch_);
+    return finish();
+  }
+
+  /// One action drawn from the policy with `rng`, clipped to the action bounds.
+  template <class Obs>
+  const action_type& sample(const Obs& observation, Rng& rng) {
+    forward(observation);
+    dist_.sample(rng, 1, batch_);
+    return finish();
+  }
+
+ private:
+  PolicyRunner(EnvSpec spec, const PolicyConfig& cfg)
+      : spec_(std::move(spec)), net_(spec_.observation_dims, cfg) {
+    net_.set_training(false);
+  }
+
+  void warm_up() {
+    obs_.setZero(spec_.observation_dims, 1);
+    net_.forward(obs_, dist_);
+    dist_.mode(batch_);
+  }
+
+  template <class Obs>
+  void forward(const Obs& observation) {
+    hympo::detail::check_dim("PolicyRunner", "observation (size)", static_cast<long>(observation.size()),
+                             static_cast<long>(spec_.observation_dims));
+    for (Index i = 0; i < spec_.observation_dims; ++i) {
+      const auto v = observation(i);
+      if (!std::isfinite(static_cast<double>(v)))
+        throw EnvironmentError(spec_.name + ": PolicyRunner: observation[" + std::to_string(i) + "] is " +
+                               std::to_string(static_cast<double>(v)));
+      obs_(i, 0) = static_cast<S>(v);
+    }
+    net_.forward(obs_, dist_);
+  }
+
+  const action_type& finish() {
+    if constexpr (Space::continuous_dims > 0) out_.continuous = batch_.continuous.col(0);
+    for (int j = 0; j < Space::discrete_dims; ++j) out_.discrete[static_cast<std::size_t>(j)] = batch_.discrete(j, 0);
+    clip_to_bounds(spec_, out_);
+    return out_;
+  }
+
+  EnvSpec spec_;
+  PolicyNetwork<Space, S> net_;
+  MatrixXT<S> obs_;
+  HybridDistribution<Space, S> dist_;
+  ActionBatch<Space, S> batch_;
+  action_type out_;
+};
+
+}  // namespace hympo

@@ -1,0 +1,140 @@
+// SPDX-License-Identifier: Apache-2.0
+// Policy files and PolicyRunner: the runner acts exactly as the agent that exported it (mode),
+// samples from the same distribution (categorical frequencies against the softmax, Gaussian
+// moments against mean and sigma), and rejects bad files and bad observations clearly.
+#include <catch2/catch.hpp>
+
+#include <hympo/hympo.hpp>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <string>
+
+#include "toy_envs.hpp"
+
+using namespace hympo;
+namespace fs = std::filesystem;
+
+namespace {
+using PMSpace = toy::PointMass::action_space;
+AgentConfig tiny() {
+  AgentConfig c = AgentConfig::small();
+  c.policy.hidden = {16, 16};
+  c.critic.hidden = {16, 16};
+  c.batch_size = 16;
+  c.warmup_steps = 100;
+  c.progress_seconds = 0;
+  c.replay.capacity = 5000;
+  return c;
+}
+fs::path temp_dir() {
+  const fs::path d = fs::temp_directory_path() / ("hympo_policy_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d;
+}
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(f), {}};
+}
+void spit(const fs::path& p, const std::string& s) {
+  std::ofstream f(p, std::ios::binary);
+  f << s;
+}
+}  // namespace
+
+TEST_CASE("A runner loaded from an exported policy acts exactly as the agent", "[policy]") {
+  const fs::path file = temp_dir() / "pm.policy";
+  toy::PointMass env;
+  Agent<toy::PointMass> agent(env.spec(), tiny(), 5);
+  agent.train(env, 400);  // some learner updates, so the policy is not the initial one
+  REQUIRE(agent.learner().steps() > 0);
+  agent.export_policy(file.string());
+  CHECK(fs::file_size(file) < 20000);  // two 16-unit layers: small
+  auto runner = PolicyRunner<PMSpace>::load(file.string());
+  CHECK(runner.observation_dims() == 2);
+  CHECK(runner.spec().name == "point-mass");
+  Rng rng(2);
+  int differ = 0;
+  for (int i = 0; i < 200; ++i) {
+    const Eigen::Vector2f obs(static_cast<float>(rng.uniform(-2.0, 2.0)), static_cast<float>(rng.uniform(-2.0, 2.0)));
+    const Action<PMSpace> want = agent.act(obs);
+    const Action<PMSpace>& got = runner.act(obs);
+    differ += !(got == want);
+  }
+  CHECK(differ == 0);
+}
+
+TEST_CASE("PolicyRunner::sample draws from the policy: frequencies and moments", "[policy]") {
+  // A fresh network: head weights ~ 0, so the distribution is the initial one at every
+  // observation: Gaussian mean ~ 0, sigma = init_std = 0.5, categorical prior (0.2, 0.8).
+  EnvSpec spec = toy::PointMass{}.spec();
+  spec.action_low(0) = -100;  // no clipping, to compare raw moments
+  spec.action_high(0) = 100;
+  PolicyConfig pc;
+  pc.hidden = {8};
+  pc.init_std = 0.5;
+  pc.initial_probs = {{0.2, 0.8}};
+  PolicyNetwork<PMSpace> net(2, pc);
+  Rng init(1);
+  net.init(init);
+  PolicyRunner<PMSpace> runner(net, spec);
+  Rng rng(11);
+  const int n = 20000;
+  double sum = 0, sum2 = 0;
+  int ones = 0;
+  VectorX obs = VectorX::Constant(2, 0.1f);
+  const double mode = runner.act(obs).continuous(0);
+  for (int i = 0; i < n; ++i) {
+    const auto& a = runner.sample(obs, rng);
+    sum += a.continuous(0);
+    sum2 += a.continuous(0) * a.continuous(0);
+    ones += a.discrete[0];
+  }
+  const double mean = sum / n, var = sum2 / n - mean * mean;
+  // Standard errors: mean 0.5/sqrt(n) = 0.0035, variance 0.25*sqrt(2/n) = 0.0025,
+  // frequency sqrt(0.16/n) = 0.0028; tolerances are about 4 standard errors.
+  CHECK(std::abs(mean - mode) < 0.015);
+  CHECK(std::abs(var - 0.25) < 0.01);
+  CHECK(std::abs(static_cast<double>(ones) / n - 0.8) < 0.012);
+  CHECK(runner.act(obs).discrete[0] == 1);  // the mode is the argmax
+}
+
+TEST_CASE("Bad policy files and bad observations fail clearly", "[policy]") {
+  const fs::path dir = temp_dir(), file = dir / "good.policy", bad = dir / "bad.policy";
+  toy::PointMass env;
+  Agent<toy::PointMass> agent(env.spec(), tiny(), 5);
+  agent.export_policy(file.string());
+  const std::string good = slurp(file);
+  auto message = [&](const std::string& bytes) -> std::string {
+    spit(bad, bytes);
+    try {
+      PolicyRunner<PMSpace>::load(bad.string());
+    } catch (const Error& e) {
+      return e.what();
+    }
+    return "(loaded)";
+  };
+  CHECK_THAT(message(good.substr(0, good.size() / 2)), Catch::Contains("truncated"));
+  std::string flipped = good;
+  flipped[flipped.size() - 7] ^= 0x10;
+  CHECK_THAT(message(flipped), Catch::Contains("checksum"));
+  std::string version = good;
+  version[8] = 9;  // the format version's low byte
+  CHECK_THAT(message(version), Catch::Contains("version"));
+  // A checkpoint is not a policy.
+  agent.save((dir / "agent.hympo").string());
+  CHECK_THAT(message(slurp(dir / "agent.hympo")), Catch::Contains("checkpoint"));
+  // Another action space.
+  CHECK_THROWS_WITH(PolicyRunner<Continuous<1>>::load(file.string()), Catch::Contains("action space"));
+  CHECK_THROWS_AS(PolicyRunner<PMSpace>::load((dir / "missing").string()), IoError);
+
+  auto runner = PolicyRunner<PMSpace>::load(file.string());
+  VectorX nan_obs(2);
+  nan_obs << 0.0f, std::numeric_limits<float>::quiet_NaN();
+  CHECK_THROWS_WITH(runner.act(nan_obs), Catch::Contains("observation[1]"));
+  CHECK_THROWS_AS(runner.act(VectorX::Zero(3)), DimensionError);
+}
