@@ -12,7 +12,7 @@ set(HYMPO_UNIT_TESTS
   rng spaces action gaussian categorical hybrid_distribution
   gemm linear layer_norm activations mlp adam parameters
   policy_network q_network no_alloc meta
-  retrace estep replay learner env agent checkpoint policy)
+  retrace estep replay learner env agent checkpoint policy hw)
 foreach(name IN LISTS HYMPO_UNIT_TESTS)
   add_executable(test_${name} unit/${name}.test.cpp $<TARGET_OBJECTS:hympo_test_main>)
   target_link_libraries(test_${name} PRIVATE hympo::hympo Catch2::Catch2)

@@ -18,3 +18,4 @@
 #include "hympo/mpo/mpo.hpp"
 #include "hympo/io/policy.hpp"
 #include "hympo/agent/agent.hpp"
+#include "hympo/hw/hw.hpp"

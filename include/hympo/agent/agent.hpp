@@ -71,9 +71,28 @@ struct TrainResult {
   std::vector<EvalInfo> evals;
   UpdateStats last_stats{};
   bool stopped_by_callback = false;
+  /// Episodes ended by EpisodeAborted (a robot's safety stop, a timeout): their last good
+  /// observation ends the episode in replay, the failed step is not counted.
+  std::int64_t aborted_episodes = 0;
+  std::string last_abort;  ///< the message of the latest abort
 };
 
 namespace agent_detail {
+/// Counts consecutive EpisodeAborted and gives up (HardwareError) after `limit` in a row: a
+/// robot that cannot complete a single step is not going to train.
+struct AbortGuard {
+  int limit = 10, in_a_row = 0;
+  std::int64_t total = 0;
+  std::string last;
+  void aborted(const EpisodeAborted& e, const std::string& where) {
+    ++total;
+    last = e.what();
+    if (++in_a_row >= limit)
+      throw HardwareError(where + ": " + std::to_string(in_a_row) + " episodes aborted in a row; the last: " + last);
+  }
+  void ok() { in_a_row = 0; }
+};
+
 // Calls `hook` on the callback when the callback has that member (the hook's trailing return
 // type makes it SFINAE-friendly); a result convertible to bool and true means "stop".
 template <class C, class Hook>
@@ -163,15 +182,24 @@ class Agent {
     if (episodes < 1) throw ConfigError("Agent::evaluate: episodes = " + std::to_string(episodes) + "; allowed >= 1");
     act_policy_.params().copy_values_from(learner_.policy().params());
     double total = 0;
-    for (int e = 0; e < episodes; ++e) {
-      TimeStep ts = env.reset(eval_rng_);
-      validate_timestep(spec_, ts, 0, true);
-      std::int64_t t = 0;
-      while (!ts.last()) {
-        const Action<Space, S> a = act(ts.observation);
-        ts = env.step(a);
-        validate_timestep(spec_, ts, ++t, false);
-        total += ts.reward;
+    agent_detail::AbortGuard guard;
+    for (int e = 0; e < episodes;) {
+      try {  // an aborted episode (EpisodeAborted) is not counted and is run again
+        double ret = 0;
+        TimeStep ts = env.reset(eval_rng_);
+        validate_timestep(spec_, ts, 0, true);
+        std::int64_t t = 0;
+        while (!ts.last()) {
+          const Action<Space, S> a = act(ts.observation);
+          ts = env.step(a);
+          validate_timestep(spec_, ts, ++t, false);
+          ret += ts.reward;
+        }
+        total += ret;
+        ++e;
+        guard.ok();
+      } catch (const EpisodeAborted& ex) {
+        guard.aborted(ex, spec_.name + ": Agent::evaluate");
       }
     }
     return total / episodes;
@@ -394,9 +422,24 @@ class Agent {
     bool stop = false;
     const std::int64_t every = cfg_.checkpoint_every;
     std::int64_t next_checkpoint = every > 0 ? (total_env_steps_ / every + 1) * every : 0;
+    agent_detail::AbortGuard guard;
+    auto aborted = [&](const EpisodeAborted& e) {
+      guard.aborted(e, spec_.name + ": Agent::train");
+      r.aborted_episodes = guard.total;
+      r.last_abort = guard.last;
+      if (cfg_.progress_seconds > 0) std::fprintf(stderr, "[hympo] episode aborted: %s\n", e.what());
+      ep = EpisodeInfo{};
+      need_reset = true;
+    };
     for (std::int64_t i = 0; i < env_steps && !stop; ++i) {
       if (need_reset) {
-        ts = env.reset(env_rng_);
+        try {
+          ts = env.reset(env_rng_);
+        } catch (const EpisodeAborted& e) {
+          aborted(e);
+          --i;  // no step was taken
+          continue;
+        }
         validate_timestep(spec_, ts, total_env_steps_, true);
         replay_.begin_episode(ts.observation);
         need_reset = false;
@@ -405,7 +448,15 @@ class Agent {
       explore(ts.observation, sampled, logp);
       Action<Space, S> applied = sampled;
       clip_to_bounds(spec_, applied);
-      ts = env.step(applied);
+      try {
+        ts = env.step(applied);
+      } catch (const EpisodeAborted& e) {
+        replay_.end_episode();  // the episode ends at its last good observation
+        aborted(e);
+        --i;
+        continue;
+      }
+      guard.ok();
       ++total_env_steps_;
       validate_timestep(spec_, ts, total_env_steps_, false);
       replay_.add(sampled, ts.reward, ts.discount, logp, ts.observation);
@@ -457,15 +508,30 @@ class Agent {
     std::int64_t published = 0, seen = 0;  // policy snapshot versions (guarded by m)
     nn::Parameters<S> snapshot = learner_.policy().params();
     std::exception_ptr actor_error;
+    std::int64_t aborted_total = 0;  // (guarded by m)
+    std::string last_abort;          // (guarded by m)
 
     std::thread actor([&] {
       try {
-        TimeStep ts = env.reset(env_rng_);
-        validate_timestep(spec_, ts, 0, true);
-        {
+        agent_detail::AbortGuard guard;
+        TimeStep ts;
+        auto start_episode = [&] {  // resets until one succeeds (or the guard gives up)
+          for (;;) {
+            try {
+              ts = env.reset(env_rng_);
+              break;
+            } catch (const EpisodeAborted& e) {
+              guard.aborted(e, spec_.name + ": Agent::train");
+              std::lock_guard<std::mutex> lk(m);
+              aborted_total = guard.total;
+              last_abort = guard.last;
+            }
+          }
+          validate_timestep(spec_, ts, steps_done, true);
           std::lock_guard<std::mutex> lk(m);
           replay_.begin_episode(ts.observation);
-        }
+        };
+        start_episode();
         EpisodeInfo ep;
         Action<Space, S> sampled;
         for (std::int64_t i = 0; i < env_steps && !stop.load(); ++i) {
@@ -480,24 +546,45 @@ class Agent {
           explore(ts.observation, sampled, logp);
           Action<Space, S> applied = sampled;
           clip_to_bounds(spec_, applied);
-          ts = env.step(applied);
+          try {
+            ts = env.step(applied);
+          } catch (const EpisodeAborted& e) {
+            {
+              std::lock_guard<std::mutex> lk(m);
+              replay_.end_episode();
+            }
+            guard.aborted(e, spec_.name + ": Agent::train");
+            {
+              std::lock_guard<std::mutex> lk(m);
+              aborted_total = guard.total;
+              last_abort = guard.last;
+            }
+            if (cfg_.progress_seconds > 0) std::fprintf(stderr, "[hympo] episode aborted: %s\n", e.what());
+            ep = EpisodeInfo{};
+            --i;
+            start_episode();
+            continue;
+          }
+          guard.ok();
           validate_timestep(spec_, ts, i + 1, false);
           ++ep.length;
           ep.episode_return += ts.reward;
-          std::lock_guard<std::mutex> lk(m);
-          replay_.add(sampled, ts.reward, ts.discount, logp, ts.observation);
-          limiter_.inserted();
-          ++steps_done;
-          if (ts.last()) {
-            replay_.end_episode();
-            ep.env_steps = steps_done;
-            finished.push_back(ep);
-            ep = EpisodeInfo{};
-            ts = env.reset(env_rng_);
-            validate_timestep(spec_, ts, i + 1, true);
-            replay_.begin_episode(ts.observation);
+          bool episode_over = false;
+          {
+            std::lock_guard<std::mutex> lk(m);
+            replay_.add(sampled, ts.reward, ts.discount, logp, ts.observation);
+            limiter_.inserted();
+            ++steps_done;
+            if (ts.last()) {
+              replay_.end_episode();
+              ep.env_steps = steps_done;
+              finished.push_back(ep);
+              ep = EpisodeInfo{};
+              episode_over = true;
+            }
           }
           cv.notify_one();
+          if (episode_over) start_episode();
         }
       } catch (...) {
         actor_error = std::current_exception();
@@ -556,6 +643,8 @@ class Agent {
     actor.join();
     total_env_steps_ += r.env_steps;
     r.stopped_by_callback = stop_local;
+    r.aborted_episodes = aborted_total;
+    r.last_abort = last_abort;
     if (actor_error) std::rethrow_exception(actor_error);
   }
 

@@ -34,6 +34,23 @@ class EnvironmentError : public Error {
   using Error::Error;
 };
 
+/// A robot (or any environment) could not complete a step safely: a safety limit, NaN or
+/// stale sensor data, a read timeout, a refused command. The robot has been stopped and the
+/// episode is over; the transition that failed does not exist. `Agent` ends the episode in
+/// replay at the last good observation, counts it (TrainResult::aborted_episodes) and starts
+/// a new one. Thrown by step() or reset().
+class EpisodeAborted : public EnvironmentError {
+ public:
+  using EnvironmentError::EnvironmentError;
+};
+
+/// The hardware cannot go on (it does not answer a reset, a connection failed, too many
+/// aborted episodes in a row): training stops with this error.
+class HardwareError : public Error {
+ public:
+  using Error::Error;
+};
+
 namespace detail {
 /// Throws DimensionError("<where>: <what> has <got>, expected <want>") when got != want.
 inline void check_dim(const char* where, const char* what, long got, long want) {
