@@ -141,3 +141,12 @@ if(HYMPO_BUILD_TESTS)
   set_tests_properties("example: hympo_pendulum names the unknown config key" PROPERTIES
                        PASS_REGULAR_EXPRESSION "config key \"batch_sise\" is not an AgentConfig field")
 endif()
+
+# The UDP robot bridge (a simulated robot process), the agent's UdpAdapter, and the two
+# demos: training through the bridge and deploying a policy file through it (issue 6).
+hympo_example(hympo_robot_bridge hardware/bridge.cpp)
+hympo_example(hympo_udp_train hardware/train_udp.cpp)
+hympo_example(hympo_udp_deploy hardware/deploy_udp.cpp)
+foreach(t hympo_robot_bridge hympo_udp_train hympo_udp_deploy)
+  target_link_libraries(${t} PRIVATE Threads::Threads)
+endforeach()

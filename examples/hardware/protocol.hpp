@@ -1,0 +1,149 @@
+// SPDX-License-Identifier: Apache-2.0
+// The robot bridge's UDP protocol, version 1: one datagram per packet, little-endian on the
+// wire whatever the host, every packet checksummed (CRC-32, IEEE 802.3 polynomial).
+//
+//   offset  size  field
+//        0     4  magic "HYRB"
+//        4     1  version (1)
+//        5     1  type: 1 reset, 2 command, 3 stop (agent -> robot); 4 state (robot -> agent)
+//        6     2  count: number of values (<= 64)
+//        8     4  seq: the sender's packet number (increasing)
+//       12     4  ack: in a state, the seq of the newest reset or command it follows
+//       16     8  time: robot time in seconds (state), 0 otherwise
+//       24     8  aux: reset: the episode's seed; state: the robot's tick counter (sensor sequence)
+//       32  8 x n values (f64): command or sensor values
+//   32+8n      4  CRC-32 of bytes [0, 32 + 8n)
+//
+// parse() accepts exactly one well-formed packet and says what is wrong with anything else;
+// it never reads outside the buffer (fuzzed by tests/fuzz/udp_packet.fuzz.cpp).
+#pragma once
+
+#include <array>
+#include <bit>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+
+namespace bridge {
+
+inline constexpr std::uint32_t kMagic = 0x42525948u;  // "HYRB" read as little-endian u32
+inline constexpr std::uint8_t kVersion = 1;
+inline constexpr std::size_t kHeader = 32;
+inline constexpr std::size_t kMaxValues = 64;
+inline constexpr std::size_t kMaxPacket = kHeader + 8 * kMaxValues + 4;
+
+enum class Type : std::uint8_t { reset = 1, command = 2, stop = 3, state = 4 };
+
+struct Packet {
+  Type type = Type::state;
+  std::uint16_t count = 0;
+  std::uint32_t seq = 0, ack = 0;
+  double time = 0;
+  std::uint64_t aux = 0;
+  std::array<double, kMaxValues> values{};
+};
+
+enum class ParseError { ok, too_short, bad_magic, bad_version, bad_type, bad_count, bad_length, bad_checksum };
+
+inline const char* to_string(ParseError e) {
+  switch (e) {
+    case ParseError::ok: return "ok";
+    case ParseError::too_short: return "shorter than a header";
+    case ParseError::bad_magic: return "bad magic";
+    case ParseError::bad_version: return "unsupported protocol version";
+    case ParseError::bad_type: return "unknown packet type";
+    case ParseError::bad_count: return "too many values";
+    case ParseError::bad_length: return "length does not match the value count";
+    case ParseError::bad_checksum: return "checksum mismatch";
+  }
+  return "?";
+}
+
+namespace detail {
+constexpr std::array<std::uint32_t, 256> crc_table() {
+  std::array<std::uint32_t, 256> t{};
+  for (std::uint32_t i = 0; i < 256; ++i) {
+    std::uint32_t c = i;
+    for (int k = 0; k < 8; ++k) c = (c & 1u) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+    t[i] = c;
+  }
+  return t;
+}
+inline constexpr auto kCrcTable = crc_table();
+
+inline void put_u16(std::uint8_t* p, std::uint16_t v) {
+  p[0] = static_cast<std::uint8_t>(v);
+  p[1] = static_cast<std::uint8_t>(v >> 8);
+}
+inline void put_u32(std::uint8_t* p, std::uint32_t v) {
+  for (int i = 0; i < 4; ++i) p[i] = static_cast<std::uint8_t>(v >> (8 * i));
+}
+inline void put_u64(std::uint8_t* p, std::uint64_t v) {
+  for (int i = 0; i < 8; ++i) p[i] = static_cast<std::uint8_t>(v >> (8 * i));
+}
+inline std::uint16_t get_u16(const std::uint8_t* p) { return static_cast<std::uint16_t>(p[0] | (p[1] << 8)); }
+inline std::uint32_t get_u32(const std::uint8_t* p) {
+  std::uint32_t v = 0;
+  for (int i = 0; i < 4; ++i) v |= static_cast<std::uint32_t>(p[i]) << (8 * i);
+  return v;
+}
+inline std::uint64_t get_u64(const std::uint8_t* p) {
+  std::uint64_t v = 0;
+  for (int i = 0; i < 8; ++i) v |= static_cast<std::uint64_t>(p[i]) << (8 * i);
+  return v;
+}
+inline void put_f64(std::uint8_t* p, double v) { put_u64(p, std::bit_cast<std::uint64_t>(v)); }
+inline double get_f64(const std::uint8_t* p) { return std::bit_cast<double>(get_u64(p)); }
+}  // namespace detail
+
+inline std::uint32_t crc32(const std::uint8_t* p, std::size_t n) {
+  std::uint32_t c = 0xFFFFFFFFu;
+  for (std::size_t i = 0; i < n; ++i) c = detail::kCrcTable[(c ^ p[i]) & 0xFFu] ^ (c >> 8);
+  return c ^ 0xFFFFFFFFu;
+}
+
+/// Encodes `p` into `out` (at least kMaxPacket bytes); returns the packet's size, 0 when
+/// p.count > kMaxValues.
+inline std::size_t encode(const Packet& p, std::uint8_t* out) {
+  if (p.count > kMaxValues) return 0;
+  using namespace detail;
+  put_u32(out, kMagic);
+  out[4] = kVersion;
+  out[5] = static_cast<std::uint8_t>(p.type);
+  put_u16(out + 6, p.count);
+  put_u32(out + 8, p.seq);
+  put_u32(out + 12, p.ack);
+  put_f64(out + 16, p.time);
+  put_u64(out + 24, p.aux);
+  for (std::size_t i = 0; i < p.count; ++i) put_f64(out + kHeader + 8 * i, p.values[i]);
+  const std::size_t body = kHeader + 8 * static_cast<std::size_t>(p.count);
+  put_u32(out + body, crc32(out, body));
+  return body + 4;
+}
+
+/// Decodes one datagram of `n` bytes into `out` (untouched unless ok).
+inline ParseError parse(const std::uint8_t* data, std::size_t n, Packet& out) {
+  using namespace detail;
+  if (data == nullptr || n < kHeader + 4) return ParseError::too_short;
+  if (get_u32(data) != kMagic) return ParseError::bad_magic;
+  if (data[4] != kVersion) return ParseError::bad_version;
+  const std::uint8_t type = data[5];
+  if (type < 1 || type > 4) return ParseError::bad_type;
+  const std::uint16_t count = get_u16(data + 6);
+  if (count > kMaxValues) return ParseError::bad_count;
+  const std::size_t body = kHeader + 8 * static_cast<std::size_t>(count);
+  if (n != body + 4) return ParseError::bad_length;
+  if (crc32(data, body) != get_u32(data + body)) return ParseError::bad_checksum;
+  Packet p;
+  p.type = static_cast<Type>(type);
+  p.count = count;
+  p.seq = get_u32(data + 8);
+  p.ack = get_u32(data + 12);
+  p.time = get_f64(data + 16);
+  p.aux = get_u64(data + 24);
+  for (std::size_t i = 0; i < count; ++i) p.values[i] = get_f64(data + kHeader + 8 * i);
+  out = p;
+  return ParseError::ok;
+}
+
+}  // namespace bridge

@@ -1,0 +1,106 @@
+// SPDX-License-Identifier: Apache-2.0
+// hympo_udp_train: trains the pendulum through the robot bridge, a separate process reached
+// over loopback UDP, exactly as a real robot would be trained: hympo::Agent on a
+// hympo::hw::RobotEnv<UdpAdapter, PendulumTask>. The same agent code trains in simulation
+// in hympo_pendulum --mode continuous.
+//
+// Every --eval-every env steps the policy is evaluated through the bridge (the robot's
+// reward) and in the simulator (gym's reward, the figure hympo_pendulum reports), so the two
+// learning curves can be compared. At the end the policy is exported to <out>/policy.hympo
+// for hympo_udp_deploy. Faults can be injected into the bridge with --bridge-args; aborted
+// episodes are counted and reported.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "../common/run.hpp"
+#include "robot_setup.hpp"
+
+int main(int argc, char** argv) {
+  return hympo_examples::guarded_main([&] {
+    CLI::App app{"hympo_udp_train: train the pendulum through the UDP robot bridge"};
+    hympo_examples::Options o;
+    o.steps = 15000;
+    o.eval_every = 3000;
+    o.eval_episodes = 10;
+    o.periodic_eval_episodes = 3;
+    bridge::RobotOptions ro;
+    hympo_examples::add_common_options(app, o);
+    bridge::add_robot_options(app, ro);
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+      return app.exit(e);
+    }
+    if (o.quick && app.count("--steps") == 0) o.steps = 6000;
+    if (o.quick && app.count("--speed") == 0) ro.speed = 20;
+    if (!o.resume.empty() || o.checkpoint_every > 0)
+      throw hympo::ConfigError("hympo_udp_train: --resume/--checkpoint-every are not supported here (a robot episode cannot be resumed)");
+    hympo::AgentConfig cfg = hympo_examples::make_config(o, hympo::AgentConfig::small());
+    cfg.eval_every = 0;   // evaluated here between chunks: the robot cannot be copied
+    cfg.csv_path.clear(); // this program writes its own curve (robot and simulator returns)
+    if (o.out.empty()) o.out = "out/udp_train";
+    std::filesystem::create_directories(o.out);
+    {
+      std::ofstream f(std::filesystem::path(o.out) / "config.json");
+      f << hympo_examples::to_json(cfg).dump(2) << "\n";
+    }
+
+    bridge::Robot robot = bridge::connect(ro, argv[0]);
+    bridge::PendulumRobotEnv& env = *robot.env;
+    std::fprintf(stderr, "[udp_train] bridge on port %d, control period %.2f ms (speed %.3g), %lld env steps\n",
+                 robot.process ? robot.process->port() : ro.port,
+                 std::chrono::duration<double, std::milli>(env.task().control_period()).count(), ro.speed,
+                 static_cast<long long>(o.steps));
+    hympo::Agent<bridge::PendulumRobotEnv> agent(env.spec(), cfg, o.seed);
+    std::ofstream csv(std::filesystem::path(o.out) / "curve.csv");
+    csv << "env_steps,learner_steps,wall_s,train_return,eval_return,sim_eval_return,aborted_episodes\n";
+    const auto t0 = std::chrono::steady_clock::now();
+    auto wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+    std::int64_t done = 0, aborted = 0;
+    double train_return = std::nan(""), eval_return = std::nan(""), sim_return = std::nan("");
+    while (done < o.steps) {
+      const std::int64_t chunk = std::min<std::int64_t>(o.eval_every > 0 ? o.eval_every : o.steps, o.steps - done);
+      const hympo::TrainResult r = agent.train(env, chunk);
+      done += r.env_steps;
+      aborted += r.aborted_episodes;
+      train_return = r.train_return;
+      eval_return = agent.evaluate(env, o.periodic_eval_episodes);
+      hympo::PolicyRunner<bridge::PendulumTask::action_space> runner(agent.learner().policy(), env.spec());
+      sim_return = bridge::simulator_return(runner, o.periodic_eval_episodes, o.seed);
+      csv << done << ',' << agent.learner().steps() << ',' << wall() << ',' << train_return << ',' << eval_return << ','
+          << sim_return << ',' << aborted << '\n';
+      csv.flush();
+      std::fprintf(stderr, "[udp_train] step %lld/%lld  robot eval %.1f  simulator eval %.1f  train %.1f  aborted %lld  %.0fs\n",
+                   static_cast<long long>(done), static_cast<long long>(o.steps), eval_return, sim_return, train_return,
+                   static_cast<long long>(aborted), wall());
+    }
+    const std::string policy = (std::filesystem::path(o.out) / "policy.hympo").string();
+    agent.export_policy(policy);
+    const double final_robot = agent.evaluate(env, o.eval_episodes);
+    auto runner = hympo::PolicyRunner<bridge::PendulumTask::action_space>::load(policy);
+    const double final_sim = bridge::simulator_return(runner, o.eval_episodes, o.seed + 1000);
+    nlohmann::json j;
+    j["example"] = "udp_train";
+    j["seed"] = o.seed;
+    j["eval_return"] = final_robot;
+    j["sim_eval_return"] = final_sim;
+    j["eval_episodes"] = o.eval_episodes;
+    j["env_steps"] = agent.total_env_steps();
+    j["learner_steps"] = agent.learner().steps();
+    j["wall_s"] = wall();
+    j["speed"] = ro.speed;
+    j["policy"] = policy;
+    j["aborted_episodes"] = aborted;
+    j["robot_env"] = bridge::env_report(env);
+    j["bridge"] = robot.stop();
+    {
+      std::ofstream f(std::filesystem::path(o.out) / "result.json");
+      f << j.dump(2) << "\n";
+    }
+    std::cout << j.dump() << std::endl;
+    return 0;
+  });
+}

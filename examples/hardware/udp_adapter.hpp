@@ -1,0 +1,148 @@
+// SPDX-License-Identifier: Apache-2.0
+// UdpAdapter: the agent's side of the robot bridge, a hympo::hw::HardwareAdapter.
+//
+// read() returns the first state that (a) passes the checksum, (b) follows the newest command
+// (ack >= its seq) and (c) is newer than the last state returned (its tick counter is
+// larger). So a lost state or command shows up as a timeout (RobotEnv re-sends), and
+// duplicated, reordered or late packets are dropped here; none reaches the task. Counters in
+// stats() say what was dropped and why.
+#pragma once
+
+#include <hympo/hympo.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <string>
+
+#include "protocol.hpp"
+#include "udp.hpp"
+
+namespace bridge {
+
+struct AdapterStats {
+  std::int64_t states = 0;          ///< states returned by read()
+  std::int64_t bad_packets = 0;     ///< failed parse (checksum, length, ...)
+  std::int64_t old_states = 0;      ///< states that followed an older command (late or reordered)
+  std::int64_t repeated_states = 0; ///< states not newer than the last returned (duplicates)
+  std::int64_t reset_resends = 0;
+};
+
+class UdpAdapter {
+ public:
+  UdpAdapter(std::uint16_t robot_port, hympo::Index sensor_dims, hympo::Index command_dims,
+             const std::string& host = "127.0.0.1")
+      : sock_(0, host), robot_(UdpSocket::address(host, robot_port)), sensor_dims_(sensor_dims),
+        command_dims_(command_dims) {
+    if (command_dims > static_cast<hympo::Index>(kMaxValues) || sensor_dims > static_cast<hympo::Index>(kMaxValues))
+      throw hympo::ConfigError("UdpAdapter: at most " + std::to_string(kMaxValues) + " sensor and command values");
+  }
+
+  UdpAdapter(UdpAdapter&& o) noexcept
+      : sock_(std::move(o.sock_)), robot_(o.robot_), sensor_dims_(o.sensor_dims_), command_dims_(o.command_dims_),
+        seq_(o.seq_.load()), wait_ack_(o.wait_ack_), last_tick_(o.last_tick_), stats_(o.stats_) {}
+
+  hympo::Index sensor_dims() const { return sensor_dims_; }
+  hympo::Index command_dims() const { return command_dims_; }
+
+  hympo::hw::ReadStatus reset(std::uint64_t seed, hympo::hw::Sensors& s, std::chrono::microseconds timeout) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    Packet p;
+    p.type = Type::reset;
+    p.aux = seed;
+    last_tick_ = 0;
+    while (std::chrono::steady_clock::now() < deadline) {
+      p.seq = ++seq_;
+      wait_ack_ = p.seq;
+      send(p);
+      // The reset's answer (ack = its seq) or, after 50 ms, the reset again (it may be lost).
+      const auto until = std::min(deadline, std::chrono::steady_clock::now() + std::chrono::milliseconds(50));
+      if (receive_state(s, until)) return hympo::hw::ReadStatus::ok;
+      ++stats_.reset_resends;
+    }
+    return hympo::hw::ReadStatus::timeout;
+  }
+
+  bool write(const Eigen::VectorXd& c) {
+    if (c.size() != command_dims_) return false;
+    Packet p;
+    p.type = Type::command;
+    p.seq = ++seq_;
+    p.count = static_cast<std::uint16_t>(command_dims_);
+    for (hympo::Index i = 0; i < command_dims_; ++i) p.values[static_cast<std::size_t>(i)] = c(i);
+    wait_ack_ = p.seq;
+    return send(p);
+  }
+
+  hympo::hw::ReadStatus read(hympo::hw::Sensors& s, std::chrono::microseconds timeout) {
+    return receive_state(s, std::chrono::steady_clock::now() + timeout) ? hympo::hw::ReadStatus::ok
+                                                                         : hympo::hw::ReadStatus::timeout;
+  }
+
+  /// Sends a stop (twice: one may be lost; the bridge also stops by itself when commands
+  /// cease). Thread-safe: called from the watchdog's thread too.
+  void safe_stop() noexcept {
+    Packet p;
+    p.type = Type::stop;
+    for (int i = 0; i < 2; ++i) {
+      p.seq = ++seq_;
+      send(p);
+    }
+  }
+
+  const AdapterStats& stats() const { return stats_; }
+
+ private:
+  bool send(const Packet& p) {
+    std::uint8_t buf[kMaxPacket];
+    const std::size_t n = encode(p, buf);
+    return n > 0 && sock_.send_to(buf, n, robot_);
+  }
+
+  bool receive_state(hympo::hw::Sensors& s, std::chrono::steady_clock::time_point deadline) {
+    std::uint8_t buf[kMaxPacket + 16];
+    Packet p;
+    for (;;) {
+      const auto left = std::chrono::duration_cast<std::chrono::microseconds>(deadline - std::chrono::steady_clock::now());
+      if (left.count() <= 0) return false;
+      const long n = sock_.receive(buf, sizeof buf, left);
+      if (n <= 0) {
+        if (n < 0) return false;
+        continue;  // timeout: the loop re-checks the deadline
+      }
+      if (parse(buf, static_cast<std::size_t>(n), p) != ParseError::ok || p.type != Type::state ||
+          p.count != sensor_dims_) {
+        ++stats_.bad_packets;
+        continue;
+      }
+      if (static_cast<std::int32_t>(p.ack - wait_ack_) < 0) {  // follows an older command (wrap-safe)
+        ++stats_.old_states;
+        continue;
+      }
+      if (p.aux <= last_tick_) {
+        ++stats_.repeated_states;
+        continue;
+      }
+      last_tick_ = p.aux;
+      s.values.resize(sensor_dims_);
+      for (hympo::Index i = 0; i < sensor_dims_; ++i) s.values(i) = p.values[static_cast<std::size_t>(i)];
+      s.sequence = p.aux;
+      s.robot_time = p.time;
+      s.received = std::chrono::steady_clock::now();
+      ++stats_.states;
+      return true;
+    }
+  }
+
+  UdpSocket sock_;
+  sockaddr_in robot_;
+  hympo::Index sensor_dims_, command_dims_;
+  std::atomic<std::uint32_t> seq_{0};
+  std::uint32_t wait_ack_ = 0;
+  std::uint64_t last_tick_ = 0;
+  AdapterStats stats_;
+};
+
+static_assert(hympo::hw::HardwareAdapter<UdpAdapter>);
+
+}  // namespace bridge
