@@ -150,3 +150,27 @@ hympo_example(hympo_udp_deploy hardware/deploy_udp.cpp)
 foreach(t hympo_robot_bridge hympo_udp_train hympo_udp_deploy)
   target_link_libraries(${t} PRIVATE Threads::Threads)
 endforeach()
+if(HYMPO_BUILD_TESTS)
+  find_package(Catch2 2 REQUIRED)
+  include(Catch)
+  add_executable(test_hardware hardware/hardware.test.cpp $<TARGET_OBJECTS:hympo_test_main>)
+  target_link_libraries(test_hardware PRIVATE hympo::hympo Catch2::Catch2 nlohmann_json::nlohmann_json Threads::Threads)
+  target_compile_definitions(test_hardware PRIVATE HYMPO_BRIDGE_EXE="$<TARGET_FILE:hympo_robot_bridge>")
+  add_dependencies(test_hardware hympo_robot_bridge)
+  hympo_target_defaults(test_hardware)
+  catch_discover_tests(test_hardware TEST_PREFIX "hardware: ")
+  # The demos end to end: train through the bridge (a short run), then deploy its policy file.
+  add_test(NAME "example: hympo_udp_train trains through the bridge, writes a policy, ends with a JSON line"
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_udp_train> -DCONFIG=${PROJECT_SOURCE_DIR}/tests/data/pendulum_tiny.json
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/udp_train_out
+                   "-DFILES=curve.csv;config.json;result.json;policy.hympo" "-DEXTRA=--speed 20"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_example.cmake)
+  set_tests_properties("example: hympo_udp_train trains through the bridge, writes a policy, ends with a JSON line"
+                       PROPERTIES FIXTURES_SETUP udp_policy)
+  add_test(NAME "example: hympo_udp_deploy runs the policy file through the bridge"
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_udp_deploy> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/udp_deploy_out
+                   "-DFILES=episodes.csv;result.json"
+                   -DPLAIN=1 "-DEXTRA=--policy ${CMAKE_CURRENT_BINARY_DIR}/udp_train_out/policy.hympo --episodes 2 --speed 20"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_example.cmake)
+  set_tests_properties("example: hympo_udp_deploy runs the policy file through the bridge" PROPERTIES FIXTURES_REQUIRED udp_policy)
+endif()

@@ -1,13 +1,18 @@
 # Runs an example briefly and checks the conventions: exit 0, --out holds curve.csv,
 # config.json and result.json (in SUBDIR of it when given; FILES overrides the names), and the
-# last stdout line is a JSON object with the required keys. EXTRA: more arguments.
+# last stdout line is a JSON object with the required keys. EXTRA: more arguments. PLAIN: pass
+# only --out and EXTRA (a program that does not train) and do not check env_steps.
 if(NOT DEFINED FILES)
   set(FILES curve.csv config.json result.json)
 endif()
 separate_arguments(extra_args UNIX_COMMAND "${EXTRA}")
-execute_process(COMMAND ${EXE} --seed 3 --steps 600 --eval-every 300 --periodic-eval-episodes 1 --eval-episodes 2
-                        --config ${CONFIG} --out ${OUT} ${extra_args}
-                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(PLAIN)  # a program that is not a training run: only --out and EXTRA
+  execute_process(COMMAND ${EXE} --out ${OUT} ${extra_args} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+else()
+  execute_process(COMMAND ${EXE} --seed 3 --steps 600 --eval-every 300 --periodic-eval-episodes 1 --eval-episodes 2
+                          --config ${CONFIG} --out ${OUT} ${extra_args}
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+endif()
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "exit code ${rc}\n${err}")
 endif()
@@ -30,7 +35,7 @@ foreach(key eval_return env_steps learner_steps wall_s)
   endif()
 endforeach()
 string(JSON steps GET "${last}" env_steps)
-if(NOT steps EQUAL 600)
+if(NOT PLAIN AND NOT steps EQUAL 600)
   message(FATAL_ERROR "env_steps is ${steps}, expected 600")
 endif()
 file(STRINGS ${dir}/${curve} rows)

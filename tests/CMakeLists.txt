@@ -116,3 +116,7 @@ foreach(page IN LISTS doc_pages)
     math(EXPR i "${i} + 1")
   endwhile()
 endforeach()
+
+# Test case names must not contain ';' (see the script).
+add_test(NAME "meta: no test case name holds a ';'"
+         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_test_names.cmake)

@@ -211,7 +211,7 @@ hympo::Action<Swimmer6::action_space> wave(int t) {
 double distance(b2Vec2 a, b2Vec2 b) { return std::hypot(a.x - b.x, a.y - b.y); }
 }  // namespace
 
-TEST_CASE("Swimmer: internal torques alone cannot move the centre of mass; the fluid makes the wave swim", "[control]") {
+TEST_CASE("Swimmer: internal torques alone cannot move the centre of mass - the fluid makes the wave swim", "[control]") {
   const std::array<double, 5> straight{};
   // Without fluid the motors are internal forces: the chain starts at rest, so its linear
   // momentum stays zero and its centre of mass stays where it was (up to float round-off).

@@ -70,7 +70,7 @@ TEST_CASE("Evaluation uses its own random stream and does not change training", 
   CHECK(r1.stats == r2.stats);
 }
 
-TEST_CASE("A callback returning true stops training; hooks are optional", "[agent][callbacks]") {
+TEST_CASE("A callback returning true stops training - hooks are optional", "[agent][callbacks]") {
   toy::PointMass env;
   Agent<toy::PointMass> agent(env.spec(), tiny(), 1);
   struct StopAfter {

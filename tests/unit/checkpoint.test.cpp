@@ -103,7 +103,7 @@ TEST_CASE("Resume is exact: train(N), save, load, train(M) equals train(N + M)",
   fs::remove_all(dir);
 }
 
-TEST_CASE("checkpoint_every writes at episode ends; resuming the last one finishes the run identically", "[checkpoint]") {
+TEST_CASE("checkpoint_every writes at episode ends - resuming the last one finishes the run identically", "[checkpoint]") {
   const fs::path dir = temp_dir(), file = dir / "periodic.hympo";
   AgentConfig cfg = tiny();
   cfg.checkpoint_every = 150;

@@ -330,7 +330,7 @@ TEST_CASE("An unsafe command is never written", "[hw][robot_env][fault]") {
   CHECK(env.adapter().log->commands.empty());
 }
 
-TEST_CASE("The watchdog stops the robot when the loop stalls; the next step aborts", "[hw][robot_env][fault]") {
+TEST_CASE("The watchdog stops the robot when the loop stalls - the next step aborts", "[hw][robot_env][fault]") {
   RobotEnvConfig cfg;
   cfg.watchdog_timeout = 10ms;
   ToyEnv env(ToyRobot{}, ToyTask{}, cfg);
@@ -356,7 +356,7 @@ TEST_CASE("A robot that does not answer a reset raises HardwareError", "[hw][rob
   CHECK_THROWS_WITH(env.reset(rng), Catch::Contains("did not complete a reset"));
 }
 
-TEST_CASE("An agent trains through aborted episodes; replay holds only good data", "[hw][agent][fault]") {
+TEST_CASE("An agent trains through aborted episodes - replay holds only good data", "[hw][agent][fault]") {
   struct Flaky : ToyEnv {
     using ToyEnv::ToyEnv;
     int episode = 0;

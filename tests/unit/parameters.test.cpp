@@ -31,7 +31,7 @@ TEST_CASE("copy_values_from copies into a target of the same layout, rejects oth
   CHECK_THROWS_AS(c.copy_values_from(a), DimensionError);
 }
 
-TEST_CASE("write/read round-trip; a mismatched or truncated stream changes nothing", "[parameters]") {
+TEST_CASE("write/read round-trip - a mismatched or truncated stream changes nothing", "[parameters]") {
   nn::ParamLayout l;
   l.reserve(3);
   nn::Parameters<float> a(l), b(l);

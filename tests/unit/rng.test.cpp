@@ -8,7 +8,7 @@
 
 using hympo::Rng;
 
-TEST_CASE("Same seed, same sequence; different seeds or streams differ", "[rng]") {
+TEST_CASE("Same seed, same sequence - different seeds or streams differ", "[rng]") {
   Rng a(42), b(42), c(43), d(42, 1);
   for (int i = 0; i < 100; ++i) {
     const auto x = a.next_u64();
