@@ -120,3 +120,43 @@ endforeach()
 # Test case names must not contain ';' (see the script).
 add_test(NAME "meta: no test case name holds a ';'"
          COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_test_names.cmake)
+
+# libFuzzer targets (clang only): the checkpoint loader, the policy loader and the robot
+# bridge's packet parser, with AddressSanitizer and UndefinedBehaviorSanitizer. Each runs for
+# HYMPO_FUZZ_SECONDS from a seed corpus written by hympo_fuzz_seeds; a crash, a sanitizer
+# report or a leak fails the test.
+include(CheckCXXSourceCompiles)
+set(hympo_fuzz_default OFF)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  set(CMAKE_REQUIRED_FLAGS "-fsanitize=fuzzer")
+  check_cxx_source_compiles("#include <cstddef>
+#include <cstdint>
+extern \"C\" int LLVMFuzzerTestOneInput(const std::uint8_t*, std::size_t) { return 0; }" HYMPO_HAVE_LIBFUZZER)
+  unset(CMAKE_REQUIRED_FLAGS)
+  if(HYMPO_HAVE_LIBFUZZER)
+    set(hympo_fuzz_default ON)
+  endif()
+endif()
+option(HYMPO_FUZZ "Build the libFuzzer targets and run them for HYMPO_FUZZ_SECONDS each (clang)" ${hympo_fuzz_default})
+set(HYMPO_FUZZ_SECONDS 30 CACHE STRING "Seconds each fuzz target runs in ctest")
+if(HYMPO_FUZZ)
+  add_executable(hympo_fuzz_seeds fuzz/make_seeds.cpp)
+  target_link_libraries(hympo_fuzz_seeds PRIVATE hympo::hympo)
+  target_include_directories(hympo_fuzz_seeds PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  hympo_target_defaults(hympo_fuzz_seeds)
+  set(corpus ${CMAKE_CURRENT_BINARY_DIR}/fuzz_corpus)
+  add_test(NAME "fuzz: write the seed corpora" COMMAND hympo_fuzz_seeds ${corpus})
+  set_tests_properties("fuzz: write the seed corpora" PROPERTIES FIXTURES_SETUP fuzz_seeds)
+  foreach(target checkpoint policy udp_packet)
+    add_executable(fuzz_${target} fuzz/${target}.fuzz.cpp)
+    target_link_libraries(fuzz_${target} PRIVATE hympo::hympo)
+    hympo_target_defaults(fuzz_${target})
+    target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -O1 -g)
+    target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer,address,undefined)
+    add_test(NAME "fuzz: ${target} for ${HYMPO_FUZZ_SECONDS} s, no crash, no sanitizer report"
+             COMMAND fuzz_${target} -max_total_time=${HYMPO_FUZZ_SECONDS} -rss_limit_mb=2048 -timeout=10
+                     -print_final_stats=1 ${corpus}/${target})
+    set_tests_properties("fuzz: ${target} for ${HYMPO_FUZZ_SECONDS} s, no crash, no sanitizer report" PROPERTIES
+                         FIXTURES_REQUIRED fuzz_seeds TIMEOUT 600)
+  endforeach()
+endif()

@@ -30,6 +30,7 @@
 #include <limits>
 #include <mutex>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <type_traits>
 #include <utility>
@@ -269,7 +270,14 @@ class Agent {
   /// equal the checkpoint's, else CheckpointError names the first that differs. Without `run`
   /// the agent writes no files (no CSV, no checkpoints) until configured.
   static Agent load(const std::string& path, const AgentConfig* run = nullptr) {
-    const std::string bytes = io::read_file(path);
+    return load_bytes(io::read_file(path), path, run);
+  }
+
+  /// As load(), from the file's bytes (`name` is used in error messages). The networks'
+  /// shapes are checked against the bytes left before anything is allocated; the replay's
+  /// capacity is the configuration's (a checkpoint of a 2e6-transition replay legitimately
+  /// asks for that storage).
+  static Agent load_bytes(std::string_view bytes, const std::string& path, const AgentConfig* run = nullptr) {
     io::Reader r(io::unseal(bytes, io::Kind::checkpoint, path), "checkpoint " + path);
     const std::string sig = r.str("action space signature", 4096);
     if (sig != space_signature<Space>())
@@ -281,9 +289,14 @@ class Agent {
     else cfg.checkpoint_every = 0;  // no paths are stored: without `run`, no files are written
     try {
       cfg.validate();
+      validate_spec<Space>(spec);
     } catch (const ConfigError& e) {
       r.fail(std::string("holds an invalid configuration: ") + e.what());
     }
+    const double obs = static_cast<double>(spec.observation_dims);
+    r.need(sizeof(S) * (io::mlp_weight_count(obs, cfg.policy.hidden, static_cast<double>(PolicyNetwork<Space, S>::head_rows)) +
+                        io::mlp_weight_count(obs + Space::continuous_dims + Space::logits_dims, cfg.critic.hidden, 1.0)),
+           "the networks' parameters");
     Agent a(spec, cfg, 0);
     a.learner_.load_state(r);
     r.matrix(a.actor_policy_.params().value, "actor policy parameters");

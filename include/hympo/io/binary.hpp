@@ -159,6 +159,15 @@ class Reader {
     m.resize(rows, cols);
     bytes(m.data(), sizeof(T) * static_cast<std::size_t>(rows * cols), field);
   }
+  /// Bytes not read yet.
+  std::size_t remaining() const { return d_.size() - pos_; }
+  /// Fails unless at least `n` bytes are left: checked before allocating what a file asks
+  /// for (a network of its stated shape), so a forged size cannot request unbounded memory.
+  void need(double n, const std::string& what) const {
+    if (!(n <= static_cast<double>(remaining())))
+      fail("is too short for " + what + " (" + std::to_string(n) + " bytes needed, " + std::to_string(remaining()) +
+           " left; truncated or corrupt)");
+  }
   void expect_end() const {
     if (pos_ != d_.size()) fail(std::to_string(d_.size() - pos_) + " unexpected bytes after the last field");
   }
@@ -221,6 +230,16 @@ inline std::string seal(Kind kind, const std::string& payload) {
   w.put<std::uint64_t>(fnv1a64(payload.data(), payload.size()));
   w.bytes(payload.data(), payload.size());
   return std::move(w.data());
+}
+
+/// A lower bound on the parameters of an MLP in -> hidden... -> out (its weights alone).
+inline double mlp_weight_count(double in, const std::vector<Index>& hidden, double out) {
+  double n = 0, prev = in;
+  for (Index h : hidden) {
+    n += prev * static_cast<double>(h);
+    prev = static_cast<double>(h);
+  }
+  return n + prev * out;
 }
 
 /// The payload of a sealed file, after checking magic, version, kind, size and checksum.

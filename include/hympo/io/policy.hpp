@@ -72,6 +72,8 @@ class PolicyRunner {
   /// another format version, a checkpoint instead of a policy, another action space or scalar
   /// type), naming the file.
   static PolicyRunner load(const std::string& path) { return from_bytes(io::read_file(path), path); }
+  // (from_bytes checks that the file holds enough bytes for the network it describes before
+  // building it, so a corrupt shape cannot ask for unbounded memory.)
 
   /// As load(), from the file's bytes; `name` is used in error messages.
   static PolicyRunner from_bytes(std::string_view file, const std::string& name) {
@@ -94,6 +96,9 @@ class PolicyRunner {
       if (h < 1 || h > (1 << 16)) r.fail("holds an impossible hidden size " + std::to_string(h));
     if (!(cfg.min_std >= 0) || !std::isfinite(cfg.min_std)) r.fail("holds an invalid min std");
     cfg.init_std = cfg.min_std + 1;  // unused at inference; keeps validate() content
+    r.need(sizeof(S) * io::mlp_weight_count(static_cast<double>(spec.observation_dims), cfg.hidden,
+                                            static_cast<double>(PolicyNetwork<Space, S>::head_rows)),
+           "the policy network's parameters");
     PolicyRunner p(std::move(spec), cfg);
     r.matrix(p.net_.params().value, "policy parameters");
     r.expect_end();
