@@ -36,6 +36,28 @@ if(box2d_FOUND)
                      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/validate_out -DSUBDIR=cartpole-swingup
                      "-DFILES=curves.csv;config.json;result.json;results.md" "-DEXTRA=--experiments continuous --jobs 1"
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/check_example.cmake)
+    # The experiment programs' checkpoints: one file per run in <out>/<task>/runs/, --resume
+    # with the earlier --out continues every run to --steps; a bad file exits non-zero.
+    set(sweep_args --task cartpole-swingup --experiments continuous --seeds 1 --eval-every 300 --eval-episodes 1
+                   --periodic-eval-episodes 1 --jobs 1 --config ${PROJECT_SOURCE_DIR}/tests/data/pendulum_tiny.json)
+    add_test(NAME "example: hympo_validate --checkpoint-every writes one checkpoint per run"
+             COMMAND hympo_validate ${sweep_args} --steps 600 --checkpoint-every 200 --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_ckpt)
+    set_tests_properties("example: hympo_validate --checkpoint-every writes one checkpoint per run" PROPERTIES
+                         FIXTURES_SETUP sweep_ckpt)
+    add_test(NAME "example: hympo_validate --resume DIR continues each run to --steps in total"
+             COMMAND hympo_validate ${sweep_args} --steps 900 --resume ${CMAKE_CURRENT_BINARY_DIR}/sweep_ckpt
+                     --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_resumed)
+    set_tests_properties("example: hympo_validate --resume DIR continues each run to --steps in total" PROPERTIES
+                         FIXTURES_REQUIRED sweep_ckpt PASS_REGULAR_EXPRESSION "\"env_steps\":900")
+    add_test(NAME "example: hympo_validate --resume of a bad file exits non-zero"
+             COMMAND hympo_validate ${sweep_args} --steps 900 --resume ${PROJECT_SOURCE_DIR}/tests/data/bad_key.json
+                     --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_bad)
+    set_tests_properties("example: hympo_validate --resume of a bad file exits non-zero" PROPERTIES WILL_FAIL TRUE)
+    add_test(NAME "example: hympo_validate --resume of a bad file says why"
+             COMMAND hympo_validate ${sweep_args} --steps 900 --resume ${PROJECT_SOURCE_DIR}/tests/data/bad_key.json
+                     --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_bad2)
+    set_tests_properties("example: hympo_validate --resume of a bad file says why" PROPERTIES
+                         PASS_REGULAR_EXPRESSION "not a hympo file")
   endif()
 else()
   message(STATUS "hympo: Box2D not found (Debian: libbox2d-dev); hympo_validate skipped")

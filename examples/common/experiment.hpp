@@ -26,6 +26,9 @@ struct RunArgs {
   int final_eval_episodes = 20;  ///< after training
   hympo::AgentConfig config;
   std::string csv_path;  ///< the agent's learning curve (empty: none)
+  std::int64_t checkpoint_every = 0;  ///< write checkpoint_path at episode ends every N env steps
+  std::string checkpoint_path;
+  std::string resume_path;  ///< continue from this checkpoint up to `steps` in total (empty: a new run)
 };
 
 struct RunResult {
@@ -85,17 +88,25 @@ RunResult run_experiment(Env env, const RunArgs& args, Extra extra = {}) {
   cfg.eval_every = args.eval_every;
   cfg.eval_episodes = args.eval_episodes;
   cfg.csv_path = args.csv_path;
+  if (args.checkpoint_every > 0) {
+    cfg.checkpoint_every = args.checkpoint_every;
+    cfg.checkpoint_path = args.checkpoint_path;
+  }
   Env eval_env = env;
   RunResult out;
   out.space = hympo::space_signature<typename Env::action_space>();
   out.learner_step_s = time_learner_step<typename Env::action_space>(env.spec(), cfg);
-  hympo::Agent<Env> agent(env.spec(), cfg, args.seed);
-  const hympo::TrainResult r = agent.train(env, eval_env, args.steps);
+  // A resumed run's curve holds the evaluations after the resume point.
+  hympo::Agent<Env> agent = args.resume_path.empty() ? hympo::Agent<Env>(env.spec(), cfg, args.seed)
+                                                     : hympo::Agent<Env>::load(args.resume_path, &cfg);
+  const std::int64_t to_go = std::max<std::int64_t>(0, args.steps - agent.total_env_steps());
+  const hympo::TrainResult r = agent.train(env, eval_env, to_go);
+  if (args.checkpoint_every > 0) agent.save(args.checkpoint_path);  // the final state too
   out.curve = r.evals;
   out.final_return = agent.evaluate(eval_env, args.final_eval_episodes);
   out.last_episode = hympo::episode_stats_of(eval_env);
   extra(agent, eval_env, out);
-  out.env_steps = r.env_steps;
+  out.env_steps = agent.total_env_steps();
   out.learner_steps = r.learner_steps;
   out.wall_s = r.wall_s;
   return out;

@@ -136,6 +136,14 @@ inline int run_sweep(int argc, char** argv, const SweepSpec& spec) {
     app.add_option("--out", out, "output directory")->capture_default_str();
     app.add_option("--config", config, "JSON file overriding AgentConfig fields");
     app.add_flag("--quick", quick, spec.quick_help);
+    std::int64_t checkpoint_every = 0;
+    std::string resume;
+    app.add_option("--checkpoint-every", checkpoint_every,
+                   "write <out>/<task>/runs/<variant>_seed<k>.hympo at the first episode end after every N env steps")
+        ->check(CLI::NonNegativeNumber);
+    app.add_option("--resume", resume,
+                   "continue up to --steps: a checkpoint file (one run only), or an --out directory of an earlier "
+                   "sweep (each run from its own checkpoint there, when it has one)");
     try {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -174,6 +182,15 @@ inline int run_sweep(int argc, char** argv, const SweepSpec& spec) {
     std::vector<Job> queue;
     for (const auto& v : variants)
       for (auto s : seeds) queue.push_back({v, s, {}, {}});
+    if (!resume.empty() && !fs::is_directory(resume)) {
+      if (!fs::exists(resume)) throw hympo::ConfigError(spec.program + ": --resume " + resume + ": no such file or directory");
+      if (queue.size() != 1)
+        throw hympo::ConfigError(spec.program + ": --resume FILE continues one run; this sweep has " +
+                                 std::to_string(queue.size()) + " (give one variant and one seed, or an --out directory)");
+    }
+    auto run_file = [&](const fs::path& root, const Job& j) {
+      return (root / task / "runs" / (j.variant + "_seed" + std::to_string(j.seed) + ".hympo")).string();
+    };
     if (spec.before_threads) spec.before_threads();  // e.g. Box2D's lazy global init
     std::atomic<std::size_t> next{0};
     std::mutex io;
@@ -181,8 +198,22 @@ inline int run_sweep(int argc, char** argv, const SweepSpec& spec) {
     auto worker = [&] {
       for (std::size_t i; (i = next.fetch_add(1)) < queue.size();) {
         Job& j = queue[i];
-        RunArgs a{task, j.variant, j.seed, steps, eval_every, eval_episodes, final_episodes, base,
-                  (dir / "runs" / (j.variant + "_seed" + std::to_string(j.seed) + ".csv")).string()};
+        RunArgs a;
+        a.task = task;
+        a.variant = j.variant;
+        a.seed = j.seed;
+        a.steps = steps;
+        a.eval_every = eval_every;
+        a.eval_episodes = eval_episodes;
+        a.final_eval_episodes = final_episodes;
+        a.config = base;
+        a.csv_path = (dir / "runs" / (j.variant + "_seed" + std::to_string(j.seed) + ".csv")).string();
+        a.checkpoint_every = checkpoint_every;
+        a.checkpoint_path = run_file(out, j);
+        if (!resume.empty()) {
+          if (!fs::is_directory(resume)) a.resume_path = resume;
+          else if (fs::exists(run_file(resume, j))) a.resume_path = run_file(resume, j);
+        }
         try {
           j.result = spec.dispatch(a);
         } catch (const std::exception& e) {

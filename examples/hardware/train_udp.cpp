@@ -36,12 +36,10 @@ int main(int argc, char** argv) {
     }
     if (o.quick && app.count("--steps") == 0) o.steps = 6000;
     if (o.quick && app.count("--speed") == 0) ro.speed = 20;
-    if (!o.resume.empty() || o.checkpoint_every > 0)
-      throw hympo::ConfigError("hympo_udp_train: --resume/--checkpoint-every are not supported here (a robot episode cannot be resumed)");
+    if (o.out.empty()) o.out = "out/udp_train";
     hympo::AgentConfig cfg = hympo_examples::make_config(o, hympo::AgentConfig::small());
     cfg.eval_every = 0;   // evaluated here between chunks: the robot cannot be copied
     cfg.csv_path.clear(); // this program writes its own curve (robot and simulator returns)
-    if (o.out.empty()) o.out = "out/udp_train";
     std::filesystem::create_directories(o.out);
     {
       std::ofstream f(std::filesystem::path(o.out) / "config.json");
@@ -54,12 +52,16 @@ int main(int argc, char** argv) {
                  robot.process ? robot.process->port() : ro.port,
                  std::chrono::duration<double, std::milli>(env.task().control_period()).count(), ro.speed,
                  static_cast<long long>(o.steps));
-    hympo::Agent<bridge::PendulumRobotEnv> agent(env.spec(), cfg, o.seed);
-    std::ofstream csv(std::filesystem::path(o.out) / "curve.csv");
-    csv << "env_steps,learner_steps,wall_s,train_return,eval_return,sim_eval_return,aborted_episodes\n";
+    // A new agent or the one in --resume: a robot's episode cannot be resumed mid-way, so a
+    // checkpoint (written at episode ends) continues with a new episode.
+    hympo::Agent<bridge::PendulumRobotEnv> agent = o.resume.empty()
+                                                       ? hympo::Agent<bridge::PendulumRobotEnv>(env.spec(), cfg, o.seed)
+                                                       : hympo::Agent<bridge::PendulumRobotEnv>::load(o.resume, &cfg);
+    std::ofstream csv(std::filesystem::path(o.out) / "curve.csv", o.resume.empty() ? std::ios::trunc : std::ios::app);
+    if (o.resume.empty()) csv << "env_steps,learner_steps,wall_s,train_return,eval_return,sim_eval_return,aborted_episodes\n";
     const auto t0 = std::chrono::steady_clock::now();
     auto wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
-    std::int64_t done = 0, aborted = 0;
+    std::int64_t done = agent.total_env_steps(), aborted = 0;
     double train_return = std::nan(""), eval_return = std::nan(""), sim_return = std::nan("");
     while (done < o.steps) {
       const std::int64_t chunk = std::min<std::int64_t>(o.eval_every > 0 ? o.eval_every : o.steps, o.steps - done);
@@ -77,6 +79,7 @@ int main(int argc, char** argv) {
                    static_cast<long long>(done), static_cast<long long>(o.steps), eval_return, sim_return, train_return,
                    static_cast<long long>(aborted), wall());
     }
+    if (o.checkpoint_every > 0) agent.save(cfg.checkpoint_path);
     const std::string policy = (std::filesystem::path(o.out) / "policy.hympo").string();
     agent.export_policy(policy);
     const double final_robot = agent.evaluate(env, o.eval_episodes);
