@@ -91,6 +91,7 @@ if(HYMPO_DOC_TESTS)
 endif()
 foreach(page IN LISTS doc_pages)
   get_filename_component(page_name ${page} NAME_WE)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${page})  # an edited page re-cuts its snippets
   file(READ ${page} text)
   set(i 0)
   while(TRUE)
