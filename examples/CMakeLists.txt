@@ -18,12 +18,17 @@ hympo_example(hympo_pendulum pendulum/main.cpp)
 # Box2D tasks (Debian: libbox2d-dev) and the validation experiments.
 find_package(box2d CONFIG QUIET)
 find_package(Threads REQUIRED)
+# The Box2D experiment program is the slowest example to build; a second compiler's suite may
+# leave it out (the Box2D model tests still build).
+option(HYMPO_BUILD_VALIDATE "Build hympo_validate (the paper's validation experiments)" ON)
 if(box2d_FOUND)
-  hympo_example(hympo_validate control/validate.cpp control/experiments_cartpole.cpp
-                control/experiments_cartpole_bins.cpp control/experiments_cartpole_argmax.cpp
-                control/experiments_lander.cpp control/experiments_reacher.cpp
-                control/experiments_acrobot.cpp control/experiments_swimmer.cpp)
-  target_link_libraries(hympo_validate PRIVATE box2d::box2d Threads::Threads)
+  if(HYMPO_BUILD_VALIDATE)
+    hympo_example(hympo_validate control/validate.cpp control/experiments_cartpole.cpp
+                  control/experiments_cartpole_bins.cpp control/experiments_cartpole_argmax.cpp
+                  control/experiments_lander.cpp control/experiments_reacher.cpp
+                  control/experiments_acrobot.cpp control/experiments_swimmer.cpp)
+    target_link_libraries(hympo_validate PRIVATE box2d::box2d Threads::Threads)
+  endif()
   if(HYMPO_BUILD_TESTS)
     find_package(Catch2 2 REQUIRED)
     include(Catch)
@@ -31,33 +36,35 @@ if(box2d_FOUND)
     target_link_libraries(test_control PRIVATE hympo::hympo Catch2::Catch2 box2d::box2d)
     hympo_target_defaults(test_control)
     catch_discover_tests(test_control TEST_PREFIX "control: ")
-    add_test(NAME "example: hympo_validate runs, writes --out, ends with a JSON line"
-             COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_validate> -DCONFIG=${PROJECT_SOURCE_DIR}/tests/data/pendulum_tiny.json
-                     -DOUT=${CMAKE_CURRENT_BINARY_DIR}/validate_out -DSUBDIR=cartpole-swingup
-                     "-DFILES=curves.csv;config.json;result.json;results.md" "-DEXTRA=--experiments continuous --jobs 1"
-                     -P ${CMAKE_CURRENT_SOURCE_DIR}/check_example.cmake)
-    # The experiment programs' checkpoints: one file per run in <out>/<task>/runs/, --resume
-    # with the earlier --out continues every run to --steps; a bad file exits non-zero.
-    set(sweep_args --task cartpole-swingup --experiments continuous --seeds 1 --eval-every 300 --eval-episodes 1
-                   --periodic-eval-episodes 1 --jobs 1 --config ${PROJECT_SOURCE_DIR}/tests/data/pendulum_tiny.json)
-    add_test(NAME "example: hympo_validate --checkpoint-every writes one checkpoint per run"
-             COMMAND hympo_validate ${sweep_args} --steps 600 --checkpoint-every 200 --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_ckpt)
-    set_tests_properties("example: hympo_validate --checkpoint-every writes one checkpoint per run" PROPERTIES
-                         FIXTURES_SETUP sweep_ckpt)
-    add_test(NAME "example: hympo_validate --resume DIR continues each run to --steps in total"
-             COMMAND hympo_validate ${sweep_args} --steps 900 --resume ${CMAKE_CURRENT_BINARY_DIR}/sweep_ckpt
-                     --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_resumed)
-    set_tests_properties("example: hympo_validate --resume DIR continues each run to --steps in total" PROPERTIES
-                         FIXTURES_REQUIRED sweep_ckpt PASS_REGULAR_EXPRESSION "\"env_steps\":900")
-    add_test(NAME "example: hympo_validate --resume of a bad file exits non-zero"
-             COMMAND hympo_validate ${sweep_args} --steps 900 --resume ${PROJECT_SOURCE_DIR}/tests/data/bad_key.json
-                     --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_bad)
-    set_tests_properties("example: hympo_validate --resume of a bad file exits non-zero" PROPERTIES WILL_FAIL TRUE)
-    add_test(NAME "example: hympo_validate --resume of a bad file says why"
-             COMMAND hympo_validate ${sweep_args} --steps 900 --resume ${PROJECT_SOURCE_DIR}/tests/data/bad_key.json
-                     --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_bad2)
-    set_tests_properties("example: hympo_validate --resume of a bad file says why" PROPERTIES
-                         PASS_REGULAR_EXPRESSION "not a hympo file")
+    if(HYMPO_BUILD_VALIDATE)
+      add_test(NAME "example: hympo_validate runs, writes --out, ends with a JSON line"
+               COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_validate> -DCONFIG=${PROJECT_SOURCE_DIR}/tests/data/pendulum_tiny.json
+                       -DOUT=${CMAKE_CURRENT_BINARY_DIR}/validate_out -DSUBDIR=cartpole-swingup
+                       "-DFILES=curves.csv;config.json;result.json;results.md" "-DEXTRA=--experiments continuous --jobs 1"
+                       -P ${CMAKE_CURRENT_SOURCE_DIR}/check_example.cmake)
+      # The experiment programs' checkpoints: one file per run in <out>/<task>/runs/, --resume
+      # with the earlier --out continues every run to --steps; a bad file exits non-zero.
+      set(sweep_args --task cartpole-swingup --experiments continuous --seeds 1 --eval-every 300 --eval-episodes 1
+                     --periodic-eval-episodes 1 --jobs 1 --config ${PROJECT_SOURCE_DIR}/tests/data/pendulum_tiny.json)
+      add_test(NAME "example: hympo_validate --checkpoint-every writes one checkpoint per run"
+               COMMAND hympo_validate ${sweep_args} --steps 600 --checkpoint-every 200 --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_ckpt)
+      set_tests_properties("example: hympo_validate --checkpoint-every writes one checkpoint per run" PROPERTIES
+                           FIXTURES_SETUP sweep_ckpt)
+      add_test(NAME "example: hympo_validate --resume DIR continues each run to --steps in total"
+               COMMAND hympo_validate ${sweep_args} --steps 900 --resume ${CMAKE_CURRENT_BINARY_DIR}/sweep_ckpt
+                       --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_resumed)
+      set_tests_properties("example: hympo_validate --resume DIR continues each run to --steps in total" PROPERTIES
+                           FIXTURES_REQUIRED sweep_ckpt PASS_REGULAR_EXPRESSION "\"env_steps\":900")
+      add_test(NAME "example: hympo_validate --resume of a bad file exits non-zero"
+               COMMAND hympo_validate ${sweep_args} --steps 900 --resume ${PROJECT_SOURCE_DIR}/tests/data/bad_key.json
+                       --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_bad)
+      set_tests_properties("example: hympo_validate --resume of a bad file exits non-zero" PROPERTIES WILL_FAIL TRUE)
+      add_test(NAME "example: hympo_validate --resume of a bad file says why"
+               COMMAND hympo_validate ${sweep_args} --steps 900 --resume ${PROJECT_SOURCE_DIR}/tests/data/bad_key.json
+                       --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_bad2)
+      set_tests_properties("example: hympo_validate --resume of a bad file says why" PROPERTIES
+                           PASS_REGULAR_EXPRESSION "not a hympo file")
+    endif()
   endif()
 else()
   message(STATUS "hympo: Box2D not found (Debian: libbox2d-dev); hympo_validate skipped")

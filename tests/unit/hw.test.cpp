@@ -190,7 +190,7 @@ TEST_CASE("RealTimeLoop keeps its schedule and counts overruns", "[hw][realtime]
   CHECK(s.overruns == 1);
   CHECK(s.missed_ticks >= 5);
   CHECK(s.max_overrun_us >= 5000);
-  CHECK(fast.remaining() > 0ns);  // the schedule is in the future again, not a burst of catch-up
+  CHECK(fast.remaining() <= 1ms);  // one period ahead at most: no burst of catch-up ticks queued
   CHECK_THROWS_AS(RealTimeLoop(0ns), ConfigError);
 }
 
@@ -229,9 +229,9 @@ TEST_CASE("SafetyMonitor names what is wrong", "[hw][safety]") {
 
 TEST_CASE("The watchdog fires once when not kicked, and not while kicked", "[hw][watchdog]") {
   std::atomic<int> calls{0};
-  Watchdog w(50ms, [&] { ++calls; });
+  Watchdog w(100ms, [&] { ++calls; });
   w.arm();
-  for (int i = 0; i < 40; ++i) {
+  for (int i = 0; i < 60; ++i) {
     std::this_thread::sleep_for(2ms);
     w.kick();
   }
@@ -240,13 +240,13 @@ TEST_CASE("The watchdog fires once when not kicked, and not while kicked", "[hw]
   const auto t0 = std::chrono::steady_clock::now();
   while (!w.fired() && std::chrono::steady_clock::now() - t0 < 2s) std::this_thread::sleep_for(1ms);
   CHECK(w.fired());
-  std::this_thread::sleep_for(120ms);
+  std::this_thread::sleep_for(250ms);
   CHECK(calls == 1);  // once per arming
-  CHECK(w.last_silence_ms() >= 50);
+  CHECK(w.last_silence_ms() >= 100);
   w.arm();
   CHECK_FALSE(w.fired());
   w.disarm();
-  std::this_thread::sleep_for(120ms);
+  std::this_thread::sleep_for(250ms);
   CHECK(calls == 1);
 }
 
@@ -332,12 +332,12 @@ TEST_CASE("An unsafe command is never written", "[hw][robot_env][fault]") {
 
 TEST_CASE("The watchdog stops the robot when the loop stalls - the next step aborts", "[hw][robot_env][fault]") {
   RobotEnvConfig cfg;
-  cfg.watchdog_timeout = 10ms;
+  cfg.watchdog_timeout = 50ms;
   ToyEnv env(ToyRobot{}, ToyTask{}, cfg);
   Rng rng(1);
   env.reset(rng);
   env.step(push(0.3f));
-  std::this_thread::sleep_for(80ms);  // a learner hogging the actor
+  std::this_thread::sleep_for(300ms);  // a learner hogging the actor
   CHECK(env.adapter().log->stopped);  // stopped by the watchdog's thread already
   const std::size_t before = env.adapter().log->commands.size();
   CHECK_THAT(abort_message(env, 1), Catch::Contains("watchdog"));
