@@ -9,6 +9,19 @@
 
 namespace toy {
 
+/// A small, quiet agent configuration for fast tests: two hidden layers of `hidden` units.
+inline hympo::AgentConfig tiny_config(hympo::Index hidden = 16, hympo::Index batch = 16, std::int64_t warmup = 100,
+                                      hympo::Index capacity = 5000) {
+  hympo::AgentConfig c = hympo::AgentConfig::small();
+  c.policy.hidden = {hidden, hidden};
+  c.critic.hidden = {hidden, hidden};
+  c.batch_size = batch;
+  c.warmup_steps = warmup;
+  c.progress_seconds = 0;
+  c.replay.capacity = capacity;
+  return c;
+}
+
 /// A 1-D point mass to be brought to x = 0: a continuous force in [-1, 1] and a gear
 /// (0: force x 0.25, 1: force x 1). dt 0.1, 40 steps, start x ~ U(-1, 1), v = 0.
 /// Reward -|x| per step: doing nothing scores about -20, a good controller about -5.

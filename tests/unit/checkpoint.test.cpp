@@ -18,6 +18,7 @@
 #include <thread>
 #include <vector>
 
+#include "files.hpp"
 #include "toy_envs.hpp"
 
 using namespace hympo;
@@ -41,19 +42,9 @@ struct Recorder {
   void on_update(const UpdateStats& s) { stats.push_back(s); }
   void on_episode(const EpisodeInfo& e) { returns.push_back(e.episode_return); }
 };
-fs::path temp_dir() {
-  const fs::path d = fs::temp_directory_path() / ("hympo_ckpt_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
-}
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(f), {}};
-}
-void spit(const fs::path& p, const std::string& s) {
-  std::ofstream f(p, std::ios::binary);
-  f << s;
-}
+fs::path temp_dir() { return testfiles::temp_dir("ckpt"); }
+using testfiles::slurp;
+using testfiles::spit;
 /// The same task with a continuous-only action space: another space signature.
 struct PointMassContinuous {
   using action_space = Continuous<1>;

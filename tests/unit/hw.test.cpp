@@ -15,6 +15,8 @@
 #include <thread>
 #include <vector>
 
+#include "toy_envs.hpp"
+
 using namespace hympo;
 using namespace hympo::hw;
 using namespace std::chrono_literals;
@@ -370,13 +372,7 @@ TEST_CASE("An agent trains through aborted episodes - replay holds only good dat
   cfg.pace = false;  // as fast as the robot answers
   cfg.watchdog_timeout = 10s;
   Flaky env(ToyRobot{}, ToyTask{}, cfg);
-  AgentConfig c = AgentConfig::small();
-  c.policy.hidden = {16, 16};
-  c.critic.hidden = {16, 16};
-  c.batch_size = 8;
-  c.warmup_steps = 50;
-  c.progress_seconds = 0;
-  c.replay.capacity = 2000;
+  AgentConfig c = toy::tiny_config(16, 8, 50, 2000);
   for (bool threaded : {false, true}) {
     c.threaded = threaded;
     Agent<Flaky> agent(env.spec(), c, 3);

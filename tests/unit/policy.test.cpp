@@ -14,6 +14,7 @@
 #include <limits>
 #include <string>
 
+#include "files.hpp"
 #include "toy_envs.hpp"
 
 using namespace hympo;
@@ -21,29 +22,10 @@ namespace fs = std::filesystem;
 
 namespace {
 using PMSpace = toy::PointMass::action_space;
-AgentConfig tiny() {
-  AgentConfig c = AgentConfig::small();
-  c.policy.hidden = {16, 16};
-  c.critic.hidden = {16, 16};
-  c.batch_size = 16;
-  c.warmup_steps = 100;
-  c.progress_seconds = 0;
-  c.replay.capacity = 5000;
-  return c;
-}
-fs::path temp_dir() {
-  const fs::path d = fs::temp_directory_path() / ("hympo_policy_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
-}
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(f), {}};
-}
-void spit(const fs::path& p, const std::string& s) {
-  std::ofstream f(p, std::ios::binary);
-  f << s;
-}
+AgentConfig tiny() { return toy::tiny_config(); }
+fs::path temp_dir() { return testfiles::temp_dir("policy"); }
+using testfiles::slurp;
+using testfiles::spit;
 }  // namespace
 
 TEST_CASE("A runner loaded from an exported policy acts exactly as the agent", "[policy]") {

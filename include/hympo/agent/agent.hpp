@@ -210,15 +210,7 @@ class Agent {
   /// infinite observation entry raises EnvironmentError.
   template <class Obs>
   Action<Space, S> act(const Obs& observation) {
-    hympo::detail::check_dim("Agent::act", "observation (size)", static_cast<long>(observation.size()),
-                             static_cast<long>(spec_.observation_dims));
-    for (Index i = 0; i < spec_.observation_dims; ++i) {  // element-wise: also for fixed-size inputs
-      const auto v = observation(i);
-      if (!std::isfinite(static_cast<double>(v)))
-        throw EnvironmentError(spec_.name + ": Agent::act: observation[" + std::to_string(i) + "] is " +
-                               std::to_string(static_cast<double>(v)));
-      obs_(i, 0) = static_cast<S>(v);
-    }
+    load_observation(spec_, "Agent::act", observation, obs_);
     act_policy_.forward(obs_, act_dist_);
     act_dist_.mode(act_batch_);
     Action<Space, S> a = act_batch_.get(0);

@@ -141,6 +141,23 @@ inline void validate_timestep(const EnvSpec& spec, const TimeStep& ts, std::int6
   if (!(ts.discount >= 0.0 && ts.discount <= 1.0)) fail("discount is " + std::to_string(ts.discount) + ", allowed [0, 1]");
 }
 
+/// Copies one observation into column 0 of `dst` (observation_dims x 1, already sized),
+/// entry by entry (any Eigen vector, fixed or dynamic, of any scalar type). Throws
+/// DimensionError for a wrong size and EnvironmentError for a NaN or infinite entry, naming
+/// `who` and the entry: a bad sensor value must not become a command.
+template <class Obs, class Dst>
+void load_observation(const EnvSpec& spec, const char* who, const Obs& observation, Dst& dst) {
+  detail::check_dim(who, "observation (size)", static_cast<long>(observation.size()),
+                    static_cast<long>(spec.observation_dims));
+  for (Index i = 0; i < spec.observation_dims; ++i) {
+    const auto v = observation(i);
+    if (!std::isfinite(static_cast<double>(v)))
+      throw EnvironmentError(spec.name + ": " + who + ": observation[" + std::to_string(i) + "] is " +
+                             std::to_string(static_cast<double>(v)));
+    dst(i, 0) = static_cast<typename Dst::Scalar>(v);
+  }
+}
+
 /// Clips the continuous part of an action to the spec's bounds (in place).
 template <ActionSpace Space, class S>
 void clip_to_bounds(const EnvSpec& spec, Action<Space, S>& a) {

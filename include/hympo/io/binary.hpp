@@ -34,6 +34,7 @@
 #include <Eigen/Core>
 
 #include "hympo/core/error.hpp"
+#include "hympo/core/types.hpp"
 
 namespace hympo {
 

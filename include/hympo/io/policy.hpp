@@ -148,15 +148,7 @@ class PolicyRunner {
 
   template <class Obs>
   void forward(const Obs& observation) {
-    hympo::detail::check_dim("PolicyRunner", "observation (size)", static_cast<long>(observation.size()),
-                             static_cast<long>(spec_.observation_dims));
-    for (Index i = 0; i < spec_.observation_dims; ++i) {
-      const auto v = observation(i);
-      if (!std::isfinite(static_cast<double>(v)))
-        throw EnvironmentError(spec_.name + ": PolicyRunner: observation[" + std::to_string(i) + "] is " +
-                               std::to_string(static_cast<double>(v)));
-      obs_(i, 0) = static_cast<S>(v);
-    }
+    load_observation(spec_, "PolicyRunner", observation, obs_);
     net_.forward(obs_, dist_);
   }
 
