@@ -86,7 +86,7 @@ class ActOrRepeat {
   TimeStep augment(TimeStep ts) const {
     const Index n = ts.observation.size();
     VectorX o(n + Dc + Inner::onehot_dims);
-    o.head(n) = ts.observation;
+    for (Index i = 0; i < n; ++i) o(i) = ts.observation(i);  // element-wise (GCC 12 -Warray-bounds on a packet copy)
     for (int i = 0; i < Dc; ++i) o(n + i) = previous_.continuous(i);
     o.tail(Inner::onehot_dims).setZero();
     for (std::size_t j = 0; j < static_cast<std::size_t>(Ddi); ++j)
