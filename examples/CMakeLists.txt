@@ -7,9 +7,16 @@ if(NOT CLI11_FOUND OR NOT nlohmann_json_FOUND)
   return()
 endif()
 
+find_package(Threads REQUIRED)
+# What the programs share and is not a template: the sweep driver and the reporting (CSV,
+# gnuplot, markdown, JSON), compiled once.
+add_library(hympo_examples_common STATIC common/report.cpp common/sweep.cpp)
+target_link_libraries(hympo_examples_common PUBLIC hympo::hympo CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
+hympo_target_defaults(hympo_examples_common NATIVE)
+
 function(hympo_example name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE hympo::hympo CLI11::CLI11 nlohmann_json::nlohmann_json)
+  target_link_libraries(${name} PRIVATE hympo_examples_common)
   hympo_target_defaults(${name} NATIVE)
 endfunction()
 
@@ -17,7 +24,6 @@ hympo_example(hympo_pendulum pendulum/main.cpp)
 
 # Box2D tasks (Debian: libbox2d-dev) and the validation experiments.
 find_package(box2d CONFIG QUIET)
-find_package(Threads REQUIRED)
 # The Box2D experiment program is the slowest example to build; a second compiler's suite may
 # leave it out (the Box2D model tests still build).
 option(HYMPO_BUILD_VALIDATE "Build hympo_validate (the paper's validation experiments)" ON)
@@ -168,7 +174,7 @@ if(HYMPO_BUILD_TESTS)
   add_test(NAME "example: hympo_pendulum names the unknown config key"
            COMMAND hympo_pendulum --steps 10 --config ${data}/bad_key.json)
   set_tests_properties("example: hympo_pendulum names the unknown config key" PROPERTIES
-                       PASS_REGULAR_EXPRESSION "config key \"batch_sise\" is not an AgentConfig field")
+                       PASS_REGULAR_EXPRESSION "config key \"batch_sise\" is not an AgentConfig or TrainOptions field")
 endif()
 
 # The UDP robot bridge (a simulated robot process), the agent's UdpAdapter, and the two

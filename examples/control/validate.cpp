@@ -14,6 +14,7 @@
 // hybrid (last two motors discretized), attention and repeat; the acrobot has continuous,
 // discrete and repeat; for the lunar lander: hybrid (native), argmax, repeat. Groups:
 // comparison, bins, argmax.
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -60,6 +61,15 @@ RunResult dispatch(const RunArgs& a) {
   return control::run_cartpole(a);
 }
 
+std::vector<std::string> variants_of(const std::string& task) {
+  if (task == "lunar-lander") return {"hybrid", "argmax", "repeat"};
+  if (task == "reacher-easy") return {"continuous", "hybrid", "discrete", "attention", "repeat"};
+  if (task == "acrobot-swingup") return {"continuous", "discrete", "hybrid", "repeat"};
+  if (task == "swimmer6") return {"continuous", "hybrid", "attention", "repeat"};
+  return {"continuous", "discrete", "hybrid", "repeat", "bins3", "bins11", "bins21", "bins61",
+          "argmax3", "argmax11", "argmax21", "argmax61"};
+}
+
 std::string group_of(const std::string& variant) {
   if (variant.rfind("bins", 0) == 0) return "bins";
   if (variant.rfind("argmax", 0) == 0) return "argmax";
@@ -79,6 +89,7 @@ int main(int argc, char** argv) {
   spec.quick_help = "cartpole swing-up, continuous vs discrete, seed 1, 20k steps (a few minutes)";
   spec.base.warmup_steps = 2000;
   spec.expand = expand;
+  spec.variants_of = variants_of;
   spec.dispatch = dispatch;
   spec.group_of = group_of;
   spec.before_threads = [] { control::box2d_warm_up(); };  // Box2D's lazy global init

@@ -58,6 +58,7 @@ int main(int argc, char** argv) {
   spec.quick_task = "furuta-shaped";
   spec.base.warmup_steps = 2000;
   spec.expand = expand;
+  spec.variants_of = [](const std::string&) { return std::vector<std::string>{"continuous", "repeat"}; };
   spec.dispatch = dispatch;
   spec.group_of = [](const std::string&) { return std::string("comparison"); };
   spec.before_threads = [] { ode_support::init(); };

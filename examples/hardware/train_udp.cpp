@@ -37,14 +37,13 @@ int main(int argc, char** argv) {
     if (o.quick && app.count("--steps") == 0) o.steps = 6000;
     if (o.quick && app.count("--speed") == 0) ro.speed = 20;
     if (o.out.empty()) o.out = "out/udp_train";
-    hympo::AgentConfig cfg = hympo_examples::make_config(o, hympo::AgentConfig::small());
-    cfg.eval_every = 0;   // evaluated here between chunks: the robot cannot be copied
-    cfg.csv_path.clear(); // this program writes its own curve (robot and simulator returns)
+    hympo_examples::check_common_options(o);
     std::filesystem::create_directories(o.out);
-    {
-      std::ofstream f(std::filesystem::path(o.out) / "config.json");
-      f << hympo_examples::to_json(cfg).dump(2) << "\n";
-    }
+    hympo_examples::RunArgs args = hympo_examples::make_args(o, hympo::AgentConfig::small());
+    args.options.eval_every = 0;   // evaluated here between chunks: the robot cannot be copied
+    args.options.csv_path.clear(); // this program writes its own curve (robot and simulator returns)
+    hympo_examples::write_file(std::filesystem::path(o.out) / "config.json",
+                               hympo_examples::to_json(args.config, args.options).dump(2) + "\n");
 
     bridge::Robot robot = bridge::connect(ro, argv[0]);
     bridge::PendulumRobotEnv& env = *robot.env;
@@ -54,11 +53,11 @@ int main(int argc, char** argv) {
                  static_cast<long long>(o.steps));
     // A new agent or the one in --resume: a robot's episode cannot be resumed mid-way, so a
     // checkpoint (written at episode ends) continues with a new episode.
-    hympo::Agent<bridge::PendulumRobotEnv> agent = o.resume.empty()
-                                                       ? hympo::Agent<bridge::PendulumRobotEnv>(env.spec(), cfg, o.seed)
-                                                       : hympo::Agent<bridge::PendulumRobotEnv>::load(o.resume, &cfg);
-    std::ofstream csv(std::filesystem::path(o.out) / "curve.csv", o.resume.empty() ? std::ios::trunc : std::ios::app);
+    hympo::Agent<bridge::PendulumRobotEnv> agent = hympo_examples::make_agent(env, args);
+    const std::string curve = (std::filesystem::path(o.out) / "curve.csv").string();
+    std::ofstream csv(curve, o.resume.empty() ? std::ios::trunc : std::ios::app);
     if (o.resume.empty()) csv << "env_steps,learner_steps,wall_s,train_return,eval_return,sim_eval_return,aborted_episodes\n";
+    if (!csv) throw hympo::IoError("cannot write " + curve);
     const auto t0 = std::chrono::steady_clock::now();
     auto wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
     std::int64_t done = agent.total_env_steps(), aborted = 0;
@@ -75,11 +74,12 @@ int main(int argc, char** argv) {
       csv << done << ',' << agent.learner().steps() << ',' << wall() << ',' << train_return << ',' << eval_return << ','
           << sim_return << ',' << aborted << '\n';
       csv.flush();
+      if (!csv) throw hympo::IoError("writing " + curve + " failed (disk full?)");
       std::fprintf(stderr, "[udp_train] step %lld/%lld  robot eval %.1f  simulator eval %.1f  train %.1f  aborted %lld  %.0fs\n",
                    static_cast<long long>(done), static_cast<long long>(o.steps), eval_return, sim_return, train_return,
                    static_cast<long long>(aborted), wall());
     }
-    if (o.checkpoint_every > 0) agent.save(cfg.checkpoint_path);
+    if (o.checkpoint_every > 0 && agent.between_episodes()) agent.save(args.options.checkpoint_path);
     const std::string policy = (std::filesystem::path(o.out) / "policy.hympo").string();
     agent.export_policy(policy);
     const double final_robot = agent.evaluate(env, o.eval_episodes);
@@ -99,10 +99,7 @@ int main(int argc, char** argv) {
     j["aborted_episodes"] = aborted;
     j["robot_env"] = bridge::env_report(env);
     j["bridge"] = robot.stop();
-    {
-      std::ofstream f(std::filesystem::path(o.out) / "result.json");
-      f << j.dump(2) << "\n";
-    }
+    hympo_examples::write_file(std::filesystem::path(o.out) / "result.json", j.dump(2) + "\n");
     std::cout << j.dump() << std::endl;
     return 0;
   });

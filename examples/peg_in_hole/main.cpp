@@ -67,6 +67,7 @@ int main(int argc, char** argv) {
   spec.quick_help = "the three agents, seed 1, 20k steps (a few minutes)";
   spec.base.warmup_steps = 2000;
   spec.expand = expand;
+  spec.variants_of = [](const std::string&) { return std::vector<std::string>{"hybrid", "coarse", "fine"}; };
   spec.dispatch = dispatch;
   spec.group_of = [](const std::string&) { return std::string("comparison"); };
   spec.before_threads = [] { ode_support::init(); };

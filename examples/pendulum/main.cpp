@@ -11,14 +11,14 @@
 namespace {
 
 template <class Env>
-int train(Env env, bool act_or_repeat, const hympo::AgentConfig& cfg, const hympo_examples::Options& o,
+int train(Env env, bool act_or_repeat, const hympo_examples::RunArgs& args, const hympo_examples::Options& o,
           const nlohmann::json& extra) {
   if (act_or_repeat) {
     hympo::ActOrRepeat<Env> a(env), b(env);
-    return hympo_examples::run("pendulum", a, b, cfg, o, extra);
+    return hympo_examples::run("pendulum", a, b, args, o, extra);
   }
   Env eval_env = env;
-  return hympo_examples::run("pendulum", env, eval_env, cfg, o, extra);
+  return hympo_examples::run("pendulum", env, eval_env, args, o, extra);
 }
 
 }  // namespace
@@ -44,8 +44,9 @@ int main(int argc, char** argv) {
       return app.exit(e);
     }
     if (o.quick && app.count("--steps") == 0) o.steps = 15000;
-    hympo::AgentConfig base = hympo::AgentConfig::small();
-    const hympo::AgentConfig cfg = hympo_examples::make_config(o, base);
+    hympo_examples::check_common_options(o);
+    if (!o.out.empty()) std::filesystem::create_directories(o.out);
+    const hympo_examples::RunArgs cfg = hympo_examples::make_args(o, hympo::AgentConfig::small());
     nlohmann::json extra{{"mode", bins ? "discretize" : mode}, {"act_or_repeat", act_or_repeat}};
     if (bins) extra["bins"] = bins;
     using pendulum::PendulumContinuous;

@@ -1,14 +1,21 @@
 /// @file config.hpp
-/// `AgentConfig`: everything an Agent needs (MPO step, networks, replay, schedule), validated
-/// as a whole; `AgentConfig::small()` is the CPU preset for pendulum-sized tasks.
+/// `AgentConfig`: what an agent learns with (MPO step, networks, replay, update schedule);
+/// it is saved in every checkpoint and a resumed run must use the same. How a run is driven
+/// (evaluation, progress, threads, files) is `TrainOptions` (options.hpp), never saved.
+///
+/// `visit_fields` is the one list of the fields, with their names: the checkpoint's binary
+/// form, the examples' JSON `--config` files and `first_difference` all walk it, so a new
+/// field is written here once.
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <type_traits>
 
 #include "hympo/core/error.hpp"
+#include "hympo/core/serialize.hpp"
 #include "hympo/core/types.hpp"
 #include "hympo/mpo/config.hpp"
 #include "hympo/networks/policy_network.hpp"
@@ -31,16 +38,6 @@ struct AgentConfig {
   std::int64_t warmup_steps = 10'000;  ///< env steps before the first learner step
   double updates_per_step = 1.0;     ///< learner steps per env step after warm-up (may be fractional)
   std::int64_t actor_update_period = 1;  ///< learner steps between refreshes of the acting policy
-  std::int64_t eval_every = 0;       ///< env steps between evaluations during train() (0: none)
-  int eval_episodes = 10;            ///< episodes per periodic evaluation
-  bool threaded = false;             ///< actor thread + learner thread (else one deterministic thread)
-  double progress_seconds = 2.0;     ///< seconds between progress lines on stderr (0: silent)
-  std::string csv_path{};            ///< learning curve (one row per evaluation and at the end); empty: none
-  /// During train(): write a checkpoint to checkpoint_path at the first episode end at or after
-  /// every multiple of checkpoint_every env steps (0: never). Atomic: an interrupted save leaves
-  /// the previous checkpoint intact.
-  std::int64_t checkpoint_every = 0;
-  std::string checkpoint_path{};
 
   /// The CPU preset for small tasks (pendulum-sized): 64x64 networks, 64 sequences of 5, looser
   /// trust regions, faster targets; trains the pendulum in well under a minute of learner time.
@@ -69,82 +66,114 @@ struct AgentConfig {
       throw ConfigError(p + "." + f + " = " + std::to_string(v) + " is invalid; allowed: " + range);
     };
     mpo.validate(p + ".mpo");
-    if (policy.hidden.empty()) throw ConfigError(p + ".policy.hidden is empty; allowed: at least one layer");
-    for (Index h : policy.hidden)
-      if (h < 1) fail("policy.hidden[]", static_cast<double>(h), ">= 1");
-    if (critic.hidden.empty()) throw ConfigError(p + ".critic.hidden is empty; allowed: at least one layer");
-    for (Index h : critic.hidden)
-      if (h < 1) fail("critic.hidden[]", static_cast<double>(h), ">= 1");
-    if (!(policy.init_std > policy.min_std)) fail("policy.init_std", policy.init_std, "> policy.min_std");
+    auto layers = [&](const std::string& f, const std::vector<Index>& hidden) {
+      if (hidden.empty()) throw ConfigError(p + "." + f + " is empty; allowed: at least one layer");
+      for (Index h : hidden)
+        if (h < 1 || h > (1 << 16)) fail(f + "[]", static_cast<double>(h), "[1, 65536]");
+    };
+    layers("policy.hidden", policy.hidden);
+    layers("critic.hidden", critic.hidden);
+    if (!(policy.init_std > policy.min_std && std::isfinite(policy.init_std)))
+      fail("policy.init_std", policy.init_std, "(policy.min_std, inf)");
     if (!(policy.min_std >= 0)) fail("policy.min_std", policy.min_std, "[0, inf)");
-    if (replay.sequence_length < 1) fail("replay.sequence_length", static_cast<double>(replay.sequence_length), ">= 1");
-    if (replay.capacity < replay.sequence_length + 1)
-      fail("replay.capacity", static_cast<double>(replay.capacity), ">= replay.sequence_length + 1");
-    if (!(replay.max_transition_use >= 0)) fail("replay.max_transition_use", replay.max_transition_use, "[0, inf) (0: no cap)");
-    if (batch_size < 1) fail("batch_size", static_cast<double>(batch_size), ">= 1");
+    if (!(policy.head_init_scale >= 0 && std::isfinite(policy.head_init_scale)))
+      fail("policy.head_init_scale", policy.head_init_scale, "[0, inf)");
+    if (replay.sequence_length < 1 || replay.sequence_length > 10'000)
+      fail("replay.sequence_length", static_cast<double>(replay.sequence_length), "[1, 10000]");
+    if (replay.capacity < replay.sequence_length + 1 || replay.capacity > (Index{1} << 40))
+      fail("replay.capacity", static_cast<double>(replay.capacity), "[replay.sequence_length + 1, 2^40]");
+    if (!(replay.max_transition_use >= 0 && std::isfinite(replay.max_transition_use)))
+      fail("replay.max_transition_use", replay.max_transition_use, "[0, inf) (0: no cap)");
+    if (batch_size < 1 || batch_size > (Index{1} << 24)) fail("batch_size", static_cast<double>(batch_size), "[1, 2^24]");
     if (warmup_steps < 0) fail("warmup_steps", static_cast<double>(warmup_steps), ">= 0");
     if (!(updates_per_step > 0 && updates_per_step <= 1000)) fail("updates_per_step", updates_per_step, "(0, 1000]");
     if (actor_update_period < 1) fail("actor_update_period", static_cast<double>(actor_update_period), ">= 1");
-    if (eval_every < 0) fail("eval_every", static_cast<double>(eval_every), ">= 0 (0: no periodic evaluation)");
-    if (eval_episodes < 1) fail("eval_episodes", eval_episodes, ">= 1");
-    if (!(progress_seconds >= 0)) fail("progress_seconds", progress_seconds, ">= 0 (0: silent)");
-    if (checkpoint_every < 0) fail("checkpoint_every", static_cast<double>(checkpoint_every), ">= 0 (0: no checkpoints)");
-    if (checkpoint_every > 0 && checkpoint_path.empty())
-      throw ConfigError(p + ".checkpoint_path is empty while checkpoint_every = " + std::to_string(checkpoint_every));
   }
 };
 
-/// Calls v(name, field, run_only) for every AgentConfig field but the file paths (checkpoints
-/// store the configuration with it). run_only marks the fields that only steer a run
-/// (evaluation, progress, threading, checkpoint cadence), which a resumed run may change.
+/// Calls v(name, field) for every AgentConfig field, in the checkpoint's order; names are
+/// dotted paths ("mpo.epsilon", "policy.hidden", "batch_size").
 template <class C, class V>
   requires std::is_same_v<std::remove_const_t<C>, AgentConfig>
-void visit_config_fields(C& c, V&& v) {
+void visit_fields(C& c, V&& v) {
   auto adam = [&](const std::string& p, auto& a) {
-    v(p + ".learning_rate", a.learning_rate, false);
-    v(p + ".beta1", a.beta1, false);
-    v(p + ".beta2", a.beta2, false);
-    v(p + ".epsilon", a.epsilon, false);
+    v(p + ".learning_rate", a.learning_rate);
+    v(p + ".beta1", a.beta1);
+    v(p + ".beta2", a.beta2);
+    v(p + ".epsilon", a.epsilon);
   };
   auto& m = c.mpo;
-  v(std::string("mpo.epsilon"), m.epsilon, false);
-  v(std::string("mpo.epsilon_mean"), m.epsilon_mean, false);
-  v(std::string("mpo.epsilon_std"), m.epsilon_std, false);
-  v(std::string("mpo.epsilon_discrete"), m.epsilon_discrete, false);
-  v(std::string("mpo.per_dim_constraints"), m.per_dim_constraints, false);
-  v(std::string("mpo.action_samples"), m.action_samples, false);
-  v(std::string("mpo.discount"), m.discount, false);
-  v(std::string("mpo.retrace_lambda"), m.retrace_lambda, false);
-  v(std::string("mpo.target_update_period"), m.target_update_period, false);
-  v(std::string("mpo.init_temperature"), m.init_temperature, false);
-  v(std::string("mpo.init_alpha_mean"), m.init_alpha_mean, false);
-  v(std::string("mpo.init_alpha_std"), m.init_alpha_std, false);
-  v(std::string("mpo.init_alpha_discrete"), m.init_alpha_discrete, false);
-  v(std::string("mpo.dual_raw_min"), m.dual_raw_min, false);
-  v(std::string("mpo.grad_clip"), m.grad_clip, false);
+  v(std::string("mpo.epsilon"), m.epsilon);
+  v(std::string("mpo.epsilon_mean"), m.epsilon_mean);
+  v(std::string("mpo.epsilon_std"), m.epsilon_std);
+  v(std::string("mpo.epsilon_discrete"), m.epsilon_discrete);
+  v(std::string("mpo.per_dim_constraints"), m.per_dim_constraints);
+  v(std::string("mpo.action_samples"), m.action_samples);
+  v(std::string("mpo.discount"), m.discount);
+  v(std::string("mpo.retrace_lambda"), m.retrace_lambda);
+  v(std::string("mpo.target_update_period"), m.target_update_period);
+  v(std::string("mpo.init_temperature"), m.init_temperature);
+  v(std::string("mpo.init_alpha_mean"), m.init_alpha_mean);
+  v(std::string("mpo.init_alpha_std"), m.init_alpha_std);
+  v(std::string("mpo.init_alpha_discrete"), m.init_alpha_discrete);
+  v(std::string("mpo.dual_raw_min"), m.dual_raw_min);
+  v(std::string("mpo.grad_clip"), m.grad_clip);
   adam("mpo.policy_optimizer", m.policy_optimizer);
   adam("mpo.critic_optimizer", m.critic_optimizer);
   adam("mpo.dual_optimizer", m.dual_optimizer);
-  v(std::string("policy.hidden"), c.policy.hidden, false);
-  v(std::string("policy.layer_norm_first"), c.policy.layer_norm_first, false);
-  v(std::string("policy.init_std"), c.policy.init_std, false);
-  v(std::string("policy.min_std"), c.policy.min_std, false);
-  v(std::string("policy.head_init_scale"), c.policy.head_init_scale, false);
-  v(std::string("policy.initial_probs"), c.policy.initial_probs, false);
-  v(std::string("critic.hidden"), c.critic.hidden, false);
-  v(std::string("critic.layer_norm_first"), c.critic.layer_norm_first, false);
-  v(std::string("replay.capacity"), c.replay.capacity, false);
-  v(std::string("replay.sequence_length"), c.replay.sequence_length, false);
-  v(std::string("replay.max_transition_use"), c.replay.max_transition_use, false);
-  v(std::string("batch_size"), c.batch_size, false);
-  v(std::string("warmup_steps"), c.warmup_steps, false);
-  v(std::string("updates_per_step"), c.updates_per_step, false);
-  v(std::string("actor_update_period"), c.actor_update_period, false);
-  v(std::string("eval_every"), c.eval_every, true);
-  v(std::string("eval_episodes"), c.eval_episodes, true);
-  v(std::string("threaded"), c.threaded, true);
-  v(std::string("progress_seconds"), c.progress_seconds, true);
-  v(std::string("checkpoint_every"), c.checkpoint_every, true);
+  v(std::string("policy.hidden"), c.policy.hidden);
+  v(std::string("policy.layer_norm_first"), c.policy.layer_norm_first);
+  v(std::string("policy.init_std"), c.policy.init_std);
+  v(std::string("policy.min_std"), c.policy.min_std);
+  v(std::string("policy.head_init_scale"), c.policy.head_init_scale);
+  v(std::string("policy.initial_probs"), c.policy.initial_probs);
+  v(std::string("critic.hidden"), c.critic.hidden);
+  v(std::string("critic.layer_norm_first"), c.critic.layer_norm_first);
+  v(std::string("replay.capacity"), c.replay.capacity);
+  v(std::string("replay.sequence_length"), c.replay.sequence_length);
+  v(std::string("replay.max_transition_use"), c.replay.max_transition_use);
+  v(std::string("batch_size"), c.batch_size);
+  v(std::string("warmup_steps"), c.warmup_steps);
+  v(std::string("updates_per_step"), c.updates_per_step);
+  v(std::string("actor_update_period"), c.actor_update_period);
+}
+
+namespace io {
+inline void put_config(Writer& w, const AgentConfig& c) {
+  visit_fields(c, [&](const std::string& name, const auto& x) {
+    w.str(name);
+    detail::put_value(w, x);
+  });
+}
+
+inline AgentConfig get_config(Reader& r) {
+  AgentConfig c;
+  visit_fields(c, [&](const std::string& name, auto& x) {
+    const std::string got = r.str("configuration field name", 256);
+    if (got != name) r.fail("configuration field \"" + got + "\" where \"" + name + "\" was expected (another hympo version?)");
+    detail::get_value(r, x, name.c_str());
+  });
+  return c;
+}
+}  // namespace io
+
+/// The name of the first field in which `a` and `b` differ (bit for bit), or "" when none.
+inline std::string first_difference(const AgentConfig& a, const AgentConfig& b) {
+  std::vector<std::string> va;
+  visit_fields(a, [&](const std::string&, const auto& x) {
+    io::Writer one;
+    io::detail::put_value(one, x);
+    va.push_back(one.data());
+  });
+  std::size_t k = 0;
+  std::string name;
+  visit_fields(b, [&](const std::string& n, const auto& x) {
+    io::Writer one;
+    io::detail::put_value(one, x);
+    if (name.empty() && one.data() != va[k]) name = n;
+    ++k;
+  });
+  return name;
 }
 
 }  // namespace hympo

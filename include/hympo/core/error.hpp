@@ -51,6 +51,13 @@ class HardwareError : public Error {
   using Error::Error;
 };
 
+/// A computation produced NaN or infinity where a finite number is required: a policy whose
+/// parameters diverged (e.g. an absurd learning rate) would otherwise send NaN commands.
+class NumericalError : public Error {
+ public:
+  using Error::Error;
+};
+
 namespace detail {
 /// Throws DimensionError("<where>: <what> has <got>, expected <want>") when got != want.
 inline void check_dim(const char* where, const char* what, long got, long want) {

@@ -26,6 +26,7 @@
 #include "hympo/core/types.hpp"
 #include "hympo/spaces/action.hpp"
 #include "hympo/spaces/concepts.hpp"
+#include "hympo/spaces/spec.hpp"
 
 namespace hympo {
 
@@ -54,13 +55,9 @@ struct TimeStep {
   bool last() const { return type == StepType::last; }
 };
 
-/// Static facts about an environment: observation size, continuous action bounds, a name for
-/// error messages.
-struct EnvSpec {
-  Index observation_dims = 0;
-  VectorX action_low;   ///< one entry per continuous action dimension
-  VectorX action_high;  ///< one entry per continuous action dimension
-  std::string name = "environment";
+/// Static facts about an environment: the SpaceSpec (observation size, continuous action
+/// bounds, a name for error messages) and an optional categorical prior for the agent.
+struct EnvSpec : SpaceSpec {
   /// Optional prior for the policy's categorical dims, one row per discrete dim (an empty row
   /// or no rows: uniform), e.g. ActOrRepeat's 95% "repeat". Used when the agent's
   /// PolicyConfig::initial_probs is empty.
@@ -102,25 +99,6 @@ constexpr bool check_environment() {
   return true;
 }
 
-/// Checks a spec against the action space; throws ConfigError naming the field.
-template <ActionSpace Space>
-void validate_spec(const EnvSpec& spec) {
-  if (spec.observation_dims <= 0)
-    throw ConfigError(spec.name + ": EnvSpec::observation_dims = " + std::to_string(spec.observation_dims) +
-                      " is invalid; allowed: >= 1");
-  constexpr Index dc = Space::continuous_dims;
-  if (spec.action_low.size() != dc || spec.action_high.size() != dc)
-    throw ConfigError(spec.name + ": EnvSpec::action_low/action_high have " + std::to_string(spec.action_low.size()) +
-                      "/" + std::to_string(spec.action_high.size()) + " entries; the action space has " +
-                      std::to_string(dc) + " continuous dimensions");
-  for (Index i = 0; i < dc; ++i)
-    if (!(std::isfinite(spec.action_low(i)) && std::isfinite(spec.action_high(i)) &&
-          spec.action_low(i) < spec.action_high(i)))
-      throw ConfigError(spec.name + ": EnvSpec action bounds of dimension " + std::to_string(i) + " are [" +
-                        std::to_string(spec.action_low(i)) + ", " + std::to_string(spec.action_high(i)) +
-                        "]; they must be finite with low < high");
-}
-
 /// Throws EnvironmentError when a time step is unusable: wrong observation size, NaN/inf in the
 /// observation or reward, a discount outside [0, 1], or (expect_first) a reset that did not
 /// return StepType::first. `step` is the environment step counter, for the message.
@@ -141,29 +119,32 @@ inline void validate_timestep(const EnvSpec& spec, const TimeStep& ts, std::int6
   if (!(ts.discount >= 0.0 && ts.discount <= 1.0)) fail("discount is " + std::to_string(ts.discount) + ", allowed [0, 1]");
 }
 
-/// Copies one observation into column 0 of `dst` (observation_dims x 1, already sized),
-/// entry by entry (any Eigen vector, fixed or dynamic, of any scalar type). Throws
-/// DimensionError for a wrong size and EnvironmentError for a NaN or infinite entry, naming
-/// `who` and the entry: a bad sensor value must not become a command.
-template <class Obs, class Dst>
-void load_observation(const EnvSpec& spec, const char* who, const Obs& observation, Dst& dst) {
-  detail::check_dim(who, "observation (size)", static_cast<long>(observation.size()),
-                    static_cast<long>(spec.observation_dims));
-  for (Index i = 0; i < spec.observation_dims; ++i) {
-    const auto v = observation(i);
-    if (!std::isfinite(static_cast<double>(v)))
-      throw EnvironmentError(spec.name + ": " + who + ": observation[" + std::to_string(i) + "] is " +
-                             std::to_string(static_cast<double>(v)));
-    dst(i, 0) = static_cast<typename Dst::Scalar>(v);
-  }
+/// Throws ConfigError when `got` (an environment's spec) is not the spec an agent was made for
+/// (`want`): another name, observation size or action bounds, e.g. a checkpoint of one task
+/// resumed on another. `who` starts the message.
+inline void check_same_spec(const SpaceSpec& want, const SpaceSpec& got, const std::string& who) {
+  auto fail = [&](const std::string& what) {
+    throw ConfigError(who + " \"" + got.name + "\" does not match the agent's (made for \"" + want.name + "\"): " + what);
+  };
+  if (got.name != want.name) fail("another name");
+  if (got.observation_dims != want.observation_dims)
+    fail("observation size " + std::to_string(got.observation_dims) + ", the agent's is " + std::to_string(want.observation_dims));
+  if (got.action_low.size() != want.action_low.size() || got.action_high.size() != want.action_high.size() ||
+      got.action_low != want.action_low || got.action_high != want.action_high)
+    fail("other continuous action bounds");
 }
 
-/// Clips the continuous part of an action to the spec's bounds (in place).
-template <ActionSpace Space, class S>
-void clip_to_bounds(const EnvSpec& spec, Action<Space, S>& a) {
-  for (Index i = 0; i < Space::continuous_dims; ++i)
-    a.continuous(i) = std::min(std::max(a.continuous(i), static_cast<S>(spec.action_low(i))),
-                               static_cast<S>(spec.action_high(i)));
+namespace io {
+inline void put_env_spec(Writer& w, const EnvSpec& s) {
+  put_space_spec(w, s);
+  detail::put_value(w, s.initial_probs);
 }
+inline EnvSpec get_env_spec(Reader& r) {
+  EnvSpec s;
+  get_space_spec(r, s);
+  detail::get_value(r, s.initial_probs, "initial probabilities");
+  return s;
+}
+}  // namespace io
 
 }  // namespace hympo

@@ -22,17 +22,17 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "hympo/core/error.hpp"
 #include "hympo/core/rng.hpp"
 #include "hympo/core/types.hpp"
 #include "hympo/distributions/hybrid.hpp"
-#include "hympo/env/env.hpp"
-#include "hympo/io/binary.hpp"
-#include "hympo/io/checkpoint.hpp"
+#include "hympo/core/serialize.hpp"
 #include "hympo/networks/policy_network.hpp"
 #include "hympo/spaces/action.hpp"
 #include "hympo/spaces/hybrid.hpp"
+#include "hympo/spaces/spec.hpp"
 
 namespace hympo {
 
@@ -40,12 +40,13 @@ namespace io {
 
 /// The policy file's payload (sealed by the caller).
 template <ActionSpace Space, class S>
-std::string policy_payload(const PolicyNetwork<Space, S>& policy, const EnvSpec& spec) {
+std::string policy_payload(const PolicyNetwork<Space, S>& policy, const SpaceSpec& spec) {
   Writer w;
   w.str(space_signature<Space>());
   w.put<std::uint32_t>(sizeof(S));
-  put_spec(w, spec);
   const PolicyConfig& c = policy.config();
+  put_space_spec(w, spec);
+  detail::put_value(w, c.initial_probs);  // the categorical prior the policy started from (informational)
   detail::put_value(w, c.hidden);
   detail::put_value(w, c.layer_norm_first);
   detail::put_value(w, c.min_std);
@@ -56,7 +57,7 @@ std::string policy_payload(const PolicyNetwork<Space, S>& policy, const EnvSpec&
 /// Writes `policy` for `spec` to `path` atomically (an existing file is replaced only by a
 /// complete new one). Throws IoError.
 template <ActionSpace Space, class S>
-void save_policy(const std::string& path, const PolicyNetwork<Space, S>& policy, const EnvSpec& spec) {
+void save_policy(const std::string& path, const PolicyNetwork<Space, S>& policy, const SpaceSpec& spec) {
   atomic_write(path, seal(Kind::policy, policy_payload(policy, spec)));
 }
 
@@ -82,7 +83,10 @@ class PolicyRunner {
     if (sig != space_signature<Space>())
       r.fail("was written for action space \"" + sig + "\", this runner's is \"" + space_signature<Space>() + "\"");
     if (r.template get<std::uint32_t>("scalar size") != sizeof(S)) r.fail("was written with another scalar type");
-    EnvSpec spec = io::get_spec(r);
+    SpaceSpec spec;
+    io::get_space_spec(r, spec);
+    std::vector<std::vector<double>> prior;
+    io::detail::get_value(r, prior, "initial probabilities");
     try {
       validate_spec<Space>(spec);
     } catch (const ConfigError& e) {
@@ -108,13 +112,13 @@ class PolicyRunner {
   }
 
   /// A runner around a network (copied), e.g. straight from a Learner in the same process.
-  PolicyRunner(const PolicyNetwork<Space, S>& net, EnvSpec spec) : spec_(std::move(spec)), net_(net) {
+  PolicyRunner(const PolicyNetwork<Space, S>& net, SpaceSpec spec) : spec_(std::move(spec)), net_(net) {
     validate_spec<Space>(spec_);
     net_.set_training(false);
     warm_up();
   }
 
-  const EnvSpec& spec() const { return spec_; }
+  const SpaceSpec& spec() const { return spec_; }
   Index observation_dims() const { return spec_.observation_dims; }
 
   /// The policy mode (Gaussian mean, argmax of each categorical), clipped to the action bounds.
@@ -135,7 +139,7 @@ class PolicyRunner {
   }
 
  private:
-  PolicyRunner(EnvSpec spec, const PolicyConfig& cfg)
+  PolicyRunner(SpaceSpec spec, const PolicyConfig& cfg)
       : spec_(std::move(spec)), net_(spec_.observation_dims, cfg) {
     net_.set_training(false);
   }
@@ -155,11 +159,11 @@ class PolicyRunner {
   const action_type& finish() {
     if constexpr (Space::continuous_dims > 0) out_.continuous = batch_.continuous.col(0);
     for (int j = 0; j < Space::discrete_dims; ++j) out_.discrete[static_cast<std::size_t>(j)] = batch_.discrete(j, 0);
-    clip_to_bounds(spec_, out_);
+    clip_to_bounds(spec_, out_, "PolicyRunner");
     return out_;
   }
 
-  EnvSpec spec_;
+  SpaceSpec spec_;
   PolicyNetwork<Space, S> net_;
   MatrixXT<S> obs_;
   HybridDistribution<Space, S> dist_;

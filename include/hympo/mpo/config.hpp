@@ -10,7 +10,7 @@
 #include "hympo/core/error.hpp"
 #include "hympo/nn/adam.hpp"
 
-namespace hympo {
+namespace hympo::mpo {
 
 struct MpoConfig {
   double epsilon = 0.1;            ///< E-step bound on KL(q || pi_old) (paper: 0.1)
@@ -60,4 +60,8 @@ struct MpoConfig {
   }
 };
 
+}  // namespace hympo::mpo
+
+namespace hympo {
+using mpo::MpoConfig;
 }  // namespace hympo

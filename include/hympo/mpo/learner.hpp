@@ -21,36 +21,20 @@
 #include "hympo/core/rng.hpp"
 #include "hympo/core/types.hpp"
 #include "hympo/distributions/hybrid.hpp"
-#include "hympo/env/env.hpp"
+#include "hympo/core/serialize.hpp"
 #include "hympo/mpo/config.hpp"
 #include "hympo/mpo/duals.hpp"
 #include "hympo/mpo/estep.hpp"
+#include "hympo/mpo/mstep.hpp"
 #include "hympo/mpo/retrace.hpp"
-#include "hympo/io/binary.hpp"
+#include "hympo/mpo/stats.hpp"
 #include "hympo/networks/policy_network.hpp"
 #include "hympo/networks/q_network.hpp"
 #include "hympo/nn/adam.hpp"
 #include "hympo/replay/replay.hpp"
+#include "hympo/spaces/spec.hpp"
 
-namespace hympo {
-
-/// Diagnostics of one learner step. Relative KLs are KL / epsilon: once the duals settle they
-/// hover near 1 (or below, when the constraint is inactive).
-struct UpdateStats {
-  double critic_loss = 0;
-  double temperature = 0;       ///< eta
-  double kl_q_rel = 0;          ///< KL(q || pi_old) / epsilon
-  double kl_mean_rel = 0;       ///< largest (per-dim) or summed Gaussian mean KL / epsilon_mean
-  double kl_std_rel = 0;        ///< same for the std KL
-  double kl_discrete_rel = 0;   ///< mean categorical KL / epsilon_discrete
-  double alpha_mean = 0;        ///< multipliers (mean over dimensions when per-dim)
-  double alpha_std = 0;
-  double alpha_discrete = 0;
-  double std_min = 0, std_max = 0;  ///< online policy sigma over the batch
-  double q_mean = 0;            ///< online critic at the replayed actions
-  double target_mean = 0;       ///< Retrace targets G_t
-  friend bool operator==(const UpdateStats&, const UpdateStats&) = default;
-};
+namespace hympo::mpo {
 
 template <ActionSpace Space, class S = Scalar>
 class Learner {
@@ -59,7 +43,8 @@ class Learner {
   static constexpr int Dd = Space::discrete_dims;
   static constexpr Index n_mean_duals = Dc == 0 ? 0 : 1;
 
-  Learner(const EnvSpec& spec, const MpoConfig& mpo, const PolicyConfig& policy, const QConfig& critic,
+  /// `spec`: the observation size and action bounds (an EnvSpec is one).
+  Learner(const SpaceSpec& spec, const MpoConfig& mpo, const PolicyConfig& policy, const QConfig& critic,
           std::uint64_t seed)
       : cfg_(mpo),
         spec_(spec),
@@ -83,12 +68,12 @@ class Learner {
     // Dual layout: [eta, alpha_mean (k), alpha_std (k), alpha_discrete (0/1)], k = Dc per-dim, else 1.
     k_ = Dc == 0 ? 0 : (mpo.per_dim_constraints ? Dc : 1);
     duals_raw_.resize(1 + 2 * k_ + (Dd > 0 ? 1 : 0));
-    duals_raw_(0) = static_cast<S>(mpo::dual_raw(mpo.init_temperature));
+    duals_raw_(0) = static_cast<S>(dual_raw(mpo.init_temperature));
     for (Index i = 0; i < k_; ++i) {
-      duals_raw_(1 + i) = static_cast<S>(mpo::dual_raw(mpo.init_alpha_mean));
-      duals_raw_(1 + k_ + i) = static_cast<S>(mpo::dual_raw(mpo.init_alpha_std));
+      duals_raw_(1 + i) = static_cast<S>(dual_raw(mpo.init_alpha_mean));
+      duals_raw_(1 + k_ + i) = static_cast<S>(dual_raw(mpo.init_alpha_std));
     }
-    if constexpr (Dd > 0) duals_raw_(1 + 2 * k_) = static_cast<S>(mpo::dual_raw(mpo.init_alpha_discrete));
+    if constexpr (Dd > 0) duals_raw_(1 + 2 * k_) = static_cast<S>(dual_raw(mpo.init_alpha_discrete));
     dual_grad_ = VectorXT<S>::Zero(duals_raw_.size());
     dual_opt_ = nn::Adam<S>(duals_raw_.size(), mpo.dual_optimizer);
     low_ = spec.action_low.cast<S>();
@@ -149,10 +134,10 @@ class Learner {
     critic_opt_.step(critic_.params().value, critic_.params().grad);
 
     // ---- E-step on states 0..T-1 (the first BT*N sampled Q-values).
-    const S eta = mpo::dual_value(duals_raw_(0));
-    const auto e = mpo::estep(qs.row(0).head(BT * N), BT, N, eta, static_cast<S>(cfg_.epsilon), weights_);
+    const S eta = dual_value(duals_raw_(0));
+    const auto e = estep(qs.row(0).head(BT * N), BT, N, eta, static_cast<S>(cfg_.epsilon), weights_);
     dual_grad_.setZero();
-    dual_grad_(0) = e.dual_grad * mpo::dual_slope(duals_raw_(0));
+    dual_grad_(0) = e.dual_grad * dual_slope(duals_raw_(0));
     st.temperature = static_cast<double>(eta);
     st.kl_q_rel = static_cast<double>(e.kl_q) / cfg_.epsilon;
 
@@ -161,67 +146,15 @@ class Learner {
     if constexpr (Dc > 0) samples_now_.continuous = samples_.continuous.leftCols(BT * N);
     if constexpr (Dd > 0) samples_now_.discrete = samples_.discrete.leftCols(BT * N);
     policy_.forward(obs_now, cur_);
-    grad_.resize(BT);
-    grad_.set_zero();
-    const S inv_bt = S(1) / static_cast<S>(BT);
-    weighted_log_likelihood(old_, cur_, samples_now_, N, weights_, -inv_bt, grad_);
-    if constexpr (Dc > 0) {
-      kl_mean(old_, cur_, kl_m_);
-      kl_std(old_, cur_, kl_s_);
-      kl_m_dim_ = kl_m_.rowwise().mean();
-      kl_s_dim_ = kl_s_.rowwise().mean();
-      coeff_m_.resize(Dc);
-      coeff_s_.resize(Dc);
-      double worst_m = 0, worst_s = 0, am = 0, as = 0;
-      for (Index i = 0; i < k_; ++i) {
-        const S rm = duals_raw_(1 + i), rs = duals_raw_(1 + k_ + i);
-        const S a_m = mpo::dual_value(rm), a_s = mpo::dual_value(rs);
-        am += static_cast<double>(a_m) / static_cast<double>(k_);
-        as += static_cast<double>(a_s) / static_cast<double>(k_);
-        const S klm = k_ == Dc ? kl_m_dim_(i) : kl_m_dim_.sum();
-        const S kls = k_ == Dc ? kl_s_dim_(i) : kl_s_dim_.sum();
-        worst_m = std::max(worst_m, static_cast<double>(klm));
-        worst_s = std::max(worst_s, static_cast<double>(kls));
-        if (k_ == Dc) {
-          coeff_m_(i) = a_m * inv_bt;
-          coeff_s_(i) = a_s * inv_bt;
-        } else {
-          coeff_m_.setConstant(a_m * inv_bt);
-          coeff_s_.setConstant(a_s * inv_bt);
-        }
-        // alpha (eps - sg(KL)): d/d alpha = eps - KL.
-        dual_grad_(1 + i) = (static_cast<S>(cfg_.epsilon_mean) - klm) * mpo::dual_slope(rm);
-        dual_grad_(1 + k_ + i) = (static_cast<S>(cfg_.epsilon_std) - kls) * mpo::dual_slope(rs);
-      }
-      accumulate_kl_mean_grad(old_, cur_, coeff_m_, grad_);
-      accumulate_kl_std_grad(old_, cur_, coeff_s_, grad_);
-      st.kl_mean_rel = worst_m / cfg_.epsilon_mean;
-      st.kl_std_rel = worst_s / cfg_.epsilon_std;
-      st.alpha_mean = am;
-      st.alpha_std = as;
-      st.std_min = static_cast<double>(cur_.std.minCoeff());
-      st.std_max = static_cast<double>(cur_.std.maxCoeff());
-    }
-    if constexpr (Dd > 0) {
-      kl_categorical(old_, cur_, kl_d_);
-      const S kld = kl_d_.mean();  // mean over states and discrete dimensions: (1/Dd) sum_j, batch mean
-      const Index r = 1 + 2 * k_;
-      const S a_d = mpo::dual_value(duals_raw_(r));
-      coeff_d_.setConstant(Dd, a_d * inv_bt / static_cast<S>(Dd));
-      accumulate_kl_categorical_grad(old_, cur_, coeff_d_, grad_);
-      dual_grad_(r) = (static_cast<S>(cfg_.epsilon_discrete) - kld) * mpo::dual_slope(duals_raw_(r));
-      st.kl_discrete_rel = static_cast<double>(kld) / cfg_.epsilon_discrete;
-      st.alpha_discrete = static_cast<double>(a_d);
-    }
-    if constexpr (Dc > 0) chain_std_raw(cur_, grad_);
+    mstep_.compute(old_, cur_, samples_now_, N, weights_, duals_raw_, k_, cfg_, dual_grad_, st);
     policy_.params().zero_grad();
-    policy_.backward(obs_now, grad_);
+    policy_.backward(obs_now, mstep_.grad());
     clip_grad(policy_.params().grad);
     policy_opt_.step(policy_.params().value, policy_.params().grad);
 
     // ---- Duals: one Adam step, raw values clamped.
     dual_opt_.step(duals_raw_, dual_grad_);
-    mpo::clamp_duals(duals_raw_, cfg_.dual_raw_min);
+    clamp_duals(duals_raw_, cfg_.dual_raw_min);
 
     ++steps_;
     if (steps_ % cfg_.target_update_period == 0) sync_targets();
@@ -273,7 +206,7 @@ class Learner {
   const QNetwork<Space, S>& critic() const { return critic_; }
   const MpoConfig& config() const { return cfg_; }
   const VectorXT<S>& duals_raw() const { return duals_raw_; }
-  S temperature() const { return mpo::dual_value(duals_raw_(0)); }
+  S temperature() const { return dual_value(duals_raw_(0)); }
 
  private:
   void clip_into(const ActionBatch<Space, S>& in, ActionBatch<Space, S>& out) const {
@@ -291,7 +224,7 @@ class Learner {
   }
 
   MpoConfig cfg_;
-  EnvSpec spec_;
+  SpaceSpec spec_;
   PolicyNetwork<Space, S> policy_, target_policy_;
   QNetwork<Space, S> critic_, target_critic_samples_, target_critic_replay_;
   nn::Adam<S> policy_opt_, critic_opt_, dual_opt_;
@@ -305,9 +238,13 @@ class Learner {
   ActionBatch<Space, S> samples_, samples_clip_, samples_now_, replay_clip_;
   RowVectorXT<S> log_pi_, v_next_, targets_, weights_;
   RowVectorXT<S> q_replay_target_;
-  MatrixXT<S> dq_, kl_m_, kl_s_, kl_d_;
-  VectorXT<S> kl_m_dim_, kl_s_dim_, coeff_m_, coeff_s_, coeff_d_;
-  DistributionGrad<Space, S> grad_;
+  MatrixXT<S> dq_;
+  MStep<Space, S> mstep_;
 };
 
+}  // namespace hympo::mpo
+
+namespace hympo {
+using mpo::Learner;
+using mpo::UpdateStats;
 }  // namespace hympo

@@ -13,7 +13,7 @@
 #include "hympo/core/error.hpp"
 #include "hympo/core/types.hpp"
 
-namespace hympo {
+namespace hympo::mpo {
 
 /// q_target: Q'(s_t, a_t) (B*T); v_next: V(s_{t+1}) (B*T); rewards, discounts, log_pi (target
 /// policy at the replayed action), log_b (behaviour) all B*T. Writes the targets into `out`.
@@ -38,4 +38,8 @@ void retrace_targets(Index batch, Index length, const A& q_target, const A& v_ne
   }
 }
 
+}  // namespace hympo::mpo
+
+namespace hympo {
+using mpo::retrace_targets;
 }  // namespace hympo

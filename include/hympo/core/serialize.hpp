@@ -1,11 +1,11 @@
-/// @file binary.hpp
+/// @file serialize.hpp
 /// hympo's file container and its building blocks: a bounds-checked binary writer and reader,
 /// the FNV-1a 64 checksum, and an atomic file write (temporary file, fsync, rename, fsync of
 /// the directory), so that a failed or interrupted save leaves the previous file intact.
 ///
 /// Container layout (little-endian host order; the header records the byte order):
 ///   0  char[8]  magic "HYMPO\x01\x02\x03"
-///   8  u32      format version (kFormatVersion)
+///   8  u32      format version of the kind (format_version(kind))
 ///  12  u32      kind (Kind: checkpoint, policy)
 ///  16  u32      0x01020304 (byte-order mark)
 ///  20  u32      reserved (0)
@@ -24,6 +24,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -54,7 +55,6 @@ class IoError : public Error {
 namespace io {
 
 inline constexpr char kMagic[8] = {'H', 'Y', 'M', 'P', 'O', '\x01', '\x02', '\x03'};
-inline constexpr std::uint32_t kFormatVersion = 1;
 inline constexpr std::uint32_t kByteOrderMark = 0x01020304u;
 inline constexpr std::size_t kHeaderBytes = 40;
 
@@ -62,6 +62,10 @@ enum class Kind : std::uint32_t { checkpoint = 1, policy = 2 };
 inline const char* kind_name(std::uint32_t k) {
   return k == 1 ? "checkpoint" : k == 2 ? "policy" : "unknown";
 }
+/// Each kind has its own format version. Checkpoints: 1 = hympo 0.1 up to 12963dc; 2 = the run
+/// state (episode count, the last returns, the update budget) and the learned configuration
+/// only (the run options are not stored). Policy files: 1.
+inline constexpr std::uint32_t format_version(Kind k) { return k == Kind::checkpoint ? 2u : 1u; }
 
 /// FNV-1a, 64 bit.
 inline std::uint64_t fnv1a64(const char* data, std::size_t n, std::uint64_t h = 0xcbf29ce484222325ull) {
@@ -183,6 +187,59 @@ class Reader {
   std::string ctx_;
 };
 
+/// Plain values with a field name in errors: booleans, integers (stored as int64, range-checked
+/// on reading), doubles, index lists and lists of probability rows.
+namespace detail {
+inline void put_value(Writer& w, bool x) { w.put<std::uint8_t>(x ? 1 : 0); }
+inline void put_value(Writer& w, int x) { w.put<std::int64_t>(x); }
+inline void put_value(Writer& w, long x) { w.put<std::int64_t>(x); }
+inline void put_value(Writer& w, long long x) { w.put<std::int64_t>(static_cast<std::int64_t>(x)); }
+inline void put_value(Writer& w, double x) { w.put<double>(x); }
+inline void put_value(Writer& w, const std::vector<Index>& v) {
+  w.put<std::uint64_t>(v.size());
+  for (Index x : v) w.put<std::int64_t>(x);
+}
+inline void put_value(Writer& w, const std::vector<std::vector<double>>& v) {
+  w.put<std::uint64_t>(v.size());
+  for (const auto& row : v) {
+    w.put<std::uint64_t>(row.size());
+    for (double x : row) w.put<double>(x);
+  }
+}
+
+inline void get_value(Reader& r, bool& x, const char* f) {
+  const auto b = r.get<std::uint8_t>(f);
+  if (b > 1) r.fail(std::string(f) + " is not a boolean");
+  x = b != 0;
+}
+template <class I>
+  requires std::is_integral_v<I>
+void get_value(Reader& r, I& x, const char* f) {
+  const auto v = r.get<std::int64_t>(f);
+  if (v < static_cast<std::int64_t>(std::numeric_limits<I>::min()) || v > static_cast<std::int64_t>(std::numeric_limits<I>::max()))
+    r.fail(std::string(f) + " is out of range");
+  x = static_cast<I>(v);
+}
+inline void get_value(Reader& r, double& x, const char* f) { x = r.get<double>(f); }
+inline void get_value(Reader& r, std::vector<Index>& v, const char* f) {
+  const auto n = r.get<std::uint64_t>(f);
+  if (n > 4096) r.fail(std::string(f) + " has an impossible length");
+  v.resize(static_cast<std::size_t>(n));
+  for (auto& x : v) x = r.get<std::int64_t>(f);
+}
+inline void get_value(Reader& r, std::vector<std::vector<double>>& v, const char* f) {
+  const auto n = r.get<std::uint64_t>(f);
+  if (n > 4096) r.fail(std::string(f) + " has an impossible length");
+  v.resize(static_cast<std::size_t>(n));
+  for (auto& row : v) {
+    const auto k = r.get<std::uint64_t>(f);
+    if (k > 1 << 16) r.fail(std::string(f) + " has an impossible row length");
+    row.resize(static_cast<std::size_t>(k));
+    for (double& x : row) x = r.get<double>(f);
+  }
+}
+}  // namespace detail
+
 /// An Rng's state, field by field (no padding bytes in the file).
 template <class W, class G>
 void put_rng(W& w, const G& rng) {
@@ -223,7 +280,7 @@ void get_adam(R& r, A& a, const char* field) {
 inline std::string seal(Kind kind, const std::string& payload) {
   Writer w;
   w.bytes(kMagic, sizeof kMagic);
-  w.put<std::uint32_t>(kFormatVersion);
+  w.put<std::uint32_t>(format_version(kind));
   w.put<std::uint32_t>(static_cast<std::uint32_t>(kind));
   w.put<std::uint32_t>(kByteOrderMark);
   w.put<std::uint32_t>(0);
@@ -258,11 +315,14 @@ inline std::string_view unseal(std::string_view file, Kind kind, const std::stri
   const auto size = r.get<std::uint64_t>("payload size");
   const auto sum = r.get<std::uint64_t>("checksum");
   if (bom != kByteOrderMark) throw CheckpointError(ctx + ": written on a machine of the other byte order");
-  if (version != kFormatVersion)
-    throw CheckpointError(ctx + ": format version " + std::to_string(version) + ", this hympo reads version " +
-                          std::to_string(kFormatVersion));
   if (k != static_cast<std::uint32_t>(kind))
     throw CheckpointError(ctx + ": is a " + kind_name(k) + " file, expected a " + kind_name(static_cast<std::uint32_t>(kind)) + " file");
+  if (version != format_version(kind))
+    throw CheckpointError(ctx + ": " + kind_name(k) + " format version " + std::to_string(version) +
+                          ", this hympo reads version " + std::to_string(format_version(kind)) +
+                          (kind == Kind::checkpoint && version < format_version(kind)
+                               ? " (a checkpoint of an older hympo: train anew, or resume with the hympo that wrote it)"
+                               : ""));
   if (size != file.size() - kHeaderBytes)
     throw CheckpointError(ctx + ": payload of " + std::to_string(file.size() - kHeaderBytes) + " bytes, the header says " +
                           std::to_string(size) + " (truncated or appended to)");

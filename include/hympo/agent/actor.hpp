@@ -1,0 +1,144 @@
+/// @file actor.hpp
+/// `Actor<Env>`: one exploratory environment step with everything around it, the same in the
+/// single-thread and the threaded loop: the lazy reset (an episode starts at the top of the
+/// step that needs it, so that whatever follows an episode's last step - learner updates, an
+/// evaluation, a checkpoint - happens before the next reset and a checkpoint written there
+/// resumes exactly), the sample from the acting policy and its log-prob, clipping, the checks
+/// of what the environment returns (errors carry the agent's total step count), and the
+/// bookkeeping of an aborted episode (EpisodeAborted: the episode ends in replay at its last
+/// good observation, the failed step is not counted; HardwareError after 10 in a row).
+///
+/// Replay writes go through a `Sink` (begin_episode, add, end_episode), so the threaded loop
+/// can hold its lock around them and nothing else.
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <cstdint>
+#include <cstdio>
+#include <string>
+
+#include "hympo/agent/train_result.hpp"
+#include "hympo/core/error.hpp"
+#include "hympo/core/rng.hpp"
+#include "hympo/core/types.hpp"
+#include "hympo/distributions/hybrid.hpp"
+#include "hympo/env/env.hpp"
+#include "hympo/networks/policy_network.hpp"
+
+namespace hympo {
+
+/// Counts consecutive EpisodeAborted and gives up (HardwareError) after `limit` in a row: a
+/// robot that cannot complete a single step is not going to train.
+struct AbortGuard {
+  int limit = 10, in_a_row = 0;
+  std::int64_t total = 0;
+  std::string last;
+  void aborted(const EpisodeAborted& e, const std::string& where) {
+    ++total;
+    last = e.what();
+    if (++in_a_row >= limit)
+      throw HardwareError(where + ": " + std::to_string(in_a_row) + " episodes aborted in a row; the last: " + last);
+  }
+  void ok() { in_a_row = 0; }
+};
+
+template <class Env>
+class Actor {
+ public:
+  using Space = typename Env::action_space;
+  using S = Scalar;
+
+  /// What one call of step() did.
+  struct Outcome {
+    bool stepped = false;       ///< an env step was taken and stored (false: the episode was aborted)
+    bool episode_ended = false; ///< that step ended the episode; `episode` describes it
+    EpisodeInfo episode{};
+  };
+
+  Actor() = default;
+  Actor(const EnvSpec& spec, const PolicyConfig& policy, std::uint64_t seed)
+      : spec_(spec), policy_(spec.observation_dims, policy), env_rng_(seed, 0xe4), rng_(seed, 0xac) {
+    policy_.set_training(false);
+    obs_.resize(spec.observation_dims, 1);
+  }
+
+  /// One step on `env`: resets first when the previous episode is over. `env_steps` is the
+  /// agent's step counter (incremented for a step taken; used in error messages).
+  template <class Sink>
+  Outcome step(Env& env, Sink& sink, std::int64_t& env_steps, bool verbose) {
+    Outcome out;
+    try {
+      if (need_reset_) {
+        ts_ = env.reset(env_rng_);
+        validate_timestep(spec_, ts_, env_steps, true);
+        sink.begin_episode(ts_.observation);
+        need_reset_ = false;
+        ep_ = EpisodeInfo{};
+      }
+      explore(ts_.observation);
+      applied_ = sampled_;
+      clip_to_bounds(spec_, applied_, "the acting policy");
+      ts_ = env.step(applied_);
+    } catch (const EpisodeAborted& e) {
+      if (!need_reset_) sink.end_episode();  // the episode ends at its last good observation
+      need_reset_ = true;
+      guard_.aborted(e, spec_.name + ": Agent::train");
+      if (verbose) std::fprintf(stderr, "[hympo] episode aborted: %s\n", e.what());
+      return out;
+    }
+    guard_.ok();
+    ++env_steps;
+    validate_timestep(spec_, ts_, env_steps, false);
+    sink.add(sampled_, ts_.reward, ts_.discount, logp_, ts_.observation);
+    out.stepped = true;
+    ++ep_.length;
+    ep_.episode_return += ts_.reward;
+    if (ts_.last()) {
+      sink.end_episode();
+      need_reset_ = true;
+      out.episode_ended = true;
+      out.episode = ep_;
+      out.episode.env_steps = env_steps;
+    }
+    return out;
+  }
+
+  /// True between episodes (the next step() resets): where checkpoints are written.
+  bool between_episodes() const { return need_reset_; }
+  PolicyNetwork<Space, S>& policy() { return policy_; }
+  const PolicyNetwork<Space, S>& policy() const { return policy_; }
+  Rng& env_rng() { return env_rng_; }
+  const Rng& env_rng() const { return env_rng_; }
+  Rng& rng() { return rng_; }
+  const Rng& rng() const { return rng_; }
+  const AbortGuard& aborts() const { return guard_; }
+
+ private:
+  // The unclipped sample of the acting policy and its log-prob; the observation passed the
+  // checks of validate_timestep, and load_observation also refuses one that overflows S.
+  template <class Obs>
+  void explore(const Obs& observation) {
+    load_observation(spec_, "the acting policy", observation, obs_);
+    policy_.forward(obs_, dist_);
+    dist_.sample(rng_, 1, batch_);
+    dist_.log_prob(batch_, 1, logp_batch_);
+    sampled_ = batch_.get(0);
+    logp_ = static_cast<double>(logp_batch_(0));
+  }
+
+  EnvSpec spec_;
+  PolicyNetwork<Space, S> policy_;
+  Rng env_rng_, rng_;
+  AbortGuard guard_;
+  TimeStep ts_;
+  bool need_reset_ = true;
+  EpisodeInfo ep_;
+  Action<Space, S> sampled_, applied_;
+  double logp_ = 0;
+  MatrixXT<S> obs_;
+  HybridDistribution<Space, S> dist_;
+  ActionBatch<Space, S> batch_;
+  RowVectorXT<S> logp_batch_;
+};
+
+}  // namespace hympo

@@ -1,0 +1,186 @@
+/// @file callbacks.hpp
+/// Callbacks are trailing arguments of Agent::train(): objects with any of the optional hooks
+///   on_episode(const EpisodeInfo&)   after each finished episode
+///   on_update(const UpdateStats&)    after each learner step
+///   on_eval(const EvalInfo&)         after each periodic evaluation
+///   on_status(const RunStatus&)      after each env step (single thread) or loop turn (threaded)
+///   on_end(const RunStatus&)         once, when train() finishes
+/// each returning void or bool (true stops training; on_end's result is ignored). A hook is
+/// detected with a requires-expression, so a callback implements only what it needs. All
+/// hooks run on the calling thread, in both modes.
+///
+/// Two ordinary callbacks ship here: `ProgressLine` (a line on stderr every few seconds) and
+/// `CsvCurve` (the learning curve); TrainOptions::progress_seconds and csv_path make the
+/// agent pass them, and users can pass their own instead.
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include "hympo/agent/train_result.hpp"
+#include "hympo/core/error.hpp"
+#include "hympo/core/serialize.hpp"
+#include "hympo/mpo/stats.hpp"
+
+namespace hympo {
+
+namespace agent_detail {
+template <class C, class A>
+bool dispatch_result(C&& call, const A&) {
+  if constexpr (std::is_convertible_v<decltype(call()), bool>) return static_cast<bool>(call());
+  else {
+    call();
+    return false;
+  }
+}
+}  // namespace agent_detail
+
+/// Calls one hook on every callback that has it; true when any asked to stop.
+template <class... C>
+bool notify_episode(const EpisodeInfo& e, C&... cbs) {
+  bool stop = false;
+  auto one = [&](auto& c) {
+    if constexpr (requires { c.on_episode(e); }) stop = agent_detail::dispatch_result([&] { return c.on_episode(e); }, e) || stop;
+  };
+  (one(cbs), ...);
+  return stop;
+}
+template <class... C>
+bool notify_update(const mpo::UpdateStats& s, C&... cbs) {
+  bool stop = false;
+  auto one = [&](auto& c) {
+    if constexpr (requires { c.on_update(s); }) stop = agent_detail::dispatch_result([&] { return c.on_update(s); }, s) || stop;
+  };
+  (one(cbs), ...);
+  return stop;
+}
+template <class... C>
+bool notify_eval(const EvalInfo& e, C&... cbs) {
+  bool stop = false;
+  auto one = [&](auto& c) {
+    if constexpr (requires { c.on_eval(e); }) stop = agent_detail::dispatch_result([&] { return c.on_eval(e); }, e) || stop;
+  };
+  (one(cbs), ...);
+  return stop;
+}
+template <class... C>
+bool notify_status(const RunStatus& s, C&... cbs) {
+  bool stop = false;
+  auto one = [&](auto& c) {
+    if constexpr (requires { c.on_status(s); }) stop = agent_detail::dispatch_result([&] { return c.on_status(s); }, s) || stop;
+  };
+  (one(cbs), ...);
+  return stop;
+}
+template <class... C>
+void notify_end(const RunStatus& s, C&... cbs) {
+  auto one = [&](auto& c) {
+    if constexpr (requires { c.on_end(s); }) c.on_end(s);
+  };
+  (one(cbs), ...);
+}
+
+/// A callback that may be absent: forwards on_status, on_eval and on_end to `*p` when set.
+template <class T>
+struct OptionalCallback {
+  T* p = nullptr;
+  void on_status(const RunStatus& s)
+    requires requires(T& t) { t.on_status(s); }
+  {
+    if (p) p->on_status(s);
+  }
+  void on_eval(const EvalInfo& e)
+    requires requires(T& t) { t.on_eval(e); }
+  {
+    if (p) p->on_eval(e);
+  }
+  void on_end(const RunStatus& s)
+    requires requires(T& t) { t.on_end(s); }
+  {
+    if (p) p->on_end(s);
+  }
+};
+
+/// A progress line on stderr at most every `seconds` (and one at the end).
+class ProgressLine {
+ public:
+  explicit ProgressLine(double seconds = 2.0) : every_(seconds) {}
+  void on_status(const RunStatus& s) {
+    const auto now = Clock::now();
+    if (std::chrono::duration<double>(now - last_).count() >= every_) print(s, now);
+  }
+  void on_end(const RunStatus& s) { print(s, Clock::now()); }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  void print(const RunStatus& s, Clock::time_point now) {
+    const double dt = std::chrono::duration<double>(now - last_).count();
+    const double ups = dt > 0 ? static_cast<double>(s.call_learner_steps - last_updates_) / dt : 0.0;
+    const double eta_s = s.call_env_steps > 0 ? s.wall_s * static_cast<double>(s.call_target - s.call_env_steps) /
+                                                    static_cast<double>(s.call_env_steps)
+                                              : 0.0;
+    const auto& t = s.last_stats;
+    std::fprintf(stderr,
+                 "[hympo] step %lld/%lld  ep %lld  return %.1f  eval %.1f  upd %lld (%.0f/s)  eta %.3g  "
+                 "kl/eps q %.2f mean %.2f std %.2f disc %.2f  sigma [%.3g, %.3g]  ETA %.0fs\n",
+                 static_cast<long long>(s.call_env_steps), static_cast<long long>(s.call_target),
+                 static_cast<long long>(s.episodes), s.train_return, s.eval_return,
+                 static_cast<long long>(s.learner_steps), ups, t.temperature, t.kl_q_rel, t.kl_mean_rel, t.kl_std_rel,
+                 t.kl_discrete_rel, t.std_min, t.std_max, eta_s);
+    last_ = now;
+    last_updates_ = s.call_learner_steps;
+  }
+  double every_;
+  Clock::time_point last_ = Clock::now();
+  std::int64_t last_updates_ = 0;
+};
+
+/// The learning curve as CSV: a row per periodic evaluation and one at the end of train().
+/// `append` continues an existing file (a resumed run) instead of starting it anew. Every
+/// write is checked: a full disk is an IoError naming the file, not a silently short curve.
+class CsvCurve {
+ public:
+  static constexpr const char* header =
+      "env_steps,learner_steps,episodes,wall_s,train_return,eval_return,critic_loss,temperature,"
+      "kl_q_rel,kl_mean_rel,kl_std_rel,kl_discrete_rel,std_min,std_max,q_mean";
+
+  explicit CsvCurve(std::string path, bool append = false) : path_(std::move(path)) {
+    std::ifstream probe(path_);
+    const bool has_rows = append && probe && probe.peek() != std::ifstream::traits_type::eof();
+    f_.open(path_, append ? std::ios::app : std::ios::trunc);
+    if (!f_) throw IoError("cannot write the learning curve to " + path_);
+    if (!has_rows) f_ << header << '\n';
+    flush();
+  }
+  void on_status(const RunStatus& s) { last_ = s; }
+  void on_eval(const EvalInfo& e) {
+    RunStatus s = last_;
+    s.env_steps = e.env_steps;
+    s.learner_steps = e.learner_steps;
+    s.wall_s = e.wall_s;
+    row(s, e.mean_return);
+  }
+  void on_end(const RunStatus& s) { row(s, s.eval_return); }
+
+ private:
+  void row(const RunStatus& s, double eval_return) {
+    const auto& t = s.last_stats;
+    f_ << s.env_steps << ',' << s.learner_steps << ',' << s.episodes << ',' << s.wall_s << ',' << s.train_return << ','
+       << eval_return << ',' << t.critic_loss << ',' << t.temperature << ',' << t.kl_q_rel << ',' << t.kl_mean_rel << ','
+       << t.kl_std_rel << ',' << t.kl_discrete_rel << ',' << t.std_min << ',' << t.std_max << ',' << t.q_mean << '\n';
+    flush();
+  }
+  void flush() {
+    f_.flush();
+    if (!f_) throw IoError("writing the learning curve " + path_ + " failed (disk full?)");
+  }
+  std::string path_;
+  std::ofstream f_;
+  RunStatus last_{};
+};
+
+}  // namespace hympo

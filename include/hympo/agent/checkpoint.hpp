@@ -1,0 +1,95 @@
+/// @file checkpoint.hpp
+/// An agent's checkpoint (DESIGN section 7): everything needed to resume exactly, sealed as
+/// kind "checkpoint" (format version 2, core/serialize.hpp), written atomically:
+///   action-space signature, scalar size, the EnvSpec, the AgentConfig field by field with
+///   names (visit_fields), the learner (networks, targets, Adam states, duals, RNG,
+///   counters), the acting and evaluation policies, the replay contents, the rate limiter,
+///   the four RNG streams (env, actor, evaluation, replay sampling) and the run state (env
+///   steps, episodes, the last returns, the update budget, the latest evaluation).
+/// The run options (TrainOptions) are not stored: a resumed run brings its own.
+///
+/// Loading checks the bytes against what the rest of the file declares before allocating:
+/// the networks' parameters must fit in the file, the replay's storage must be allocatable.
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+#include "hympo/agent/config.hpp"
+#include "hympo/agent/core.hpp"
+#include "hympo/core/error.hpp"
+#include "hympo/core/serialize.hpp"
+#include "hympo/env/env.hpp"
+
+namespace hympo {
+
+/// The checkpoint's bytes (sealed).
+template <class Env>
+std::string checkpoint_bytes(const AgentCore<Env>& a) {
+  using Space = typename Env::action_space;
+  io::Writer w;
+  w.str(space_signature<Space>());
+  w.template put<std::uint32_t>(sizeof(Scalar));
+  io::put_env_spec(w, a.spec);
+  io::put_config(w, a.cfg);
+  a.learner.save_state(w);
+  w.matrix(a.actor.policy().params().value);
+  w.matrix(a.act_policy.params().value);
+  a.replay.save_state(w);
+  a.limiter.save_state(w);
+  for (const Rng* g : {&a.actor.env_rng(), &a.actor.rng(), &a.eval_rng, &a.sample_rng}) io::put_rng(w, *g);
+  a.run.save_state(w);
+  return io::seal(io::Kind::checkpoint, w.data());
+}
+
+/// Atomic: on failure IoError is thrown and an existing file at `path` is left as it was.
+template <class Env>
+void save_checkpoint(const AgentCore<Env>& a, const std::string& path) {
+  io::atomic_write(path, checkpoint_bytes(a));
+}
+
+/// An agent's state from a checkpoint's bytes (`name` in messages). Throws CheckpointError
+/// when the file is truncated, corrupt, of another format version, for another action space
+/// or scalar type, or inconsistent.
+template <class Env>
+AgentCore<Env> load_checkpoint(std::string_view bytes, const std::string& name) {
+  using Space = typename Env::action_space;
+  using S = Scalar;
+  io::Reader r(io::unseal(bytes, io::Kind::checkpoint, name), "checkpoint " + name);
+  const std::string sig = r.str("action space signature", 4096);
+  if (sig != space_signature<Space>())
+    r.fail("was written for action space \"" + sig + "\", this agent's is \"" + space_signature<Space>() + "\"");
+  if (r.template get<std::uint32_t>("scalar size") != sizeof(S)) r.fail("was written with another scalar type");
+  const EnvSpec spec = io::get_env_spec(r);
+  const AgentConfig cfg = io::get_config(r);
+  try {
+    cfg.validate();
+    validate_spec<Space>(spec);
+  } catch (const ConfigError& e) {
+    r.fail(std::string("holds an invalid configuration: ") + e.what());
+  }
+  const double obs = static_cast<double>(spec.observation_dims);
+  r.need(sizeof(S) * (io::mlp_weight_count(obs, cfg.policy.hidden, static_cast<double>(PolicyNetwork<Space, S>::head_rows)) +
+                      io::mlp_weight_count(obs + Space::continuous_dims + Space::logits_dims, cfg.critic.hidden, 1.0)),
+         "the networks' parameters");
+  AgentCore<Env> a = [&] {
+    try {
+      return AgentCore<Env>(spec, cfg, 0);
+    } catch (const ConfigError& e) {
+      r.fail(e.what());
+    }
+  }();
+  a.learner.load_state(r);
+  r.matrix(a.actor.policy().params().value, "actor policy parameters");
+  r.matrix(a.act_policy.params().value, "evaluation policy parameters");
+  a.replay.load_state(r);
+  a.limiter.load_state(r);
+  for (Rng* g : {&a.actor.env_rng(), &a.actor.rng(), &a.eval_rng, &a.sample_rng}) io::get_rng(r, *g);
+  a.run.load_state(r);
+  r.expect_end();
+  return a;
+}
+
+}  // namespace hympo

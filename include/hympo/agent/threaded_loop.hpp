@@ -1,0 +1,185 @@
+/// @file threaded_loop.hpp
+/// The threaded training loop: an actor thread runs the acting step (actor.hpp) on `env`
+/// while the calling thread learns, evaluates, checkpoints and runs every callback. Not
+/// bit-reproducible (the interleaving depends on timing); everything else is as in the
+/// single-thread loop: step numbers in errors, evaluations at absolute multiples of
+/// eval_every (with the actor's env steps at that moment), checkpoints at episode ends.
+///
+/// Shared state is guarded by one mutex: the replay and limiter (the actor inserts, the
+/// learner samples), the actor's step count, finished episodes, the policy snapshot the actor
+/// acts with, and a checkpoint request: at an episode end past a checkpoint multiple the actor
+/// waits until the learner has written the checkpoint, so the file holds a consistent state.
+///
+/// Update budget: updates_per_step learner steps per env step taken in this call after
+/// warm-up (as the single-thread loop). Every exit (the actor finishing or failing, the
+/// learner, an evaluation or a callback throwing) stops and joins the actor thread before
+/// train() returns or rethrows.
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <exception>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "hympo/agent/core.hpp"
+#include "hympo/agent/loop.hpp"
+
+namespace hympo {
+
+namespace agent_detail {
+struct Shared {
+  std::mutex m;
+  std::condition_variable cv;
+  std::atomic<bool> stop{false};
+  bool actor_done = false, checkpoint_wanted = false;
+  std::int64_t steps = 0;              // the actor's total env steps
+  std::vector<EpisodeInfo> finished;   // handed to the learner thread
+  std::int64_t published = 0;          // policy snapshot version
+  std::exception_ptr actor_error;
+};
+
+/// Replay writes of the actor thread: under the lock, publishing the step count.
+template <class Env>
+struct LockedSink {
+  AgentCore<Env>& a;
+  Shared& sh;
+  const std::int64_t& steps;
+  template <class Obs>
+  void begin_episode(const Obs& o) {
+    std::lock_guard<std::mutex> lk(sh.m);
+    a.replay.begin_episode(o);
+  }
+  template <class Act, class Obs>
+  void add(const Act& act, double reward, double discount, double logp, const Obs& o) {
+    {
+      std::lock_guard<std::mutex> lk(sh.m);
+      a.replay.add(act, reward, discount, logp, o);
+      a.limiter.inserted();
+      sh.steps = steps;
+    }
+    sh.cv.notify_all();
+  }
+  void end_episode() {
+    std::lock_guard<std::mutex> lk(sh.m);
+    a.replay.end_episode();
+  }
+};
+}  // namespace agent_detail
+
+template <class Env, class... C>
+void train_threaded(AgentCore<Env>& a, Env& env, LoopContext<Env>& loop, std::int64_t target, TrainResult& r,
+                    C&... cbs) {
+  agent_detail::Shared sh;
+  const std::int64_t env0 = a.run.env_steps, learner0 = a.learner.steps();
+  const std::int64_t e0 = std::max<std::int64_t>(env0, a.cfg.warmup_steps - 1);
+  sh.steps = env0;
+  nn::Parameters<Scalar> snapshot = a.learner.policy().params();
+  const bool verbose = a.options.progress_seconds > 0;
+
+  std::thread actor([&] {
+    try {
+      std::int64_t steps = env0, seen = 0;
+      agent_detail::LockedSink<Env> sink{a, sh, steps};
+      while (!sh.stop.load() && steps - env0 < target) {
+        {
+          std::lock_guard<std::mutex> lk(sh.m);
+          if (sh.published != seen) {
+            a.actor.policy().params().copy_values_from(snapshot);
+            seen = sh.published;
+          }
+        }
+        const auto out = a.actor.step(env, sink, steps, verbose);
+        if (!out.episode_ended) continue;
+        std::unique_lock<std::mutex> lk(sh.m);
+        sh.finished.push_back(out.episode);
+        if (loop.checkpoint_due(steps)) {
+          sh.checkpoint_wanted = true;
+          sh.cv.notify_all();
+          sh.cv.wait(lk, [&] { return !sh.checkpoint_wanted || sh.stop.load(); });
+        }
+      }
+    } catch (...) {
+      sh.actor_error = std::current_exception();
+    }
+    {
+      std::lock_guard<std::mutex> lk(sh.m);
+      sh.actor_done = true;
+    }
+    sh.cv.notify_all();
+  });
+  auto stop_actor = [&] {
+    {
+      std::lock_guard<std::mutex> lk(sh.m);
+      sh.stop.store(true);
+      sh.checkpoint_wanted = false;
+    }
+    sh.cv.notify_all();
+    if (actor.joinable()) actor.join();
+  };
+
+  bool stop = false;
+  try {
+    while (!stop) {
+      std::vector<EpisodeInfo> eps;
+      bool can_learn = false, done = false, save = false;
+      {
+        std::unique_lock<std::mutex> lk(sh.m);
+        auto allowed = [&] {
+          const double budget = a.cfg.updates_per_step * static_cast<double>(sh.steps - e0) -
+                                static_cast<double>(a.learner.steps() - learner0);
+          return sh.steps >= a.cfg.warmup_steps && budget >= 1.0 && a.replay.sequences() > 0 &&
+                 a.limiter.can_sample(a.per_step());
+        };
+        sh.cv.wait_for(lk, std::chrono::milliseconds(50),
+                       [&] { return sh.actor_done || allowed() || !sh.finished.empty() || sh.checkpoint_wanted; });
+        eps.swap(sh.finished);
+        a.run.env_steps = sh.steps;
+        done = sh.actor_done;
+        save = sh.checkpoint_wanted;
+        if (allowed()) {
+          a.replay.sample(a.sample_rng, a.cfg.batch_size, a.batch);
+          a.limiter.sampled(a.per_step());
+          can_learn = true;
+        }
+      }
+      for (const auto& e : eps) stop = loop.episode_ended(e, cbs...) || stop;
+      if (save) {  // the actor waits at an episode end; every finished episode is counted
+        std::lock_guard<std::mutex> lk(sh.m);
+        loop.checkpoint(a.run.env_steps);
+        sh.checkpoint_wanted = false;
+      }
+      if (save) sh.cv.notify_all();
+      if (can_learn) {
+        stop = loop.learn(cbs...) || stop;
+        if (a.learner.steps() % a.cfg.actor_update_period == 0) {
+          std::lock_guard<std::mutex> lk(sh.m);
+          snapshot.copy_values_from(a.learner.policy().params());
+          ++sh.published;
+        }
+      }
+      stop = loop.maybe_evaluate(a.run.env_steps, cbs...) || stop;
+      stop = notify_status(loop.status(a.run.env_steps), cbs...) || stop;
+      if (done && !can_learn) break;
+    }
+  } catch (...) {
+    stop_actor();
+    a.run.env_steps = sh.steps;
+    throw;
+  }
+  stop_actor();
+  a.run.env_steps = sh.steps;
+  for (const auto& e : sh.finished) stop = loop.episode_ended(e, cbs...) || stop;
+  sh.finished.clear();
+  r.stopped_by_callback = stop;
+  r.aborted_episodes = a.actor.aborts().total;
+  r.last_abort = a.actor.aborts().last;
+  if (sh.actor_error) std::rethrow_exception(sh.actor_error);
+}
+
+}  // namespace hympo

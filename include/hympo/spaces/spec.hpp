@@ -1,0 +1,104 @@
+/// @file spec.hpp
+/// `SpaceSpec`: the runtime facts about a problem that a learner and a policy need besides the
+/// action-space type: the observation size, the bounds of the continuous action dimensions and
+/// a name for error messages. `EnvSpec` (env/) extends it with what only an agent uses.
+///
+/// Also here, because every user of a spec needs them: `validate_spec<Space>`, the checked
+/// copy of an observation into a network input (`load_observation`), clipping to the bounds
+/// (`clip_to_bounds`, which refuses a non-finite action), and the spec's binary form.
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <string>
+
+#include "hympo/core/error.hpp"
+#include "hympo/core/serialize.hpp"
+#include "hympo/core/types.hpp"
+#include "hympo/spaces/action.hpp"
+#include "hympo/spaces/concepts.hpp"
+
+namespace hympo {
+
+struct SpaceSpec {
+  Index observation_dims = 0;
+  VectorX action_low;   ///< one entry per continuous action dimension
+  VectorX action_high;  ///< one entry per continuous action dimension
+  std::string name = "environment";
+};
+
+/// Checks a spec against the action space; throws ConfigError naming the field.
+template <ActionSpace Space>
+void validate_spec(const SpaceSpec& spec) {
+  if (spec.observation_dims <= 0)
+    throw ConfigError(spec.name + ": EnvSpec::observation_dims = " + std::to_string(spec.observation_dims) +
+                      " is invalid; allowed: >= 1");
+  constexpr Index dc = Space::continuous_dims;
+  if (spec.action_low.size() != dc || spec.action_high.size() != dc)
+    throw ConfigError(spec.name + ": EnvSpec::action_low/action_high have " + std::to_string(spec.action_low.size()) +
+                      "/" + std::to_string(spec.action_high.size()) + " entries; the action space has " +
+                      std::to_string(dc) + " continuous dimensions");
+  for (Index i = 0; i < dc; ++i)
+    if (!(std::isfinite(spec.action_low(i)) && std::isfinite(spec.action_high(i)) &&
+          spec.action_low(i) < spec.action_high(i)))
+      throw ConfigError(spec.name + ": EnvSpec action bounds of dimension " + std::to_string(i) + " are [" +
+                        std::to_string(spec.action_low(i)) + ", " + std::to_string(spec.action_high(i)) +
+                        "]; they must be finite with low < high");
+}
+
+/// Copies one observation into column 0 of `dst` (observation_dims x 1, already sized),
+/// entry by entry (any Eigen vector, fixed or dynamic, of any scalar type). Throws
+/// DimensionError for a wrong size and EnvironmentError for an entry that is NaN or infinite,
+/// before or after the conversion to the network's scalar (1e300 is finite as a double and
+/// infinite as a float), naming `who` and the entry: a bad sensor value must not become a
+/// command.
+template <class Obs, class Dst>
+void load_observation(const SpaceSpec& spec, const char* who, const Obs& observation, Dst& dst) {
+  detail::check_dim(who, "observation (size)", static_cast<long>(observation.size()),
+                    static_cast<long>(spec.observation_dims));
+  using T = typename Dst::Scalar;
+  for (Index i = 0; i < spec.observation_dims; ++i) {
+    const auto v = observation(i);
+    const T t = static_cast<T>(v);
+    if (!std::isfinite(static_cast<double>(v)) || !std::isfinite(static_cast<double>(t)))
+      throw EnvironmentError(spec.name + ": " + who + ": observation[" + std::to_string(i) + "] is " +
+                             std::to_string(static_cast<double>(v)) +
+                             (std::isfinite(static_cast<double>(v)) ? " (not finite in the network's scalar type)" : ""));
+    dst(i, 0) = t;
+  }
+}
+
+/// Clips the continuous part of an action to the spec's bounds (in place). A NaN entry is not
+/// an action: NumericalError names `who` and the dimension (a policy whose parameters became
+/// non-finite produces them; an environment must never receive one).
+template <ActionSpace Space, class S>
+void clip_to_bounds(const SpaceSpec& spec, Action<Space, S>& a, const char* who = "clip_to_bounds") {
+  for (Index i = 0; i < Space::continuous_dims; ++i) {
+    if (std::isnan(a.continuous(i)))
+      throw NumericalError(spec.name + ": " + who + ": continuous action[" + std::to_string(i) +
+                           "] is NaN (the policy's parameters or its input are not finite)");
+    a.continuous(i) = std::min(std::max(a.continuous(i), static_cast<S>(spec.action_low(i))),
+                               static_cast<S>(spec.action_high(i)));
+  }
+}
+
+namespace io {
+inline void put_space_spec(Writer& w, const SpaceSpec& s) {
+  w.str(s.name);
+  w.put<std::int64_t>(s.observation_dims);
+  w.matrix(s.action_low);
+  w.matrix(s.action_high);
+}
+
+inline void get_space_spec(Reader& r, SpaceSpec& s) {
+  s.name = r.str("environment name", 4096);
+  s.observation_dims = r.get<std::int64_t>("observation size");
+  if (s.observation_dims < 1 || s.observation_dims > (1 << 24)) r.fail("impossible observation size");
+  r.matrix_resize(s.action_low, "action low bounds", 1 << 16);
+  r.matrix_resize(s.action_high, "action high bounds", 1 << 16);
+}
+}  // namespace io
+
+}  // namespace hympo
