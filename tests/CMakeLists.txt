@@ -12,11 +12,12 @@ set(HYMPO_UNIT_TESTS
   rng spaces action gaussian categorical hybrid_distribution
   gemm linear layer_norm activations mlp adam parameters
   policy_network q_network no_alloc meta
-  retrace estep replay learner env agent checkpoint policy hw)
+  retrace estep replay learner env agent loops checkpoint policy hw)
 foreach(name IN LISTS HYMPO_UNIT_TESTS)
   add_executable(test_${name} unit/${name}.test.cpp $<TARGET_OBJECTS:hympo_test_main>)
   target_link_libraries(test_${name} PRIVATE hympo::hympo Catch2::Catch2)
   target_include_directories(test_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_compile_definitions(test_${name} PRIVATE HYMPO_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
   hympo_target_defaults(test_${name})
   catch_discover_tests(test_${name} TEST_PREFIX "${name}: ")
 endforeach()

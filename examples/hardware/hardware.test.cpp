@@ -193,9 +193,10 @@ TEST_CASE("bridge faults: an agent trains through NaN sensors - replay holds onl
   c.critic.hidden = {16, 16};
   c.batch_size = 8;
   c.warmup_steps = 100;
-  c.progress_seconds = 0;
   c.replay.capacity = 5000;
-  hympo::Agent<Env> agent(rig.env.spec(), c, 2);
+  hympo::TrainOptions quiet;
+  quiet.progress_seconds = 0;
+  hympo::Agent<Env> agent(rig.env.spec(), c, 2, quiet);
   const hympo::TrainResult r = agent.train(rig.env, 600);
   CHECK(r.env_steps == 600);
   CHECK(r.aborted_episodes >= 1);

@@ -25,9 +25,8 @@ int main(int argc, char** argv) {
   c.critic.hidden = {8};
   c.batch_size = 4;
   c.warmup_steps = 50;
-  c.progress_seconds = 0;
   c.replay.capacity = 300;
-  hympo::Agent<toy::PointMass> agent(env.spec(), c, 1);
+  hympo::Agent<toy::PointMass> agent(env.spec(), c, 1, toy::quiet());
   agent.train(env, 120);
   const fs::path ck = root / "checkpoint.hympo", pol = root / "policy.hympo";
   agent.save(ck.string());

@@ -17,9 +17,16 @@ inline hympo::AgentConfig tiny_config(hympo::Index hidden = 16, hympo::Index bat
   c.critic.hidden = {hidden, hidden};
   c.batch_size = batch;
   c.warmup_steps = warmup;
-  c.progress_seconds = 0;
   c.replay.capacity = capacity;
   return c;
+}
+
+/// Run options for tests: no progress line (everything else off too unless set).
+inline hympo::TrainOptions quiet(bool threaded = false) {
+  hympo::TrainOptions o;
+  o.progress_seconds = 0;
+  o.threaded = threaded;
+  return o;
 }
 
 /// A 1-D point mass to be brought to x = 0: a continuous force in [-1, 1] and a gear
@@ -80,6 +87,20 @@ struct Faulty {
     hympo::TimeStep ts{hympo::StepType::mid, 1.0, 1.0, hympo::VectorX::Zero(wrong_size && t >= bad_at ? 3 : 2)};
     if (!wrong_size && t >= bad_at) ts.observation(1) = std::numeric_limits<float>::quiet_NaN();
     return ts;
+  }
+};
+
+/// The point mass, and an evaluation that can be made to fail: `throw_at_reset` > 0 throws
+/// an EnvironmentError at that reset (counted over the object's life).
+struct FailingEval : PointMass {
+  int throw_at_reset = 0, resets = 0;
+  hympo::EnvSpec spec() const {
+    hympo::EnvSpec s = PointMass::spec();
+    return s;
+  }
+  hympo::TimeStep reset(hympo::Rng& rng) {
+    if (throw_at_reset > 0 && ++resets >= throw_at_reset) throw hympo::EnvironmentError("eval env refused the reset");
+    return PointMass::reset(rng);
   }
 };
 

@@ -22,7 +22,6 @@ AgentConfig tiny() {
   c.batch_size = 32;
   c.warmup_steps = 200;
   c.mpo.target_update_period = 50;
-  c.progress_seconds = 0;
   return c;
 }
 struct Recorder {
@@ -31,9 +30,9 @@ struct Recorder {
 };
 }  // namespace
 
-TEST_CASE("Smoke: the agent learns the hybrid point mass", "[agent][learning]") {
+TEST_CASE("Smoke: the agent learns the hybrid point mass", "[agent][learning][.slow]") {
   toy::PointMass env;
-  Agent<toy::PointMass> agent(env.spec(), tiny(), 7);
+  Agent<toy::PointMass> agent(env.spec(), tiny(), 7, toy::quiet());
   const double before = agent.evaluate(env, 20);
   const TrainResult r = agent.train(env, 4000);
   const double after = agent.evaluate(env, 20);
@@ -49,7 +48,7 @@ TEST_CASE("Smoke: the agent learns the hybrid point mass", "[agent][learning]") 
 
 TEST_CASE("Same seed, same binary: bit-identical learner statistics", "[agent][determinism]") {
   toy::PointMass e1, e2;
-  Agent<toy::PointMass> a1(e1.spec(), tiny(), 3), a2(e2.spec(), tiny(), 3);
+  Agent<toy::PointMass> a1(e1.spec(), tiny(), 3, toy::quiet()), a2(e2.spec(), tiny(), 3, toy::quiet());
   Recorder r1, r2;
   a1.train(e1, 600, r1);
   a2.train(e2, 600, r2);
@@ -60,7 +59,7 @@ TEST_CASE("Same seed, same binary: bit-identical learner statistics", "[agent][d
 
 TEST_CASE("Evaluation uses its own random stream and does not change training", "[agent][determinism]") {
   toy::PointMass e1, e2, eval_env;
-  Agent<toy::PointMass> a1(e1.spec(), tiny(), 5), a2(e2.spec(), tiny(), 5);
+  Agent<toy::PointMass> a1(e1.spec(), tiny(), 5, toy::quiet()), a2(e2.spec(), tiny(), 5, toy::quiet());
   a1.train(e1, 300);
   a2.train(e2, 300);
   a2.evaluate(eval_env, 3);
@@ -70,9 +69,23 @@ TEST_CASE("Evaluation uses its own random stream and does not change training", 
   CHECK(r1.stats == r2.stats);
 }
 
+TEST_CASE("Two train() calls give the run of one call of their sum", "[agent][determinism]") {
+  toy::PointMass e1, e2;
+  Agent<toy::PointMass> a1(e1.spec(), tiny(), 9, toy::quiet()), a2(e2.spec(), tiny(), 9, toy::quiet());
+  const TrainResult whole = a1.train(e1, 800);  // 20 episodes of 40
+  a2.train(e2, 400);
+  const TrainResult second = a2.train(e2, 400);
+  CHECK(second.total_env_steps == whole.total_env_steps);
+  CHECK(second.total_episodes == whole.total_episodes);
+  CHECK(second.episodes == 10);
+  CHECK(second.train_return == whole.train_return);
+  CHECK(second.learner_steps == whole.learner_steps);
+  CHECK(a1.learner().policy().params().value == a2.learner().policy().params().value);
+}
+
 TEST_CASE("A callback returning true stops training - hooks are optional", "[agent][callbacks]") {
   toy::PointMass env;
-  Agent<toy::PointMass> agent(env.spec(), tiny(), 1);
+  Agent<toy::PointMass> agent(env.spec(), tiny(), 1, toy::quiet());
   struct StopAfter {
     int n = 0;
     bool on_update(const UpdateStats&) { return ++n >= 10; }
@@ -82,33 +95,55 @@ TEST_CASE("A callback returning true stops training - hooks are optional", "[age
     void on_episode(const EpisodeInfo& e) {
       ++n;
       CHECK(e.length == 40);
+      CHECK(e.episode == n);
+      CHECK(e.env_steps == 40 * n);
     }
   } episodes;
+  struct Statuses {
+    std::int64_t n = 0, ends = 0, last = 0;
+    void on_status(const RunStatus& s) {
+      ++n;
+      CHECK(s.env_steps == last + 1);
+      last = s.env_steps;
+    }
+    void on_end(const RunStatus&) { ++ends; }
+  } statuses;
   struct Nothing {} nothing;
-  const TrainResult r = agent.train(env, 100000, stop, episodes, nothing);
+  const TrainResult r = agent.train(env, 100000, stop, episodes, nothing, statuses);
   CHECK(r.stopped_by_callback);
   CHECK(r.learner_steps == 10);
   CHECK(r.env_steps == 200 + 9);
   CHECK(episodes.n == 5);
+  CHECK(statuses.n == 209);
+  CHECK(statuses.ends == 1);
 }
 
 TEST_CASE("A NaN observation stops training with an error naming the environment and step", "[agent][env]") {
   toy::Faulty env;
-  Agent<toy::Faulty> agent(env.spec(), tiny(), 1);
+  Agent<toy::Faulty> agent(env.spec(), tiny(), 1, toy::quiet());
   CHECK_THROWS_WITH(agent.train(env, 100), Catch::Contains("faulty-env at step 3") && Catch::Contains("nan"));
   CHECK(agent.replay().transitions_added() == 2);  // the bad step never reached replay
   toy::Faulty wrong{2, true};
-  Agent<toy::Faulty> agent2(wrong.spec(), tiny(), 1);
+  Agent<toy::Faulty> agent2(wrong.spec(), tiny(), 1, toy::quiet());
   CHECK_THROWS_AS(agent2.train(wrong, 100), EnvironmentError);
+}
+
+TEST_CASE("An environment of another spec is refused by train()", "[agent][env]") {
+  toy::PointMass env;
+  Agent<toy::PointMass> agent(env.spec(), tiny(), 1, toy::quiet());
+  EnvSpec other = env.spec();
+  other.observation_dims = 3;
+  Agent<toy::PointMass> wrong(other, tiny(), 1, toy::quiet());
+  CHECK_THROWS_WITH(wrong.train(env, 10), Catch::Contains("does not match") && Catch::Contains("observation size 2"));
+  CHECK_NOTHROW(agent.train(env, 10));
 }
 
 TEST_CASE("Threaded mode: an actor thread and the learner run together and finish", "[agent][threads]") {
   toy::PointMass env, eval_env;
-  AgentConfig c = tiny();
-  c.threaded = true;
-  c.eval_every = 500;
-  c.eval_episodes = 2;
-  Agent<toy::PointMass> agent(env.spec(), c, 2);
+  TrainOptions o = toy::quiet(true);
+  o.eval_every = 500;
+  o.eval_episodes = 2;
+  Agent<toy::PointMass> agent(env.spec(), tiny(), 2, o);
   const TrainResult r = agent.train(env, eval_env, 1500);
   CHECK(r.env_steps == 1500);
   CHECK(r.learner_steps >= 1);
@@ -119,7 +154,7 @@ TEST_CASE("Threaded mode: an actor thread and the learner run together and finis
 
 TEST_CASE("act() returns the clipped policy mode", "[agent]") {
   toy::PointMass env;
-  Agent<toy::PointMass> agent(env.spec(), tiny(), 1);
+  Agent<toy::PointMass> agent(env.spec(), tiny(), 1, toy::quiet());
   VectorX obs(2);
   obs << 0.5f, 0.0f;
   const auto a = agent.act(obs);
@@ -127,6 +162,33 @@ TEST_CASE("act() returns the clipped policy mode", "[agent]") {
   CHECK(a.continuous(0) <= 1.0f);
   CHECK((a.discrete[0] == 0 || a.discrete[0] == 1));
   CHECK_THROWS_AS(agent.act(VectorX::Zero(3)), DimensionError);
+}
+
+TEST_CASE("act() refuses an observation that is finite as a double but not as the network's float", "[agent]") {
+  toy::PointMass env;
+  Agent<toy::PointMass> agent(env.spec(), tiny(), 1, toy::quiet());
+  Eigen::VectorXd obs(2);
+  obs << 1e300, 0.0;
+  CHECK_THROWS_WITH(agent.act(obs), Catch::Contains("observation[0]") && Catch::Contains("scalar type"));
+}
+
+TEST_CASE("A learner whose parameters became non-finite is reported, not sent to the environment", "[agent][numeric]") {
+  toy::PointMass env;
+  AgentConfig c = tiny();
+  c.mpo.policy_optimizer.learning_rate = 1e30;
+  c.mpo.critic_optimizer.learning_rate = 1e30;
+  Agent<toy::PointMass> agent(env.spec(), c, 1, toy::quiet());
+  struct Count {
+    int steps = 0;
+  };
+  try {
+    agent.train(env, 3000);
+    FAIL("training with a learning rate of 1e30 finished");
+  } catch (const NumericalError& e) {
+    CHECK_THAT(e.what(), Catch::Contains("NaN") && Catch::Contains("point-mass"));
+  } catch (const EnvironmentError& e) {
+    FAIL(std::string("the environment was blamed: ") + e.what());
+  }
 }
 
 TEST_CASE("AgentConfig::validate names every invalid field", "[agent][config]") {
@@ -138,14 +200,13 @@ TEST_CASE("AgentConfig::validate names every invalid field", "[agent][config]") 
       {"AgentConfig.policy.init_std", [](AgentConfig& c) { c.policy.init_std = 0; }},
       {"AgentConfig.replay.sequence_length", [](AgentConfig& c) { c.replay.sequence_length = 0; }},
       {"AgentConfig.replay.capacity", [](AgentConfig& c) { c.replay.capacity = 2; }},
+      {"AgentConfig.replay.capacity", [](AgentConfig& c) { c.replay.capacity = Index{1} << 45; }},
       {"AgentConfig.replay.max_transition_use", [](AgentConfig& c) { c.replay.max_transition_use = -1; }},
       {"AgentConfig.batch_size", [](AgentConfig& c) { c.batch_size = 0; }},
+      {"AgentConfig.batch_size", [](AgentConfig& c) { c.batch_size = 1'000'000'000; }},
       {"AgentConfig.warmup_steps", [](AgentConfig& c) { c.warmup_steps = -1; }},
       {"AgentConfig.updates_per_step", [](AgentConfig& c) { c.updates_per_step = 0; }},
       {"AgentConfig.actor_update_period", [](AgentConfig& c) { c.actor_update_period = 0; }},
-      {"AgentConfig.eval_every", [](AgentConfig& c) { c.eval_every = -5; }},
-      {"AgentConfig.eval_episodes", [](AgentConfig& c) { c.eval_episodes = 0; }},
-      {"AgentConfig.progress_seconds", [](AgentConfig& c) { c.progress_seconds = -1; }},
   };
   CHECK_NOTHROW(AgentConfig{}.validate());
   CHECK_NOTHROW(AgentConfig::small().validate());
@@ -157,4 +218,34 @@ TEST_CASE("AgentConfig::validate names every invalid field", "[agent][config]") 
     toy::PointMass env;
     CHECK_THROWS_AS(Agent<toy::PointMass>(env.spec(), c, 1), ConfigError);
   }
+}
+
+TEST_CASE("TrainOptions::validate names every invalid field", "[agent][config]") {
+  using F = std::function<void(TrainOptions&)>;
+  const std::vector<std::pair<std::string, F>> cases = {
+      {"TrainOptions.eval_every", [](TrainOptions& o) { o.eval_every = -5; }},
+      {"TrainOptions.eval_episodes", [](TrainOptions& o) { o.eval_episodes = 0; }},
+      {"TrainOptions.progress_seconds", [](TrainOptions& o) { o.progress_seconds = -1; }},
+      {"TrainOptions.checkpoint_every", [](TrainOptions& o) { o.checkpoint_every = -1; }},
+      {"TrainOptions.checkpoint_path is empty", [](TrainOptions& o) { o.checkpoint_every = 10; }},
+  };
+  CHECK_NOTHROW(TrainOptions{}.validate());
+  toy::PointMass env;
+  for (const auto& [field, mutate] : cases) {
+    TrainOptions o;
+    mutate(o);
+    INFO(field);
+    CHECK_THROWS_WITH(o.validate(), Catch::Contains(field));
+    CHECK_THROWS_AS(Agent<toy::PointMass>(env.spec(), tiny(), 1, o), ConfigError);
+    Agent<toy::PointMass> a(env.spec(), tiny(), 1);
+    CHECK_THROWS_AS(a.set_options(o), ConfigError);
+  }
+}
+
+TEST_CASE("first_difference names the first field in which two configurations differ", "[agent][config]") {
+  AgentConfig a = AgentConfig::small(), b = a;
+  CHECK(first_difference(a, b).empty());
+  b.mpo.critic_optimizer.beta2 = 0.99;
+  b.batch_size = 7;
+  CHECK(first_difference(a, b) == "mpo.critic_optimizer.beta2");
 }

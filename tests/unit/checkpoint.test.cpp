@@ -32,7 +32,6 @@ AgentConfig tiny() {
   c.batch_size = 16;
   c.warmup_steps = 100;
   c.mpo.target_update_period = 30;
-  c.progress_seconds = 0;
   c.replay.capacity = 5000;
   return c;
 }
@@ -63,18 +62,22 @@ struct PointMassContinuous {
 TEST_CASE("Resume is exact: train(N), save, load, train(M) equals train(N + M)", "[checkpoint]") {
   const fs::path dir = temp_dir(), file = dir / "a.hympo";
   toy::PointMass env_a, env_b, eval_a, eval_b;
-  AgentConfig cfg = tiny();
-  cfg.eval_every = 80;
-  cfg.eval_episodes = 2;
-  Agent<toy::PointMass> uninterrupted(env_a.spec(), cfg, 9);
+  const AgentConfig cfg = tiny();
+  TrainOptions o = toy::quiet();
+  o.eval_every = 80;
+  o.eval_episodes = 2;
+  Agent<toy::PointMass> uninterrupted(env_a.spec(), cfg, 9, o);
   Recorder ra;
   const TrainResult full = uninterrupted.train(env_a, eval_a, 640, ra);
 
-  Agent<toy::PointMass> first(env_b.spec(), cfg, 9);
-  first.train(env_b, eval_b, 320);  // 320 = 8 episodes of 40 steps: ends between episodes
+  Agent<toy::PointMass> first(env_b.spec(), cfg, 9, o);
+  const TrainResult half = first.train(env_b, eval_b, 320);  // 320 = 8 episodes of 40 steps: ends between episodes
+  REQUIRE(first.between_episodes());
   first.save(file.string());
-  Agent<toy::PointMass> resumed = Agent<toy::PointMass>::load(file.string());
+  Agent<toy::PointMass> resumed = Agent<toy::PointMass>::load(file.string(), o);
   CHECK(resumed.total_env_steps() == 320);
+  CHECK(resumed.total_episodes() == 8);
+  CHECK(resumed.train_return() == half.train_return);
   Recorder rb;
   const TrainResult rest = resumed.train(env_b, eval_b, 320, rb);
 
@@ -84,6 +87,12 @@ TEST_CASE("Resume is exact: train(N), save, load, train(M) equals train(N + M)",
   CHECK(std::vector<UpdateStats>(ra.stats.end() - 320, ra.stats.end()) == rb.stats);
   CHECK(std::vector<double>(ra.returns.end() - 8, ra.returns.end()) == rb.returns);
   CHECK(uninterrupted.learner().policy().params().value == resumed.learner().policy().params().value);
+  // The run's figures are the uninterrupted run's: totals, the last 10 episodes' mean.
+  CHECK(rest.total_env_steps == full.total_env_steps);
+  CHECK(rest.total_episodes == full.total_episodes);
+  CHECK(rest.train_return == full.train_return);
+  CHECK(rest.learner_steps == full.learner_steps);
+  CHECK(rest.eval_return == full.eval_return);
   // Periodic evaluations at the same absolute env steps with the same results.
   REQUIRE(full.evals.size() == 8);
   REQUIRE(rest.evals.size() == 4);
@@ -96,11 +105,11 @@ TEST_CASE("Resume is exact: train(N), save, load, train(M) equals train(N + M)",
 
 TEST_CASE("checkpoint_every writes at episode ends - resuming the last one finishes the run identically", "[checkpoint]") {
   const fs::path dir = temp_dir(), file = dir / "periodic.hympo";
-  AgentConfig cfg = tiny();
-  cfg.checkpoint_every = 150;
-  cfg.checkpoint_path = file.string();
+  TrainOptions o = toy::quiet();
+  o.checkpoint_every = 150;
+  o.checkpoint_path = file.string();
   toy::PointMass env_a, env_b;
-  Agent<toy::PointMass> a(env_a.spec(), cfg, 4);
+  Agent<toy::PointMass> a(env_a.spec(), tiny(), 4, o);
   a.train(env_a, 500);
   // Checkpoints at the first episode end at or after 150, 300, 450: steps 160, 320, 480.
   Agent<toy::PointMass> b = Agent<toy::PointMass>::load(file.string());
@@ -108,16 +117,13 @@ TEST_CASE("checkpoint_every writes at episode ends - resuming the last one finis
   b.train(env_b, 20);
   CHECK(a.learner().policy().params().value == b.learner().policy().params().value);
   CHECK(a.learner().critic().params().value == b.learner().critic().params().value);
-  AgentConfig bad = tiny();
-  bad.checkpoint_every = 10;
-  CHECK_THROWS_WITH(bad.validate(), Catch::Contains("checkpoint_path is empty"));
   fs::remove_all(dir);
 }
 
 TEST_CASE("Bad checkpoint files fail with an error that says what is wrong", "[checkpoint]") {
   const fs::path dir = temp_dir(), good = dir / "good.hympo", bad = dir / "bad.hympo";
   toy::PointMass env;
-  Agent<toy::PointMass> a(env.spec(), tiny(), 2);
+  Agent<toy::PointMass> a(env.spec(), tiny(), 2, toy::quiet());
   a.train(env, 200);
   a.save(good.string());
   const std::string bytes = slurp(good);
@@ -136,28 +142,43 @@ TEST_CASE("Bad checkpoint files fail with an error that says what is wrong", "[c
   std::string version = bytes;
   version[8] = 7;  // format version 7
   fails_with(version, "format version 7");
+  std::string kind = bytes;
+  kind[12] = 2;  // a policy file's kind
+  fails_with(kind, "is a policy file, expected a checkpoint file");
   fails_with("not a checkpoint at all, just some text that is long enough for a header", "bad magic");
   CHECK_THROWS_AS(A::load((dir / "missing.hympo").string()), IoError);
   // Another action space: the same observation size and bounds, no discrete gear.
   CHECK_THROWS_WITH(Agent<PointMassContinuous>::load(good.string()), Catch::Contains("action space"));
-  // A resumed run whose learning configuration differs is refused, naming the field; run
-  // settings may change.
-  AgentConfig other = tiny();
-  other.batch_size = 32;
-  CHECK_THROWS_WITH(A::load(good.string(), &other), Catch::Contains("batch_size"));
-  AgentConfig run = tiny();
+  // The run options are not stored: a loaded agent takes the ones it is given.
+  TrainOptions run = toy::quiet();
   run.eval_every = 1000;
-  run.progress_seconds = 5;
-  const A b = A::load(good.string(), &run);
-  CHECK(b.config().eval_every == 1000);
+  const A b = A::load(good.string(), run);
+  CHECK(b.options().eval_every == 1000);
   CHECK(b.config().batch_size == tiny().batch_size);
+  CHECK(first_difference(b.config(), a.config()).empty());
   fs::remove_all(dir);
+}
+
+TEST_CASE("A checkpoint of the previous format (version 1, hympo 0.1) fails with a clear version error", "[checkpoint]") {
+  // tests/data/pendulum_v1.hympo: written by hympo_pendulum at 12963dc (--steps 400 --config
+  // tests/data/pendulum_tiny.json --checkpoint-every 200).
+  const std::string path = std::string(HYMPO_TEST_DATA) + "/pendulum_v1.hympo";
+  REQUIRE(fs::exists(path));
+  struct Gears {
+    using action_space = HybridSpace<Continuous<1>, Categorical<2>>;
+    EnvSpec spec() const { return {}; }
+    TimeStep reset(Rng&) { return {}; }
+    TimeStep step(const Action<action_space>&) { return {}; }
+  };
+  CHECK_THROWS_AS(Agent<Gears>::load(path), CheckpointError);
+  CHECK_THROWS_WITH(Agent<Gears>::load(path), Catch::Contains("checkpoint format version 1") &&
+                                                  Catch::Contains("reads version 2") && Catch::Contains("older hympo"));
 }
 
 TEST_CASE("A failed save leaves the previous checkpoint intact and no temporary file", "[checkpoint]") {
   const fs::path dir = temp_dir(), file = dir / "keep.hympo";
   toy::PointMass env;
-  Agent<toy::PointMass> a(env.spec(), tiny(), 2);
+  Agent<toy::PointMass> a(env.spec(), tiny(), 2, toy::quiet());
   a.save(file.string());
   const std::string before = slurp(file);
   // The target is a non-empty directory: the rename fails after the data were written.
@@ -175,7 +196,7 @@ TEST_CASE("A failed save leaves the previous checkpoint intact and no temporary 
 TEST_CASE("A process killed (SIGKILL) while saving always leaves a checkpoint that loads", "[checkpoint][kill]") {
   const fs::path dir = temp_dir(), file = dir / "killed.hympo";
   toy::PointMass env;
-  Agent<toy::PointMass> a(env.spec(), tiny(), 6);
+  Agent<toy::PointMass> a(env.spec(), tiny(), 6, toy::quiet());
   a.train(env, 300);  // a replay with content: a file of some size
   a.save(file.string());
   for (int round = 0; round < 8; ++round) {

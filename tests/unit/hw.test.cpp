@@ -374,8 +374,7 @@ TEST_CASE("An agent trains through aborted episodes - replay holds only good dat
   Flaky env(ToyRobot{}, ToyTask{}, cfg);
   AgentConfig c = toy::tiny_config(16, 8, 50, 2000);
   for (bool threaded : {false, true}) {
-    c.threaded = threaded;
-    Agent<Flaky> agent(env.spec(), c, 3);
+    Agent<Flaky> agent(env.spec(), c, 3, toy::quiet(threaded));
     const TrainResult r = agent.train(env, 300);
     CHECK(r.env_steps == 300);
     CHECK(r.aborted_episodes >= 2);
@@ -404,7 +403,6 @@ TEST_CASE("An agent trains through aborted episodes - replay holds only good dat
     }
   };
   Broken broken(ToyRobot{}, ToyTask{}, cfg);
-  c.threaded = false;
-  Agent<Broken> agent(broken.spec(), c, 3);
+  Agent<Broken> agent(broken.spec(), c, 3, toy::quiet());
   CHECK_THROWS_WITH(agent.train(broken, 100), Catch::Contains("10 episodes aborted in a row"));
 }

@@ -27,8 +27,8 @@ struct Bandit {
   ActionBatch<Space> a;
   RowVectorX lp;
 
-  static EnvSpec spec() {
-    EnvSpec s;
+  static SpaceSpec spec() {
+    SpaceSpec s;
     s.name = "bandit";
     s.observation_dims = 1;
     s.action_low = VectorX::Constant(Space::continuous_dims, -2.0f);

@@ -280,8 +280,7 @@ TEST_CASE("Wrapped environments train: an Agent runs on ActOrRepeat<Discretize<.
   cfg.batch_size = 8;
   cfg.policy.hidden = {16};
   cfg.critic.hidden = {16};
-  cfg.progress_seconds = 0;
-  Agent<Env> agent(env.spec(), cfg, 1);
+  Agent<Env> agent(env.spec(), cfg, 1, toy::quiet());
   const TrainResult r = agent.train(env, 190);  // ends inside the fifth 40-step episode
   CHECK(r.env_steps == 190);
   CHECK(r.learner_steps > 0);

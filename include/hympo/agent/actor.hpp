@@ -103,6 +103,16 @@ class Actor {
     return out;
   }
 
+  /// Ends an unfinished episode where it stands (a train() call that stopped mid-episode is
+  /// followed by one that starts a new episode: the environment may have been used in
+  /// between, e.g. by an evaluation).
+  template <class Sink>
+  void abandon_episode(Sink& sink) {
+    if (need_reset_) return;
+    sink.end_episode();
+    need_reset_ = true;
+  }
+
   /// True between episodes (the next step() resets): where checkpoints are written.
   bool between_episodes() const { return need_reset_; }
   PolicyNetwork<Space, S>& policy() { return policy_; }

@@ -18,6 +18,9 @@ struct TrainOptions {
   std::int64_t eval_every = 0;   ///< evaluate at every multiple of this many env steps (0: never)
   int eval_episodes = 10;        ///< episodes per periodic evaluation
   bool threaded = false;         ///< actor thread + learner thread (else one deterministic thread)
+  /// Threaded mode: the actor waits while it is more than this many env steps ahead of the
+  /// learner (at updates_per_step learner steps per env step after warm-up).
+  std::int64_t actor_lead = 64;
   double progress_seconds = 2.0; ///< seconds between progress lines on stderr (0: silent)
   /// The learning curve (one row per evaluation and at the end of train()); empty: none. A
   /// new agent starts the file; an agent that has trained before (a second train() call, a
@@ -36,6 +39,7 @@ struct TrainOptions {
       throw ConfigError(p + "." + f + " = " + std::to_string(v) + " is invalid; allowed: " + range);
     };
     if (eval_every < 0) fail("eval_every", static_cast<double>(eval_every), ">= 0 (0: no periodic evaluation)");
+    if (actor_lead < 1) fail("actor_lead", static_cast<double>(actor_lead), ">= 1");
     if (eval_episodes < 1) fail("eval_episodes", eval_episodes, ">= 1");
     if (!(progress_seconds >= 0 && std::isfinite(progress_seconds))) fail("progress_seconds", progress_seconds, ">= 0 (0: silent)");
     if (checkpoint_every < 0) fail("checkpoint_every", static_cast<double>(checkpoint_every), ">= 0 (0: no checkpoints)");
@@ -52,6 +56,7 @@ void visit_fields(O& o, V&& v) {
   v(std::string("eval_every"), o.eval_every);
   v(std::string("eval_episodes"), o.eval_episodes);
   v(std::string("threaded"), o.threaded);
+  v(std::string("actor_lead"), o.actor_lead);
   v(std::string("progress_seconds"), o.progress_seconds);
 }
 

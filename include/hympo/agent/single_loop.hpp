@@ -38,6 +38,7 @@ struct DirectSink {
 template <class Env, class... C>
 void train_single(AgentCore<Env>& a, Env& env, LoopContext<Env>& loop, TrainResult& r, C&... cbs) {
   agent_detail::DirectSink<Env> sink{a};
+  a.actor.abandon_episode(sink);
   const bool verbose = a.options.progress_seconds > 0;
   const double ups = a.cfg.updates_per_step;
   bool stop = false;

@@ -10,8 +10,10 @@
 /// acts with, and a checkpoint request: at an episode end past a checkpoint multiple the actor
 /// waits until the learner has written the checkpoint, so the file holds a consistent state.
 ///
-/// Update budget: updates_per_step learner steps per env step taken in this call after
-/// warm-up (as the single-thread loop). Every exit (the actor finishing or failing, the
+/// Pacing (acme's SampleToInsertRatio): updates_per_step learner steps per env step taken in
+/// this call after warm-up, as in the single-thread loop. The learner waits when it would get
+/// ahead of that ratio; the actor waits when it is more than TrainOptions::actor_lead env
+/// steps ahead of the learner, so the acting policy stays close to the learner's. Every exit (the actor finishing or failing, the
 /// learner, an evaluation or a callback throwing) stops and joins the actor thread before
 /// train() returns or rethrows.
 // SPDX-License-Identifier: Apache-2.0
@@ -41,6 +43,7 @@ struct Shared {
   std::int64_t steps = 0;              // the actor's total env steps
   std::vector<EpisodeInfo> finished;   // handed to the learner thread
   std::int64_t published = 0;          // policy snapshot version
+  std::int64_t learner_steps = 0;      // the learner's total, published after each step
   std::exception_ptr actor_error;
 };
 
@@ -79,6 +82,19 @@ void train_threaded(AgentCore<Env>& a, Env& env, LoopContext<Env>& loop, std::in
   const std::int64_t env0 = a.run.env_steps, learner0 = a.learner.steps();
   const std::int64_t e0 = std::max<std::int64_t>(env0, a.cfg.warmup_steps - 1);
   sh.steps = env0;
+  sh.learner_steps = learner0;
+  const double lead = static_cast<double>(a.options.actor_lead);
+  // With the lock held: learner steps owed to the env steps taken (updates_per_step per step
+  // after warm-up), and whether the learner can take one now (the replay holds a sequence and
+  // the limiter allows). The learner waits while it owes less than one; the actor waits while
+  // the learner owes more than `actor_lead` and can pay: it never waits on a learner that
+  // cannot learn, so neither side blocks the other for ever.
+  auto owed = [&] {
+    return a.cfg.updates_per_step * static_cast<double>(sh.steps - e0) - static_cast<double>(sh.learner_steps - learner0);
+  };
+  auto learnable = [&] {
+    return sh.steps >= a.cfg.warmup_steps && a.replay.sequences() > 0 && a.limiter.can_sample(a.per_step());
+  };
   nn::Parameters<Scalar> snapshot = a.learner.policy().params();
   const bool verbose = a.options.progress_seconds > 0;
 
@@ -86,9 +102,11 @@ void train_threaded(AgentCore<Env>& a, Env& env, LoopContext<Env>& loop, std::in
     try {
       std::int64_t steps = env0, seen = 0;
       agent_detail::LockedSink<Env> sink{a, sh, steps};
+      a.actor.abandon_episode(sink);
       while (!sh.stop.load() && steps - env0 < target) {
         {
-          std::lock_guard<std::mutex> lk(sh.m);
+          std::unique_lock<std::mutex> lk(sh.m);
+          sh.cv.wait(lk, [&] { return sh.stop.load() || !(learnable() && owed() > lead * a.cfg.updates_per_step); });
           if (sh.published != seen) {
             a.actor.policy().params().copy_values_from(snapshot);
             seen = sh.published;
@@ -130,12 +148,7 @@ void train_threaded(AgentCore<Env>& a, Env& env, LoopContext<Env>& loop, std::in
       bool can_learn = false, done = false, save = false;
       {
         std::unique_lock<std::mutex> lk(sh.m);
-        auto allowed = [&] {
-          const double budget = a.cfg.updates_per_step * static_cast<double>(sh.steps - e0) -
-                                static_cast<double>(a.learner.steps() - learner0);
-          return sh.steps >= a.cfg.warmup_steps && budget >= 1.0 && a.replay.sequences() > 0 &&
-                 a.limiter.can_sample(a.per_step());
-        };
+        auto allowed = [&] { return owed() >= 1.0 && learnable(); };
         sh.cv.wait_for(lk, std::chrono::milliseconds(50),
                        [&] { return sh.actor_done || allowed() || !sh.finished.empty() || sh.checkpoint_wanted; });
         eps.swap(sh.finished);
@@ -157,11 +170,15 @@ void train_threaded(AgentCore<Env>& a, Env& env, LoopContext<Env>& loop, std::in
       if (save) sh.cv.notify_all();
       if (can_learn) {
         stop = loop.learn(cbs...) || stop;
-        if (a.learner.steps() % a.cfg.actor_update_period == 0) {
+        {
           std::lock_guard<std::mutex> lk(sh.m);
-          snapshot.copy_values_from(a.learner.policy().params());
-          ++sh.published;
+          sh.learner_steps = a.learner.steps();
+          if (a.learner.steps() % a.cfg.actor_update_period == 0) {
+            snapshot.copy_values_from(a.learner.policy().params());
+            ++sh.published;
+          }
         }
+        sh.cv.notify_all();
       }
       stop = loop.maybe_evaluate(a.run.env_steps, cbs...) || stop;
       stop = notify_status(loop.status(a.run.env_steps), cbs...) || stop;

@@ -1,0 +1,176 @@
+// SPDX-License-Identifier: Apache-2.0
+// One acting step, one behaviour in both training loops (single thread and threaded): the
+// step numbers in errors, periodic evaluations at absolute multiples of eval_every, periodic
+// checkpoints, the update budget across train() calls, and every way the calling thread can
+// fail in threaded mode (the exception reaches the caller, the agent stays usable).
+#include <catch2/catch.hpp>
+
+#include <hympo/agent/agent.hpp>
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "files.hpp"
+#include "toy_envs.hpp"
+
+using namespace hympo;
+
+namespace {
+AgentConfig cfg() { return toy::tiny_config(16, 16, 100); }
+struct Evals {
+  std::vector<std::int64_t> at;
+  void on_eval(const EvalInfo& e) { at.push_back(e.env_steps); }
+};
+}  // namespace
+
+TEST_CASE("Errors carry the agent's total step count in both modes", "[loops][env]") {
+  for (bool threaded : {false, true}) {
+    INFO("threaded " << threaded);
+    toy::Faulty env{50, false};
+    Agent<toy::Faulty> agent(env.spec(), cfg(), 1, toy::quiet(threaded));
+    agent.train(env, 30);
+    // The second call starts a new episode; the environment fails at its 50th step after that
+    // reset: the agent's step 30 + 50.
+    CHECK_THROWS_WITH(agent.train(env, 100), Catch::Contains("faulty-env at step 80"));
+  }
+}
+
+TEST_CASE("Periodic evaluations happen at absolute multiples of eval_every in both modes", "[loops][eval]") {
+  for (bool threaded : {false, true}) {
+    INFO("threaded " << threaded);
+    toy::PointMass env, eval_env;
+    TrainOptions o = toy::quiet(threaded);
+    o.eval_every = 100;
+    o.eval_episodes = 1;
+    Agent<toy::PointMass> agent(env.spec(), cfg(), 3, o);
+    agent.train(env, eval_env, 250);
+    Evals e;
+    const TrainResult r = agent.train(env, eval_env, 500, e);
+    REQUIRE(!e.at.empty());
+    CHECK(r.evals.size() == e.at.size());
+    if (!threaded) {
+      CHECK(e.at == std::vector<std::int64_t>{300, 400, 500, 600, 700});
+    } else {
+      // The actor runs at most actor_lead (64) env steps ahead: each multiple is evaluated
+      // once, at the actor's step count then, at most the lead past it.
+      CHECK(e.at.front() >= 300);
+      CHECK(e.at.front() < 300 + 100);
+      for (std::size_t i = 1; i < e.at.size(); ++i) CHECK(e.at[i] / 100 > e.at[i - 1] / 100);
+    }
+  }
+}
+
+TEST_CASE("Periodic checkpoints are written in both modes, at episode ends, and load", "[loops][checkpoint]") {
+  const auto dir = testfiles::temp_dir("loops_ckpt");
+  for (bool threaded : {false, true}) {
+    INFO("threaded " << threaded);
+    const auto file = dir / (threaded ? "t.hympo" : "s.hympo");
+    std::filesystem::remove(file);
+    toy::PointMass env;
+    TrainOptions o = toy::quiet(threaded);
+    o.checkpoint_every = 100;
+    o.checkpoint_path = file.string();
+    Agent<toy::PointMass> agent(env.spec(), cfg(), 4, o);
+    agent.train(env, 300);
+    REQUIRE(std::filesystem::exists(file));
+    const Agent<toy::PointMass> b = Agent<toy::PointMass>::load(file.string());
+    // Saved at the first episode end (a multiple of 40) at or after 100 and 200; the 300th
+    // step is mid-episode, so the last file is the one of step 200.
+    CHECK(b.total_env_steps() == 200);
+    CHECK(b.total_episodes() == 5);
+    CHECK(b.between_episodes());
+    CHECK(b.learner().steps() >= 1);
+  }
+}
+
+TEST_CASE("The update budget counts from the call's start in both modes", "[loops][budget]") {
+  for (bool threaded : {false, true}) {
+    INFO("threaded " << threaded);
+    toy::PointMass env;
+    Agent<toy::PointMass> agent(env.spec(), cfg(), 5, toy::quiet(threaded));
+    agent.train(env, 400);
+    const TrainResult r = agent.train(env, 600);
+    // updates_per_step = 1 after 100 warm-up steps: 1000 - 100 + 1 updates over both calls.
+    CHECK(r.learner_steps == 1000 - 100 + 1);
+    CHECK(r.total_env_steps == 1000);
+  }
+}
+
+TEST_CASE("Threaded mode: the learner keeps up with the actor (no offline learning)", "[loops][threads]") {
+  toy::PointMass env;
+  struct Lag {
+    std::int64_t worst = 0, learner = 0;
+    void on_update(const UpdateStats&) { ++learner; }
+    void on_status(const RunStatus& s) {
+      if (s.env_steps > 100) worst = std::max(worst, (s.env_steps - 100 + 1) - s.learner_steps);
+    }
+  } lag;
+  TrainOptions o = toy::quiet(true);
+  o.actor_lead = 20;
+  Agent<toy::PointMass> agent(env.spec(), cfg(), 6, o);
+  agent.train(env, 1500, lag);
+  // The actor waits while it is more than 20 steps ahead; the status is read between the
+  // learner's steps, so the lag seen is at most the lead plus the steps taken since.
+  CHECK(lag.worst <= 20 + 2);
+  CHECK(lag.learner == 1500 - 100 + 1);
+}
+
+TEST_CASE("Threaded mode: an exception on the calling thread reaches the caller, the agent stays usable",
+          "[loops][threads]") {
+  const auto dir = testfiles::temp_dir("loops_throw");
+  SECTION("the evaluation environment throws") {
+    toy::FailingEval env, eval_env;
+    eval_env.throw_at_reset = 1;
+    TrainOptions o = toy::quiet(true);
+    o.eval_every = 200;
+    Agent<toy::FailingEval> agent(env.spec(), cfg(), 7, o);
+    CHECK_THROWS_WITH(agent.train(env, eval_env, 1000), Catch::Contains("eval env refused the reset"));
+    agent.save((dir / "a.hympo").string());
+    CHECK(Agent<toy::FailingEval>::load((dir / "a.hympo").string()).total_env_steps() == agent.total_env_steps());
+  }
+  SECTION("a callback throws") {
+    toy::PointMass env;
+    struct Thrower {
+      int n = 0;
+      void on_update(const UpdateStats&) {
+        if (++n == 50) throw std::runtime_error("callback failed");
+      }
+    } thrower;
+    Agent<toy::PointMass> agent(env.spec(), cfg(), 8, toy::quiet(true));
+    CHECK_THROWS_WITH(agent.train(env, 2000, thrower), "callback failed");
+    agent.save((dir / "b.hympo").string());
+    CHECK(Agent<toy::PointMass>::load((dir / "b.hympo").string()).learner().steps() == agent.learner().steps());
+    CHECK(agent.train(env, 100).env_steps == 100);  // and it trains on
+  }
+  SECTION("a checkpoint cannot be written") {
+    toy::PointMass env;
+    TrainOptions o = toy::quiet(true);
+    o.checkpoint_every = 100;
+    o.checkpoint_path = (dir / "no_such_dir" / "c.hympo").string();
+    Agent<toy::PointMass> agent(env.spec(), cfg(), 9, o);
+    CHECK_THROWS_AS(agent.train(env, 1000), IoError);
+  }
+}
+
+TEST_CASE("A second train() appends to the CSV curve, a new agent starts it", "[loops][csv]") {
+  const auto dir = testfiles::temp_dir("loops_csv");
+  const auto file = dir / "curve.csv";
+  toy::PointMass env, eval_env;
+  TrainOptions o = toy::quiet();
+  o.csv_path = file.string();
+  o.eval_every = 100;
+  o.eval_episodes = 1;
+  Agent<toy::PointMass> a(env.spec(), cfg(), 2, o);
+  a.train(env, eval_env, 200);  // rows at 100, 200 and the end
+  a.train(env, eval_env, 200);  // 300, 400, end
+  const std::string text = testfiles::slurp(file);
+  CHECK(std::count(text.begin(), text.end(), '\n') == 1 + 6);
+  CHECK(text.rfind("env_steps,", 0) == 0);
+  CHECK(text.find("env_steps,", 1) == std::string::npos);  // one header
+  Agent<toy::PointMass> b(env.spec(), cfg(), 2, o);
+  b.train(env, eval_env, 100);
+  const std::string again = testfiles::slurp(file);
+  CHECK(std::count(again.begin(), again.end(), '\n') == 1 + 2);
+}
