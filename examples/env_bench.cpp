@@ -14,14 +14,14 @@
 #include <iostream>
 #include <string>
 
-#include "arm_lift/arm_lift.hpp"
-#include "control/acrobot.hpp"
-#include "control/cartpole.hpp"
-#include "control/lunar_lander.hpp"
-#include "control/reacher.hpp"
-#include "control/swimmer.hpp"
-#include "furuta/furuta.hpp"
-#include "peg_in_hole/peg_in_hole.hpp"
+#include "ode/arm_lift.hpp"
+#include "box2d/acrobot.hpp"
+#include "box2d/cartpole.hpp"
+#include "box2d/lunar_lander.hpp"
+#include "box2d/reacher.hpp"
+#include "box2d/swimmer.hpp"
+#include "ode/furuta.hpp"
+#include "ode/peg_in_hole.hpp"
 #include "pendulum/pendulum.hpp"
 
 namespace {

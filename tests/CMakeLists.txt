@@ -13,13 +13,22 @@ set(HYMPO_UNIT_TESTS
   gemm linear layer_norm activations mlp adam parameters
   policy_network q_network no_alloc meta
   retrace estep replay learner env agent loops checkpoint policy hw)
+# Unit tests build at -O1 (about a third less compile time than -O3; no unit test measures
+# speed: the benchmarks and experiment programs do, at the build type's level).
 foreach(name IN LISTS HYMPO_UNIT_TESTS)
   add_executable(test_${name} unit/${name}.test.cpp $<TARGET_OBJECTS:hympo_test_main>)
   target_link_libraries(test_${name} PRIVATE hympo::hympo Catch2::Catch2)
   target_include_directories(test_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_compile_definitions(test_${name} PRIVATE HYMPO_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
   hympo_target_defaults(test_${name})
+  target_compile_options(test_${name} PRIVATE -O1)
   catch_discover_tests(test_${name} TEST_PREFIX "${name}: ")
+endforeach()
+# Learning checks are hidden Catch2 tests tagged [.slow]: one ctest each, labelled "slow"
+# (ctest -LE slow leaves them out, as the sanitizer suite does).
+foreach(name agent)
+  add_test(NAME "${name}: the [.slow] learning checks" COMMAND test_${name} "[.slow]")
+  set_tests_properties("${name}: the [.slow] learning checks" PROPERTIES LABELS slow)
 endforeach()
 
 # Surrogate translation units: every public header compiles on its own (Catch2's habit).
@@ -119,6 +128,10 @@ foreach(page IN LISTS doc_pages)
   endwhile()
 endforeach()
 
+# The layer order of DESIGN.md section 1 (no include runs upward) and the header length limit.
+add_test(NAME "meta: every include follows the layer order, no header over 350 lines"
+         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake)
+
 # Test case names must not contain ';' (see the script).
 add_test(NAME "meta: no test case name holds a ';'"
          COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_test_names.cmake)
@@ -141,15 +154,32 @@ extern \"C\" int LLVMFuzzerTestOneInput(const std::uint8_t*, std::size_t) { retu
 endif()
 option(HYMPO_FUZZ "Build the libFuzzer targets and run them for HYMPO_FUZZ_SECONDS each (clang)" ${hympo_fuzz_default})
 set(HYMPO_FUZZ_SECONDS 30 CACHE STRING "Seconds each fuzz target runs in ctest")
+# hympo_add_fuzz_target(<name> <source> <seed program>): fuzz_<name> runs for
+# HYMPO_FUZZ_SECONDS on the corpus that <seed program> writes (its only argument: the folder).
+function(hympo_add_fuzz_target name source seeds)
+  set(corpus ${CMAKE_CURRENT_BINARY_DIR}/fuzz_corpus/${name})
+  add_test(NAME "fuzz: write the ${name} seed corpus" COMMAND ${seeds} ${corpus})
+  set_tests_properties("fuzz: write the ${name} seed corpus" PROPERTIES FIXTURES_SETUP fuzz_seeds_${name})
+  add_executable(fuzz_${name} ${source})
+  target_link_libraries(fuzz_${name} PRIVATE hympo::hympo)
+  hympo_target_defaults(fuzz_${name})
+  target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -O1 -g)
+  target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+  add_test(NAME "fuzz: ${name} for ${HYMPO_FUZZ_SECONDS} s, no crash, no sanitizer report"
+           COMMAND fuzz_${name} -max_total_time=${HYMPO_FUZZ_SECONDS} -rss_limit_mb=2048 -timeout=10
+                   -print_final_stats=1 ${corpus})
+  set_tests_properties("fuzz: ${name} for ${HYMPO_FUZZ_SECONDS} s, no crash, no sanitizer report" PROPERTIES
+                       FIXTURES_REQUIRED fuzz_seeds_${name} TIMEOUT 600)
+endfunction()
 if(HYMPO_FUZZ)
   add_executable(hympo_fuzz_seeds fuzz/make_seeds.cpp)
   target_link_libraries(hympo_fuzz_seeds PRIVATE hympo::hympo)
   target_include_directories(hympo_fuzz_seeds PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   hympo_target_defaults(hympo_fuzz_seeds)
-  set(corpus ${CMAKE_CURRENT_BINARY_DIR}/fuzz_corpus)
-  add_test(NAME "fuzz: write the seed corpora" COMMAND hympo_fuzz_seeds ${corpus})
-  set_tests_properties("fuzz: write the seed corpora" PROPERTIES FIXTURES_SETUP fuzz_seeds)
-  foreach(target checkpoint policy udp_packet)
+  # make_seeds writes both corpora (checkpoint/, policy/) under the folder it is given.
+  add_test(NAME "fuzz: write the checkpoint and policy seed corpora" COMMAND hympo_fuzz_seeds ${CMAKE_CURRENT_BINARY_DIR}/fuzz_corpus)
+  set_tests_properties("fuzz: write the checkpoint and policy seed corpora" PROPERTIES FIXTURES_SETUP fuzz_seeds)
+  foreach(target checkpoint policy)
     add_executable(fuzz_${target} fuzz/${target}.fuzz.cpp)
     target_link_libraries(fuzz_${target} PRIVATE hympo::hympo)
     hympo_target_defaults(fuzz_${target})
@@ -157,7 +187,7 @@ if(HYMPO_FUZZ)
     target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer,address,undefined)
     add_test(NAME "fuzz: ${target} for ${HYMPO_FUZZ_SECONDS} s, no crash, no sanitizer report"
              COMMAND fuzz_${target} -max_total_time=${HYMPO_FUZZ_SECONDS} -rss_limit_mb=2048 -timeout=10
-                     -print_final_stats=1 ${corpus}/${target})
+                     -print_final_stats=1 ${CMAKE_CURRENT_BINARY_DIR}/fuzz_corpus/${target})
     set_tests_properties("fuzz: ${target} for ${HYMPO_FUZZ_SECONDS} s, no crash, no sanitizer report" PROPERTIES
                          FIXTURES_REQUIRED fuzz_seeds TIMEOUT 600)
   endforeach()

@@ -2,6 +2,7 @@
 #include "report.hpp"
 
 #include <hympo/core/serialize.hpp>
+#include <nlohmann/json.hpp>
 
 #include <spawn.h>
 #include <sys/wait.h>
@@ -13,8 +14,11 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <sstream>
+
+#include "config_json.hpp"
 
 extern char** environ;
 
@@ -63,6 +67,57 @@ int run_program(const std::vector<std::string>& argv, const std::string& stdin_t
   while (::waitpid(pid, &status, 0) < 0)
     if (errno != EINTR) return 127;
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+}
+
+JsonFields& JsonFields::add(const std::string& key, const std::string& value) {
+  f_.emplace_back(key, nlohmann::json(value).dump());
+  return *this;
+}
+JsonFields& JsonFields::add(const std::string& key, double value) {
+  f_.emplace_back(key, nlohmann::json(value).dump());
+  return *this;
+}
+JsonFields& JsonFields::add(const std::string& key, bool value) {
+  f_.emplace_back(key, value ? "true" : "false");
+  return *this;
+}
+
+void write_config(const fs::path& dir, const hympo::AgentConfig& cfg, const hympo::TrainOptions& opts) {
+  write_file(dir / "config.json", to_json(cfg, opts).dump(2) + "\n");
+}
+
+int report_single_run(const std::string& name, const RunResult& r, const RunArgs& args, const Options& o,
+                      const JsonFields& extra) {
+  if (r.resumed_at >= 0)
+    std::fprintf(stderr, "[%s] resumed from %s at %lld env steps\n", name.c_str(), args.resume_path.c_str(),
+                 static_cast<long long>(r.resumed_at));
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [k, v] : extra.fields()) j[k] = nlohmann::json::parse(v);
+  j["example"] = name;
+  j["seed"] = args.seed;
+  j["eval_return"] = r.final_return;
+  j["eval_episodes"] = args.final_eval_episodes;
+  j["env_steps"] = r.env_steps;
+  if (r.resumed_at >= 0) j["resumed_at"] = r.resumed_at;
+  j["learner_steps"] = r.learner_steps;
+  j["episodes"] = r.episodes;
+  j["wall_s"] = r.wall_s;
+  j["updates_per_s"] = r.wall_s > 0 ? static_cast<double>(r.train.learner_steps) / r.wall_s : 0.0;
+  j["train_return"] = std::isnan(r.train.train_return) ? nlohmann::json() : nlohmann::json(r.train.train_return);
+  // A meta-action wrapper's figures (repeat rate, actuator or mode use, ...) for the last
+  // evaluation episode.
+  nlohmann::json stats = nlohmann::json::object();
+  for (const auto& [key, value] : r.last_episode) stats[key] = value;
+  if (!stats.empty()) j["last_eval_episode"] = stats;
+  if (!std::isnan(args.threshold)) {
+    j["threshold"] = args.threshold;
+    j["first_env_steps_to_threshold"] = r.first_at_threshold ? nlohmann::json(r.first_at_threshold->env_steps) : nlohmann::json();
+    j["first_wall_s_to_threshold"] = r.first_at_threshold ? nlohmann::json(r.first_at_threshold->wall_s) : nlohmann::json();
+  }
+  if (!o.out.empty()) write_file(fs::path(o.out) / "result.json", j.dump(2) + "\n");
+  std::cout << j.dump() << std::endl;
+  if (!std::cout) throw hympo::IoError("writing the result to stdout failed");
+  return 0;
 }
 
 namespace {
@@ -146,12 +201,15 @@ nlohmann::json write_sweep_report(const fs::path& dir, const SweepReport& rep, c
   md << "|---|---|---|---|---|---|---|---|---|\n";
   std::int64_t env_total = 0, learner_total = 0;
   for (const auto& v : rep.variants) {
-    std::vector<double> finals, step_ms, ups;
+    std::vector<double> finals, step_ms, ups, train_returns;
+    std::int64_t episodes = 0;
     std::map<std::int64_t, std::vector<double>> at;
     std::string space, stats;
     for (const auto& j : runs) {
       if (j.variant != v || !j.error.empty()) continue;
       finals.push_back(j.result.final_return);
+      train_returns.push_back(j.result.train.train_return);
+      episodes += j.result.episodes;
       step_ms.push_back(1e3 * j.result.learner_step_s);
       ups.push_back(j.result.wall_s > 0 ? static_cast<double>(j.result.train.learner_steps) / j.result.wall_s : 0.0);
       space = j.result.space;
@@ -185,6 +243,8 @@ nlohmann::json write_sweep_report(const fs::path& dir, const SweepReport& rep, c
                   {"best_periodic", at.empty() ? nlohmann::json() : nlohmann::json(best)},
                   {"learner_step_ms", sm.mean},
                   {"updates_per_s", u.mean},
+                  {"train_return", summarise(train_returns).mean},
+                  {"episodes", episodes},
                   {"space", space}};
   }
   // A task's own evaluation figures (e.g. peg-in-hole successes), one row per run.

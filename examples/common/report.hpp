@@ -5,16 +5,39 @@
 // IoError naming the file, never an exit 0 with empty files.
 #pragma once
 
-#include <nlohmann/json.hpp>
+#include <nlohmann/json_fwd.hpp>
 
 #include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "cli.hpp"
 #include "experiment.hpp"
 
 namespace hympo_examples {
+
+/// A program's own fields of its result line, kept as JSON text (no JSON library needed).
+class JsonFields {
+ public:
+  JsonFields& add(const std::string& key, const std::string& value);
+  JsonFields& add(const std::string& key, const char* value) { return add(key, std::string(value)); }
+  JsonFields& add(const std::string& key, double value);
+  JsonFields& add(const std::string& key, int value) { return add(key, static_cast<double>(value)); }
+  JsonFields& add(const std::string& key, bool value);
+  const std::vector<std::pair<std::string, std::string>>& fields() const { return f_; }
+
+ private:
+  std::vector<std::pair<std::string, std::string>> f_;
+};
+
+/// config.json in `dir`: the configuration and run options of a run.
+void write_config(const std::filesystem::path& dir, const hympo::AgentConfig& cfg, const hympo::TrainOptions& opts);
+
+/// A single-run program's ending: result.json in --out and the JSON line on stdout (the
+/// fields of `extra` first). Returns the exit code.
+int report_single_run(const std::string& name, const RunResult& r, const RunArgs& args, const Options& o,
+                      const JsonFields& extra);
 
 /// Writes `text` to `path` (replacing it); IoError naming the file when any part fails.
 void write_file(const std::filesystem::path& path, const std::string& text);

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "cli.hpp"
+#include "cli_detail.hpp"
 #include "config_json.hpp"
 #include "report.hpp"
 
@@ -60,7 +61,7 @@ int run_sweep(int argc, char** argv, const SweepSpec& spec) {
     int jobs = 2;
     std::string task_list;
     for (const auto& t : spec.tasks) task_list += (task_list.empty() ? "" : ", ") + t;
-    add_common_options(app, o, /*single_run=*/false);
+    add_shared_flags(app, o, /*single_run=*/false);
     app.add_option("--task", task, task_list)->check(CLI::IsMember(spec.tasks))->capture_default_str();
     app.add_option("--experiments", experiments, "comma list of groups (" + spec.groups_help + ") and variants")
         ->capture_default_str();

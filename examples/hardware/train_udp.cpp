@@ -15,35 +15,30 @@
 #include <fstream>
 #include <iostream>
 
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
 #include "../common/run.hpp"
 #include "robot_setup.hpp"
 
 int main(int argc, char** argv) {
   return hympo_examples::guarded_main([&] {
-    CLI::App app{"hympo_udp_train: train the pendulum through the UDP robot bridge"};
     hympo_examples::Options o;
     o.steps = 15000;
     o.eval_every = 3000;
     o.eval_episodes = 10;
     o.periodic_eval_episodes = 3;
     bridge::RobotOptions ro;
-    hympo_examples::add_common_options(app, o);
-    bridge::add_robot_options(app, ro);
-    try {
-      app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-      return app.exit(e);
-    }
-    if (o.quick && app.count("--steps") == 0) o.steps = 6000;
-    if (o.quick && app.count("--speed") == 0) ro.speed = 20;
-    if (o.out.empty()) o.out = "out/udp_train";
-    hympo_examples::check_common_options(o);
-    std::filesystem::create_directories(o.out);
+    o.out = "out/udp_train";
+    hympo_examples::Flags flags("hympo_udp_train: train the pendulum through the UDP robot bridge", o);
+    bridge::add_robot_options(flags.app(), ro);
+    if (const int rc = flags.parse(argc, argv); rc >= 0) return rc;
+    if (o.quick && !flags.given("--steps")) o.steps = 6000;
+    if (o.quick && !flags.given("--speed")) ro.speed = 20;
     hympo_examples::RunArgs args = hympo_examples::make_args(o, hympo::AgentConfig::small());
     args.options.eval_every = 0;   // evaluated here between chunks: the robot cannot be copied
     args.options.csv_path.clear(); // this program writes its own curve (robot and simulator returns)
-    hympo_examples::write_file(std::filesystem::path(o.out) / "config.json",
-                               hympo_examples::to_json(args.config, args.options).dump(2) + "\n");
+    hympo_examples::write_config(o.out, args.config, args.options);
 
     bridge::Robot robot = bridge::connect(ro, argv[0]);
     bridge::PendulumRobotEnv& env = *robot.env;

@@ -7,6 +7,7 @@
 #include "hympo/version.hpp"
 #include "hympo/core/error.hpp"
 #include "hympo/core/rng.hpp"
+#include "hympo/core/file.hpp"
 #include "hympo/core/serialize.hpp"
 #include "hympo/core/types.hpp"
 #include "hympo/spaces/spaces.hpp"

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
 // Writes the fuzzers' seed corpora: a real checkpoint and policy file of a small agent (as
-// whole files and as payloads, see fuzz_common.hpp) and one packet of each protocol type.
+// whole files and as payloads, see fuzz_common.hpp); the UDP packet
+// parser's corpus is written by examples/hardware/udp_fuzz_seeds.cpp.
 #include <filesystem>
 #include <fstream>
 #include <string>
 
-#include "../../examples/hardware/protocol.hpp"
 #include "../support/toy_envs.hpp"
 
 namespace fs = std::filesystem;
@@ -18,7 +18,7 @@ static void write(const fs::path& p, const std::string& bytes) {
 int main(int argc, char** argv) {
   if (argc != 2) return 2;
   const fs::path root = argv[1];
-  for (const char* d : {"checkpoint", "policy", "udp_packet"}) fs::create_directories(root / d);
+  for (const char* d : {"checkpoint", "policy"}) fs::create_directories(root / d);
   toy::PointMass env;
   hympo::AgentConfig c = hympo::AgentConfig::small();
   c.policy.hidden = {8};
@@ -35,18 +35,6 @@ int main(int argc, char** argv) {
     const std::string bytes = hympo::io::read_file(file.string());
     write(root / dir / "file", std::string(1, '\0') + bytes);
     write(root / dir / "payload", std::string(1, '\1') + bytes.substr(hympo::io::kHeaderBytes));
-  }
-  for (int t = 1; t <= 4; ++t) {
-    bridge::Packet p;
-    p.type = static_cast<bridge::Type>(t);
-    p.count = t == 2 ? 1 : (t == 4 ? 3 : 0);
-    p.seq = 10u + static_cast<unsigned>(t);
-    p.ack = 9;
-    p.aux = 42;
-    for (int i = 0; i < p.count; ++i) p.values[static_cast<std::size_t>(i)] = 0.5 * i;
-    std::uint8_t buf[bridge::kMaxPacket];
-    const std::size_t n = bridge::encode(p, buf);
-    write(root / "udp_packet" / ("type" + std::to_string(t)), std::string(reinterpret_cast<char*>(buf), n));
   }
   return 0;
 }

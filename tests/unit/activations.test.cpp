@@ -4,6 +4,7 @@
 #include <hympo/nn/activations.hpp>
 
 #include "finite_diff.hpp"
+#include "tolerance.hpp"
 
 using namespace hympo;
 using Mat = MatrixXT<double>;
@@ -39,7 +40,7 @@ TEST_CASE("ELU values", "[activations]") {
   Mat z(1, 3);
   z << -1, 0, 2;
   nn::Elu::forward(z);
-  CHECK(z(0, 0) == Approx(std::exp(-1.0) - 1));
+  CHECK_THAT(z(0, 0), tol::near(std::exp(-1.0) - 1));
   CHECK(z(0, 1) == 0);
   CHECK(z(0, 2) == 2);
 }

@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include <hympo/nn/adam.hpp>
+#include "tolerance.hpp"
 
 using namespace hympo;
 
@@ -24,9 +25,9 @@ TEST_CASE("Adam's first step moves each coordinate by the learning rate", "[adam
   g << 5, -0.001, 1e4;
   nn::Adam<double> adam(3, {.learning_rate = 0.01, .epsilon = 1e-12});
   adam.step(x, g);
-  CHECK(x(0) == Approx(-0.01));
-  CHECK(x(1) == Approx(0.01));
-  CHECK(x(2) == Approx(-0.01));
+  CHECK_THAT(x(0), tol::near(-0.01));
+  CHECK_THAT(x(1), tol::near(0.01));
+  CHECK_THAT(x(2), tol::near(-0.01));
 }
 
 TEST_CASE("Adam state round-trips", "[adam]") {

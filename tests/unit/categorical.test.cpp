@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cmath>
+#include "tolerance.hpp"
 
 using namespace hympo;
 using Mat = MatrixXT<double>;
@@ -21,11 +22,11 @@ TEST_CASE("log_softmax normalises each segment, also for huge logits", "[categor
   logits << 1, 1000, 2, 1000, 3, -1000, 0, 50, 0, -50;
   categorical::log_softmax(logits, choices, offsets, lp);
   for (Index b = 0; b < 2; ++b) {
-    CHECK(lp.col(b).segment(0, 3).array().exp().sum() == Approx(1.0));
-    CHECK(lp.col(b).segment(3, 2).array().exp().sum() == Approx(1.0));
+    CHECK_THAT(lp.col(b).segment(0, 3).array().exp().sum(), tol::near(1.0));
+    CHECK_THAT(lp.col(b).segment(3, 2).array().exp().sum(), tol::near(1.0));
     CHECK(lp.col(b).allFinite());
   }
-  CHECK(std::exp(lp(0, 1)) == Approx(0.5));
+  CHECK_THAT(std::exp(lp(0, 1)), tol::near(0.5));
 }
 
 TEST_CASE("Category frequencies match the probabilities (chi-square)", "[categorical]") {
@@ -61,11 +62,11 @@ TEST_CASE("Categorical log_prob, entropy, mode and KL against direct formulas", 
   a << 2, 1;
   Row out(1);
   categorical::log_prob(lp, offsets, a, 1, out, false);
-  CHECK(out(0) == Approx(lp(2, 0) + lp(4, 0)));
+  CHECK_THAT(out(0), tol::near(lp(2, 0) + lp(4, 0)));
   categorical::entropy(lp, out, false);
   double h = 0;
   for (Index r = 0; r < 5; ++r) h -= std::exp(lp(r, 0)) * lp(r, 0);
-  CHECK(out(0) == Approx(h));
+  CHECK_THAT(out(0), tol::near(h));
   IMat m(2, 1);
   categorical::mode(logits, choices, offsets, m);
   CHECK(m(0, 0) == 1);
@@ -74,7 +75,7 @@ TEST_CASE("Categorical log_prob, entropy, mode and KL against direct formulas", 
   categorical::kl(lpo, lp, choices, offsets, kl);
   double k0 = 0;
   for (Index r = 0; r < 3; ++r) k0 += std::exp(lpo(r, 0)) * (lpo(r, 0) - lp(r, 0));
-  CHECK(kl(0, 0) == Approx(k0));
+  CHECK_THAT(kl(0, 0), tol::near(k0));
   CHECK(kl(1, 0) > 0);
   categorical::kl(lp, lp, choices, offsets, kl);
   CHECK(kl.cwiseAbs().maxCoeff() < 1e-15);

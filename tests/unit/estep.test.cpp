@@ -10,6 +10,7 @@
 #include <hympo/nn/adam.hpp>
 
 #include <cmath>
+#include "tolerance.hpp"
 
 using namespace hympo;
 using Row = RowVectorXT<double>;
@@ -42,12 +43,12 @@ TEST_CASE("E-step weights are a per-state softmax of Q/eta and the dual matches 
   for (Index s = 0; s < states; ++s) {
     double z = 0;
     for (int k = 0; k < n; ++k) z += std::exp(q(s * n + k) / 0.7);
-    for (int k = 0; k < n; ++k) CHECK(w(s * n + k) == Approx(std::exp(q(s * n + k) / 0.7) / z).epsilon(1e-12));
+    for (int k = 0; k < n; ++k) CHECK_THAT(w(s * n + k), tol::near(std::exp(q(s * n + k) / 0.7) / z, 1e-12));
   }
-  CHECK(r.dual == Approx(dual(q, states, n, 0.7, 0.1)).epsilon(1e-12));
+  CHECK_THAT(r.dual, tol::near(dual(q, states, n, 0.7, 0.1), 1e-12));
   const double h = 1e-6;
   const double fd = (dual(q, states, n, 0.7 + h, 0.1) - dual(q, states, n, 0.7 - h, 0.1)) / (2 * h);
-  CHECK(r.dual_grad == Approx(fd).epsilon(1e-6));
+  CHECK_THAT(r.dual_grad, tol::near(fd, 1e-6));
 }
 
 TEST_CASE("Adam on the temperature dual finds the minimiser of g and KL(q||pi) ~ epsilon", "[estep]") {
@@ -77,16 +78,16 @@ TEST_CASE("Adam on the temperature dual finds the minimiser of g and KL(q||pi) ~
     mpo::clamp_duals(raw, -18.0);
   }
   const double eta = mpo::dual_value(raw(0));
-  CHECK(eta == Approx(eta_star).epsilon(0.02));
+  CHECK_THAT(eta, tol::near(eta_star, 0.02));
   const auto r = mpo::estep(q, states, n, eta, eps, w);
   // At the optimum of the dual the KL of the sample-based q equals epsilon (stationarity).
-  CHECK(r.kl_q == Approx(eps).epsilon(0.10));
+  CHECK_THAT(r.kl_q, tol::near(eps, 0.10));
 }
 
 TEST_CASE("Duals: softplus parameterisation, slope and clamp", "[estep][duals]") {
-  CHECK(mpo::dual_value(mpo::dual_raw(2.5)) == Approx(2.5).epsilon(1e-12));
+  CHECK_THAT(mpo::dual_value(mpo::dual_raw(2.5)), tol::near(2.5, 1e-12));
   const double h = 1e-6, x = 0.3;
-  CHECK(mpo::dual_slope(x) == Approx((mpo::dual_value(x + h) - mpo::dual_value(x - h)) / (2 * h)).epsilon(1e-7));
+  CHECK_THAT(mpo::dual_slope(x), tol::near((mpo::dual_value(x + h) - mpo::dual_value(x - h)) / (2 * h), 1e-7));
   VectorXT<double> raw(2);
   raw << -30.0, 1.0;
   mpo::clamp_duals(raw, -18.0);

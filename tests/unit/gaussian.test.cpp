@@ -4,6 +4,7 @@
 #include <hympo/distributions/gaussian.hpp>
 
 #include <cmath>
+#include "tolerance.hpp"
 
 using namespace hympo;
 using Mat = MatrixXT<double>;
@@ -42,7 +43,7 @@ TEST_CASE("Gaussian log_prob equals the closed-form density", "[gaussian]") {
       const double z = (a(i, c) - mean(i, 0)) / std(i, 0);
       want += std::log(std::exp(-0.5 * z * z) / (std(i, 0) * std::sqrt(2 * M_PI)));
     }
-    CHECK(lp(c) == Approx(want).epsilon(1e-12));
+    CHECK_THAT(lp(c), tol::near(want, 1e-12));
   }
 }
 
@@ -76,7 +77,7 @@ TEST_CASE("Gaussian KL closed forms agree with Monte-Carlo estimates", "[gaussia
   CHECK(std::abs(m_mean - klm(0, 0)) < 5 * se_mean);
   CHECK(std::abs(m_std - kls(0, 0)) < 5 * se_std);
   CHECK(std::abs(m_full - klf(0, 0)) < 5 * se_full);
-  CHECK(klm(0, 0) == Approx(0.7 * 0.7 / (2 * 0.64)));
+  CHECK_THAT(klm(0, 0), tol::near(0.7 * 0.7 / (2 * 0.64)));
 }
 
 TEST_CASE("Gaussian entropy matches -E[log p] by Monte Carlo", "[gaussian]") {
@@ -97,11 +98,11 @@ TEST_CASE("Gaussian entropy matches -E[log p] by Monte Carlo", "[gaussian]") {
 }
 
 TEST_CASE("softplus, its inverse and sigmoid are consistent", "[gaussian]") {
-  for (double y : {1e-4, 0.1, 1.0, 5.0, 30.0}) CHECK(gaussian::softplus(gaussian::softplus_inverse(y)) == Approx(y).epsilon(1e-10));
+  for (double y : {1e-4, 0.1, 1.0, 5.0, 30.0}) CHECK_THAT(gaussian::softplus(gaussian::softplus_inverse(y)), tol::near(y, 1e-10));
   for (double x : {-30.0, -2.0, 0.0, 3.0, 25.0}) {
     const double h = 1e-6;
     const double fd = (gaussian::softplus(x + h) - gaussian::softplus(x - h)) / (2 * h);
-    CHECK(gaussian::sigmoid(x) == Approx(fd).epsilon(1e-6).margin(1e-12));
+    CHECK_THAT(gaussian::sigmoid(x), tol::near(fd, 1e-6, 1e-12));
   }
   CHECK(std::isfinite(gaussian::softplus(1000.0f)));
   CHECK(gaussian::softplus(-1000.0f) >= 0.0f);

@@ -5,6 +5,7 @@
 #include <hympo/distributions/hybrid.hpp>
 
 #include "finite_diff.hpp"
+#include "tolerance.hpp"
 
 using namespace hympo;
 using Space = HybridSpace<Continuous<2>, Categorical<3>, Categorical<2>>;
@@ -88,7 +89,7 @@ TEST_CASE("mode is the mean and the argmax", "[hybrid]") {
 TEST_CASE("std = softplus(std_raw) + min_std", "[hybrid]") {
   Rng rng(3);
   Dist d = random_dist(2, rng);
-  CHECK(d.std(1, 1) == Approx(std::log1p(std::exp(d.std_raw(1, 1))) + 1e-3));
+  CHECK_THAT(d.std(1, 1), tol::near(std::log1p(std::exp(d.std_raw(1, 1))) + 1e-3));
 }
 
 TEST_CASE("weighted log-likelihood gradients match central differences", "[hybrid][gradient]") {
@@ -132,10 +133,10 @@ TEST_CASE("weighted log-likelihood values are the weighted log-densities", "[hyb
   mix.mean = cur.mean;
   RowVectorXT<double> lg(2 * n);
   gaussian::log_prob(mix.mean, mix.std, a.continuous, n, lg, false);
-  CHECK(v.mean == Approx((0.5 * lg).sum()));
+  CHECK_THAT(v.mean, tol::near((0.5 * lg).sum()));
   RowVectorXT<double> lc(2 * n);
   categorical::log_prob(cur.log_probs, logits_offsets<Space>, a.discrete, n, lc, false);
-  CHECK(v.categorical == Approx((0.5 * lc).sum()));
+  CHECK_THAT(v.categorical, tol::near((0.5 * lc).sum()));
 }
 
 TEST_CASE("KL gradients (mean, std, categorical) match central differences", "[hybrid][gradient]") {
@@ -224,7 +225,7 @@ TEST_CASE("pure-continuous and pure-discrete spaces compile the other part away"
   d.sample(rng, 2, ad);
   d.log_prob(ad, 2, lp);
   CHECK(lp.size() == 6);
-  CHECK(lp(0) == Approx(std::log(0.25) + std::log(0.5)));
+  CHECK_THAT(lp(0), tol::near(std::log(0.25) + std::log(0.5)));
 }
 
 TEST_CASE("wrong action counts raise DimensionError naming the argument", "[hybrid]") {

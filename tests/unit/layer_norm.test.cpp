@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "finite_diff.hpp"
+#include "tolerance.hpp"
 
 using namespace hympo;
 using Mat = MatrixXT<double>;
@@ -23,7 +24,7 @@ TEST_CASE("LayerNorm output has zero mean and unit variance per column before ga
   ln.forward(p, x, is, y);
   for (Index c = 0; c < 3; ++c) {
     CHECK(std::abs(y.col(c).mean()) < 1e-12);
-    CHECK(y.col(c).squaredNorm() / 6 == Approx(1.0));
+    CHECK_THAT(y.col(c).squaredNorm() / 6, tol::near(1.0));
   }
 }
 

@@ -13,6 +13,7 @@
 #include <functional>
 #include <string>
 #include <vector>
+#include "tolerance.hpp"
 
 using namespace hympo;
 
@@ -96,7 +97,7 @@ TEST_CASE("Continuous bandit: the mean converges to the maximiser", "[learner][b
   Bandit<Space> b([](const Action<Space>& a) { return -std::pow(a.continuous(0) - 0.7, 2); }, 1);
   run_and_check_kls(b, 400, 100);
   b.current(MatrixX::Ones(1, 1));
-  CHECK(b.pi.mean(0, 0) == Approx(0.7).margin(0.05));
+  CHECK_THAT(b.pi.mean(0, 0), tol::near(0.7, tol::approx_rel, 0.05));
   CHECK(b.pi.std(0, 0) < 0.5);  // started at 1.0
 }
 
@@ -120,7 +121,7 @@ TEST_CASE("Hybrid bandit: best arm and its own best continuous value", "[learner
   run_and_check_kls(b, 500, 150);
   b.current(MatrixX::Ones(1, 1));
   CHECK(std::exp(b.pi.log_probs(1, 0)) > 0.9);
-  CHECK(b.pi.mean(0, 0) == Approx(-0.8).margin(0.1));
+  CHECK_THAT(b.pi.mean(0, 0), tol::near(-0.8, tol::approx_rel, 0.1));
 }
 
 TEST_CASE("Two learners with the same seed give bit-identical UpdateStats for 200 steps", "[learner][determinism]") {

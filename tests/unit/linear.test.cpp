@@ -4,6 +4,7 @@
 #include <hympo/nn/linear.hpp>
 
 #include "finite_diff.hpp"
+#include "seed.hpp"
 
 using namespace hympo;
 using Mat = MatrixXT<double>;
@@ -12,7 +13,7 @@ TEST_CASE("Linear forward is W x + b", "[linear]") {
   nn::ParamLayout layout;
   nn::Linear<double> lin(layout, 3, 2);
   nn::Parameters<double> p(layout);
-  Rng rng(1);
+  Rng rng = hympo_test::test_rng(1);  // any draw: follows --rng-seed
   lin.init(p, rng);
   lin.bias(p.value) << 0.5, -1;
   const Mat x = Mat::Random(3, 4);
@@ -29,7 +30,7 @@ TEST_CASE("Linear backward matches central differences (weights, bias, input)", 
   nn::ParamLayout layout;
   nn::Linear<double> lin(layout, 4, 3);
   nn::Parameters<double> p(layout);
-  Rng rng(2);
+  Rng rng = hympo_test::test_rng(2);  // any draw: follows --rng-seed
   lin.init(p, rng);
   lin.bias(p.value).setRandom();
   Mat x = Mat::Random(4, 5);

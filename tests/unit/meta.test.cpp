@@ -6,6 +6,7 @@
 #include <type_traits>
 
 #include "toy_envs.hpp"
+#include "tolerance.hpp"
 
 using namespace hympo;
 
@@ -75,12 +76,12 @@ TEST_CASE("Discretize: every continuous dim becomes K evenly spaced bins between
   Action<Env::action_space> a;
   a.discrete = {0, 4};
   env.step(a);
-  CHECK(env.inner().last.continuous(0) == Approx(-2));
-  CHECK(env.inner().last.continuous(1) == Approx(1));
+  CHECK_THAT(env.inner().last.continuous(0), tol::near(-2));
+  CHECK_THAT(env.inner().last.continuous(1), tol::near(1));
   a.discrete = {2, 1};
   env.step(a);
-  CHECK(env.inner().last.continuous(0) == Approx(0));
-  CHECK(env.inner().last.continuous(1) == Approx(0.25));
+  CHECK_THAT(env.inner().last.continuous(0), tol::near(0));
+  CHECK_THAT(env.inner().last.continuous(1), tol::near(0.25));
   // The neutral action: the bin nearest zero (inside the bounds).
   CHECK(env.neutral_action().discrete == std::array<int, 2>{2, 0});
   a.discrete = {5, 0};
@@ -93,16 +94,16 @@ TEST_CASE("Discretize<E, K, dims...> keeps the other dims continuous and E's dis
   static_assert(space_is<Env::action_space, 1, 4, 3, 3>());
   Env env{Inner(vec({-1, -5, 0}), vec({1, 5, 10}))};
   REQUIRE(env.spec().action_low.size() == 1);
-  CHECK(env.spec().action_low(0) == Approx(-5));
+  CHECK_THAT(env.spec().action_low(0), tol::near(-5));
   Rng rng(1);
   env.reset(rng);
   Action<Env::action_space> a;
   a.continuous(0) = 3.5f;
   a.discrete = {2, 0, 2};  // E's Categorical<4> choice, then bins of dims 0 and 2
   env.step(a);
-  CHECK(env.inner().last.continuous(0) == Approx(-1));
-  CHECK(env.inner().last.continuous(1) == Approx(3.5));
-  CHECK(env.inner().last.continuous(2) == Approx(10));
+  CHECK_THAT(env.inner().last.continuous(0), tol::near(-1));
+  CHECK_THAT(env.inner().last.continuous(1), tol::near(3.5));
+  CHECK_THAT(env.inner().last.continuous(2), tol::near(10));
   CHECK(env.inner().last.discrete[0] == 2);
 }
 
@@ -115,14 +116,14 @@ TEST_CASE("ActOrRepeat: repeat resends the applied action, which is appended to 
   REQUIRE(env.spec().initial_probs.size() == 2);
   CHECK(env.spec().initial_probs[0].empty());
   REQUIRE(env.spec().initial_probs[1].size() == 2);
-  CHECK(env.spec().initial_probs[1][0] == Approx(0.05));
-  CHECK(env.spec().initial_probs[1][1] == Approx(0.95));
+  CHECK_THAT(env.spec().initial_probs[1][0], tol::near(0.05));
+  CHECK_THAT(env.spec().initial_probs[1][1], tol::near(0.95));
   Rng rng(1);
   TimeStep ts = env.reset(rng);
   // Reset: neutral previous action (zero clipped to the bounds, choice 0).
   CHECK(ts.observation.size() == 7);
   CHECK(ts.observation(2) == 0);
-  CHECK(ts.observation(3) == Approx(0.5));
+  CHECK_THAT(ts.observation(3), tol::near(0.5));
   CHECK(ts.observation.tail(3) == vec({1, 0, 0}));
   Action<Env::action_space> a;
   a.continuous << 0.25f, 1.5f;
@@ -144,10 +145,10 @@ TEST_CASE("ActOrRepeat: repeat resends the applied action, which is appended to 
   const EpisodeStats s = env.episode_stats();
   REQUIRE(s.size() >= 3);
   CHECK(s[0].first == "repeat_rate");
-  CHECK(s[0].second == Approx(2.0 / 3.0));
+  CHECK_THAT(s[0].second, tol::near(2.0 / 3.0));
   CHECK(s[1].second == 1);  // decisions
   env.reset(rng);  // until the new episode takes a step, the figures are the finished episode's
-  CHECK(env.episode_stats()[0].second == Approx(2.0 / 3.0));
+  CHECK_THAT(env.episode_stats()[0].second, tol::near(2.0 / 3.0));
   a.discrete = {1, Env::act};
   env.step(a);
   CHECK(env.episode_stats()[0].second == 0.0);
@@ -165,7 +166,7 @@ TEST_CASE("ActOrRepeat's prior reaches the agent's policy: P(repeat) starts at 0
   REQUIRE(probs.size() == 2);
   CHECK(probs[0].empty());  // the gear stays uniform
   REQUIRE(probs[1].size() == 2);
-  CHECK(probs[1][1] == Approx(0.95));
+  CHECK_THAT(probs[1][1], tol::near(0.95));
   // Mode of the fresh policy: repeat (argmax of the prior) on every observation tried.
   Rng rng(5);
   for (int i = 0; i < 20; ++i) {
@@ -190,10 +191,10 @@ TEST_CASE("ActOrRepeat over Discretize repeats the bin and starts from the bin n
   Action<Env::action_space> a;
   a.discrete = {2, Env::act};
   env.step(a);
-  CHECK(env.inner().inner().last.continuous(0) == Approx(2));
+  CHECK_THAT(env.inner().inner().last.continuous(0), tol::near(2));
   a.discrete = {0, Env::repeat};
   ts = env.step(a);
-  CHECK(env.inner().inner().last.continuous(0) == Approx(2));
+  CHECK_THAT(env.inner().inner().last.continuous(0), tol::near(2));
   CHECK(ts.observation.tail(3) == vec({0, 0, 1}));
 }
 
@@ -222,12 +223,12 @@ TEST_CASE("ActionAttention drives one actuator over its range and holds the rest
   a.continuous(0) = 0;
   a.discrete = {2};
   env.step(a);
-  CHECK(env.inner().last.continuous(2) == Approx(-2));
+  CHECK_THAT(env.inner().last.continuous(2), tol::near(-2));
   const EpisodeStats s = env.episode_stats();
   REQUIRE(s.size() == 3);
-  CHECK(s[0].second == Approx(0.25));
-  CHECK(s[1].second == Approx(0.25));
-  CHECK(s[2].second == Approx(0.5));
+  CHECK_THAT(s[0].second, tol::near(0.25));
+  CHECK_THAT(s[1].second, tol::near(0.25));
+  CHECK_THAT(s[2].second, tol::near(0.5));
   a.discrete = {3};
   CHECK_THROWS_WITH(env.step(a), Catch::Contains("actuator 3 outside [0, 3)"));
 }
@@ -244,13 +245,13 @@ TEST_CASE("ModeSelect scales the continuous command by the chosen mode", "[meta]
   a.continuous << 0.07f, -0.035f;
   a.discrete = {1, 1};
   env.step(a);
-  CHECK(env.inner().last.continuous(0) == Approx(0.01));
-  CHECK(env.inner().last.continuous(1) == Approx(-0.005));
+  CHECK_THAT(env.inner().last.continuous(0), tol::near(0.01));
+  CHECK_THAT(env.inner().last.continuous(1), tol::near(-0.005));
   CHECK(env.inner().last.discrete[0] == 1);
   a.discrete = {0, 0};
   env.step(a);
-  CHECK(env.inner().last.continuous(0) == Approx(0.07));
-  CHECK(env.episode_stats()[0].second == Approx(0.5));
+  CHECK_THAT(env.inner().last.continuous(0), tol::near(0.07));
+  CHECK_THAT(env.episode_stats()[0].second, tol::near(0.5));
   CHECK_THROWS_WITH((Env{Inner(), {1.0, 0.0}}), Catch::Contains("scales[1] = 0.000000; allowed: finite and > 0"));
 }
 
@@ -266,7 +267,7 @@ TEST_CASE("ArgmaxRelax: K continuous weights per categorical dim, E gets their a
   Action<Env::action_space> a;
   a.continuous << 2.5f, 0.1f, 0.7f, -0.2f, 0.3f, 0.3f;
   env.step(a);
-  CHECK(env.inner().last.continuous(0) == Approx(2.5));
+  CHECK_THAT(env.inner().last.continuous(0), tol::near(2.5));
   CHECK(env.inner().last.discrete[0] == 1);
   CHECK(env.inner().last.discrete[1] == 0);  // a tie takes the lowest index
 }

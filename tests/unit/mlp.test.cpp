@@ -4,6 +4,7 @@
 #include <hympo/nn/mlp.hpp>
 
 #include "finite_diff.hpp"
+#include "seed.hpp"
 
 using namespace hympo;
 using Mat = MatrixXT<double>;
@@ -13,7 +14,7 @@ void check_mlp(bool layer_norm_first) {
   nn::ParamLayout layout;
   nn::Mlp<double> mlp(layout, {.input = 4, .hidden = {6, 5, 3}, .layer_norm_first = layer_norm_first});
   nn::Parameters<double> p(layout);
-  Rng rng(1);
+  Rng rng = hympo_test::test_rng(1);  // any draw: follows --rng-seed
   mlp.init(p, rng);
   p.value += 0.1 * VectorXT<double>::Random(p.size());  // non-trivial LayerNorm gain and bias
   Mat x = Mat::Random(4, 7);
@@ -48,7 +49,7 @@ TEST_CASE("Mlp layer 0 output lies in (-1, 1) (tanh after LayerNorm)", "[mlp]") 
   nn::ParamLayout layout;
   nn::Mlp<float> mlp(layout, {.input = 3, .hidden = {8}});
   nn::Parameters<float> p(layout);
-  Rng rng(2);
+  Rng rng = hympo_test::test_rng(2);  // any draw: follows --rng-seed
   mlp.init(p, rng);
   const MatrixXT<float> x = MatrixXT<float>::Random(3, 10) * 100;
   const auto& h = mlp.forward(p, x);

@@ -4,6 +4,7 @@
 #include <hympo/networks/policy_network.hpp>
 
 #include "finite_diff.hpp"
+#include "tolerance.hpp"
 
 using namespace hympo;
 using Space = HybridSpace<Continuous<2>, Categorical<3>, Categorical<2>>;
@@ -112,8 +113,8 @@ TEST_CASE("Initialisation: mean ~ 0, sigma = init_std, categorical prior from in
   CHECK(d.mean.cwiseAbs().maxCoeff() < 1e-3);
   CHECK((d.std.array() - 0.5f).abs().maxCoeff() < 1e-3);
   for (Index b = 0; b < 10; ++b) {
-    CHECK(std::exp(d.log_probs(4, b)) == Approx(0.95).margin(1e-3));
-    CHECK(std::exp(d.log_probs(2, b)) == Approx(0.5).margin(1e-3));
+    CHECK_THAT(std::exp(d.log_probs(4, b)), tol::near(0.95, tol::approx_rel, 1e-3));
+    CHECK_THAT(std::exp(d.log_probs(2, b)), tol::near(0.5, tol::approx_rel, 1e-3));
   }
 }
 

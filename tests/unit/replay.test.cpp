@@ -10,6 +10,7 @@
 #include <cmath>
 #include <map>
 #include <vector>
+#include "tolerance.hpp"
 
 using namespace hympo;
 using Space = HybridSpace<Continuous<1>, Categorical<3>>;
@@ -56,7 +57,7 @@ TEST_CASE("Sequences stay inside one episode and carry the right transitions", "
     for (Index t = 0; t < 4; ++t) {
       CHECK(b.actions.continuous(0, t * 500 + i) == t0 + static_cast<float>(t));
       CHECK(b.rewards(t * 500 + i) == t0 + static_cast<float>(t));
-      CHECK(b.behaviour_log_probs(t * 500 + i) == Approx(-0.5 * (t0 + t)));
+      CHECK_THAT(b.behaviour_log_probs(t * 500 + i), tol::near(-0.5 * (t0 + t)));
     }
     CHECK(ep != 0.0f);  // the short episode is never sampled
   }
@@ -119,7 +120,7 @@ TEST_CASE("The rate limiter holds the samples-per-insert ratio", "[replay][limit
     }
     if (lim.inserts() >= 100) CHECK(lim.ratio() <= 8.0);
   }
-  CHECK(lim.ratio() == Approx(8.0).epsilon(0.01));
+  CHECK_THAT(lim.ratio(), tol::near(8.0, 0.01));
   CHECK(steps == 10000 * 8 / 32);
   RateLimiter none(0.0, 10);
   for (int i = 0; i < 9; ++i) none.inserted();

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include "tolerance.hpp"
 
 using namespace hympo;
 using Row = RowVectorXT<double>;
@@ -51,10 +52,10 @@ TEST_CASE("Retrace recursion equals the explicit sum of trace products", "[retra
   for (Index b = 0; b < B; ++b)
     for (Index t = 0; t < T; ++t) {
       const double ref = brute_force(B, T, b, t, q, v, r, d, lp, lb, 0.99, lambda);
-      CHECK(out(t * B + b) == Approx(ref).epsilon(1e-12).margin(1e-12));
+      CHECK_THAT(out(t * B + b), tol::near(ref, 1e-12, 1e-12));
     }
   // A terminal at the last step: the target is the reward alone.
-  CHECK(out((T - 1) * B + 0) == Approx(r((T - 1) * B + 0)));
+  CHECK_THAT(out((T - 1) * B + 0), tol::near(r((T - 1) * B + 0)));
 }
 
 TEST_CASE("Retrace with all traces zero is the one-step expected-SARSA target", "[retrace]") {
@@ -70,7 +71,7 @@ TEST_CASE("Retrace with all traces zero is the one-step expected-SARSA target", 
   }
   Row out;
   retrace_targets(B, T, q, v, r, d, lp, lb, 0.9, 0.0, out);
-  for (Index c = 0; c < B * T; ++c) CHECK(out(c) == Approx(r(c) + 0.9 * v(c)));
+  for (Index c = 0; c < B * T; ++c) CHECK_THAT(out(c), tol::near(r(c) + 0.9 * v(c)));
 }
 
 TEST_CASE("Retrace rejects mismatched sizes", "[retrace]") {

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cmath>
+#include "tolerance.hpp"
 
 using hympo::Rng;
 
@@ -24,7 +25,7 @@ TEST_CASE("Known first outputs pin the algorithm across compilers", "[rng]") {
   Rng r(1);
   CHECK(r.next_u64() == 3986457179768683244ull);
   CHECK(r.next_u64() == 4918436297853093903ull);
-  CHECK(r.normal() == Approx(-1.161539332133428).epsilon(1e-15));
+  CHECK_THAT(r.normal(), tol::near(-1.161539332133428, 1e-15));
 }
 
 TEST_CASE("Uniform and normal moments match within 5 standard errors", "[rng]") {

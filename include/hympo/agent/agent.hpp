@@ -36,6 +36,7 @@
 #include "hympo/agent/threaded_loop.hpp"
 #include "hympo/agent/train_result.hpp"
 #include "hympo/core/error.hpp"
+#include "hympo/core/file.hpp"
 #include "hympo/env/env.hpp"
 #include "hympo/io/policy.hpp"
 

@@ -20,6 +20,7 @@
 #include "hympo/agent/config.hpp"
 #include "hympo/agent/core.hpp"
 #include "hympo/core/error.hpp"
+#include "hympo/core/file.hpp"
 #include "hympo/core/serialize.hpp"
 #include "hympo/env/env.hpp"
 

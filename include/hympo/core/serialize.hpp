@@ -1,22 +1,9 @@
 /// @file serialize.hpp
-/// hympo's file container and its building blocks: a bounds-checked binary writer and reader,
-/// the FNV-1a 64 checksum, and an atomic file write (temporary file, fsync, rename, fsync of
-/// the directory), so that a failed or interrupted save leaves the previous file intact.
-///
-/// Container layout (little-endian host order; the header records the byte order):
-///   0  char[8]  magic "HYMPO\x01\x02\x03"
-///   8  u32      format version of the kind (format_version(kind))
-///  12  u32      kind (Kind: checkpoint, policy)
-///  16  u32      0x01020304 (byte-order mark)
-///  20  u32      reserved (0)
-///  24  u64      payload size in bytes
-///  32  u64      FNV-1a 64 of the payload
-///  40  ...      payload
+/// Binary serialisation: a writer and a bounds-checked reader (every length is checked
+/// against what is left, errors name the file and the field), plain values with names, RNG
+/// and Adam states, and the FNV-1a 64 checksum. The sealed file around a payload is file.hpp.
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
-
-#include <fcntl.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -53,19 +40,6 @@ class IoError : public Error {
 };
 
 namespace io {
-
-inline constexpr char kMagic[8] = {'H', 'Y', 'M', 'P', 'O', '\x01', '\x02', '\x03'};
-inline constexpr std::uint32_t kByteOrderMark = 0x01020304u;
-inline constexpr std::size_t kHeaderBytes = 40;
-
-enum class Kind : std::uint32_t { checkpoint = 1, policy = 2 };
-inline const char* kind_name(std::uint32_t k) {
-  return k == 1 ? "checkpoint" : k == 2 ? "policy" : "unknown";
-}
-/// Each kind has its own format version. Checkpoints: 1 = hympo 0.1 up to 12963dc; 2 = the run
-/// state (episode count, the last returns, the update budget) and the learned configuration
-/// only (the run options are not stored). Policy files: 1.
-inline constexpr std::uint32_t format_version(Kind k) { return k == Kind::checkpoint ? 2u : 1u; }
 
 /// FNV-1a, 64 bit.
 inline std::uint64_t fnv1a64(const char* data, std::size_t n, std::uint64_t h = 0xcbf29ce484222325ull) {
@@ -274,110 +248,6 @@ void get_adam(R& r, A& a, const char* field) {
   r.matrix(m, field);
   r.matrix(v, field);
   a.set_state(m, v, t);
-}
-
-/// Header + payload.
-inline std::string seal(Kind kind, const std::string& payload) {
-  Writer w;
-  w.bytes(kMagic, sizeof kMagic);
-  w.put<std::uint32_t>(format_version(kind));
-  w.put<std::uint32_t>(static_cast<std::uint32_t>(kind));
-  w.put<std::uint32_t>(kByteOrderMark);
-  w.put<std::uint32_t>(0);
-  w.put<std::uint64_t>(payload.size());
-  w.put<std::uint64_t>(fnv1a64(payload.data(), payload.size()));
-  w.bytes(payload.data(), payload.size());
-  return std::move(w.data());
-}
-
-/// A lower bound on the parameters of an MLP in -> hidden... -> out (its weights alone).
-inline double mlp_weight_count(double in, const std::vector<Index>& hidden, double out) {
-  double n = 0, prev = in;
-  for (Index h : hidden) {
-    n += prev * static_cast<double>(h);
-    prev = static_cast<double>(h);
-  }
-  return n + prev * out;
-}
-
-/// The payload of a sealed file, after checking magic, version, kind, size and checksum.
-inline std::string_view unseal(std::string_view file, Kind kind, const std::string& path) {
-  const std::string ctx = "hympo file " + path;
-  if (file.size() < kHeaderBytes)
-    throw CheckpointError(ctx + ": " + std::to_string(file.size()) + " bytes, shorter than the " +
-                          std::to_string(kHeaderBytes) + "-byte header (truncated or not a hympo file)");
-  if (std::memcmp(file.data(), kMagic, sizeof kMagic) != 0) throw CheckpointError(ctx + ": not a hympo file (bad magic)");
-  Reader r(file.substr(8, kHeaderBytes - 8), ctx);
-  const auto version = r.get<std::uint32_t>("version");
-  const auto k = r.get<std::uint32_t>("kind");
-  const auto bom = r.get<std::uint32_t>("byte order");
-  r.get<std::uint32_t>("reserved");
-  const auto size = r.get<std::uint64_t>("payload size");
-  const auto sum = r.get<std::uint64_t>("checksum");
-  if (bom != kByteOrderMark) throw CheckpointError(ctx + ": written on a machine of the other byte order");
-  if (k != static_cast<std::uint32_t>(kind))
-    throw CheckpointError(ctx + ": is a " + kind_name(k) + " file, expected a " + kind_name(static_cast<std::uint32_t>(kind)) + " file");
-  if (version != format_version(kind))
-    throw CheckpointError(ctx + ": " + kind_name(k) + " format version " + std::to_string(version) +
-                          ", this hympo reads version " + std::to_string(format_version(kind)) +
-                          (kind == Kind::checkpoint && version < format_version(kind)
-                               ? " (a checkpoint of an older hympo: train anew, or resume with the hympo that wrote it)"
-                               : ""));
-  if (size != file.size() - kHeaderBytes)
-    throw CheckpointError(ctx + ": payload of " + std::to_string(file.size() - kHeaderBytes) + " bytes, the header says " +
-                          std::to_string(size) + " (truncated or appended to)");
-  const std::string_view payload = file.substr(kHeaderBytes);
-  if (fnv1a64(payload.data(), payload.size()) != sum) throw CheckpointError(ctx + ": checksum mismatch (corrupt file)");
-  return payload;
-}
-
-/// Writes `bytes` to `path` atomically: a temporary file in the same directory, fsync, rename
-/// over `path`, fsync of the directory. On any failure the temporary file is removed, `path`
-/// is untouched and IoError names the step that failed.
-inline void atomic_write(const std::string& path, const std::string& bytes) {
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  const std::string tmp = (dir / ("." + target.filename().string() + ".tmp." + std::to_string(::getpid()))).string();
-  auto fail = [&](const std::string& what, int err) {
-    ::unlink(tmp.c_str());
-    throw IoError("saving " + path + ": " + what + ": " + std::strerror(err));
-  };
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw IoError("saving " + path + ": cannot create " + tmp + ": " + std::strerror(errno));
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const int e = errno;
-      ::close(fd);
-      fail("write", e);
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  if (::fsync(fd) != 0) {
-    const int e = errno;
-    ::close(fd);
-    fail("fsync", e);
-  }
-  if (::close(fd) != 0) fail("close", errno);
-  if (::rename(tmp.c_str(), path.c_str()) != 0) fail("rename", errno);
-  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dfd >= 0) {
-    ::fsync(dfd);  // best effort: the rename is durable once the directory is
-    ::close(dfd);
-  }
-}
-
-/// The whole file; IoError when it cannot be read.
-inline std::string read_file(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw IoError("cannot open " + path + ": " + std::strerror(errno));
-  std::ostringstream ss;
-  ss << f.rdbuf();
-  if (f.bad()) throw IoError("cannot read " + path);
-  return std::move(ss).str();
 }
 
 }  // namespace io

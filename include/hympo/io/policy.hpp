@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "hympo/core/error.hpp"
+#include "hympo/core/file.hpp"
 #include "hympo/core/rng.hpp"
 #include "hympo/core/types.hpp"
 #include "hympo/distributions/hybrid.hpp"

@@ -29,7 +29,7 @@
 #include <numbers>
 #include <string>
 
-#include "../ode/gripper.hpp"
+#include "gripper.hpp"
 
 namespace arm_lift {
 

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // Acrobot swing-up variants of hympo_validate: continuous MPO, fully discrete (3 bins),
 // act-or-repeat. One actuator: no hybrid split, no attention.
-#include "acrobot.hpp"
-#include "experiment.hpp"
+#include "../box2d/acrobot.hpp"
+#include "validate.hpp"
 
 namespace control {
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "furuta.hpp"
+#include "tolerance.hpp"
 
 using furuta::Furuta;
 using furuta::Params;
@@ -114,10 +115,10 @@ TEST_CASE("Furuta: the velocity servo tracks its set-point within the torque lim
   Furuta env;
   env.reset_to(0, 0, 0, 0);
   for (int k = 0; k < 30; ++k) env.step(act(0.5));  // 0.3 s at 10 rad/s
-  CHECK(env.theta_rate() == Approx(0.5 * env.params().max_speed).epsilon(0.02));
+  CHECK_THAT(env.theta_rate(), tol::near(0.5 * env.params().max_speed, 0.02));
   // A set-point outside [-1, 1] is clipped, not extrapolated.
   for (int k = 0; k < 50; ++k) env.step(act(7.0));
-  CHECK(env.theta_rate() == Approx(env.params().max_speed).epsilon(0.02));
+  CHECK_THAT(env.theta_rate(), tol::near(env.params().max_speed, 0.02));
 }
 
 TEST_CASE("Furuta: the tasks' rewards, termination and observation", "[furuta]") {
@@ -128,7 +129,7 @@ TEST_CASE("Furuta: the tasks' rewards, termination and observation", "[furuta]")
   shaped.reset_to(pi, pi, 0, 0);
   CHECK(back.reward() == 1.0);
   CHECK(front.reward() == 0.0);
-  CHECK(shaped.reward() == Approx(1.0));
+  CHECK_THAT(shaped.reward(), tol::near(1.0));
   back.reset_to(pi + 14 * deg, pi - 4 * deg, 0, 0);
   CHECK(back.reward() == 1.0);
   back.reset_to(pi + 16 * deg, pi, 0, 0);
@@ -140,9 +141,9 @@ TEST_CASE("Furuta: the tasks' rewards, termination and observation", "[furuta]")
   // Shaped: r_pos = 0.05 at |1 - cos beta| = 0.1, times the velocity and action factors.
   const double beta = std::acos(0.9);
   shaped.reset_to(0, pi + beta, 0, 0);
-  CHECK(shaped.reward() == Approx(0.05).epsilon(1e-6));
+  CHECK_THAT(shaped.reward(), tol::near(0.05, 1e-6));
   shaped.reset_to(0, pi, 3, 4);
-  CHECK(shaped.reward() == Approx(std::exp(-0.05 * 5)).epsilon(1e-6));
+  CHECK_THAT(shaped.reward(), tol::near(std::exp(-0.05 * 5), 1e-6));
 
   // A pendulum faster than 30 rad/s ends the episode as a true terminal.
   Furuta fast(Task::shaped);
@@ -155,8 +156,8 @@ TEST_CASE("Furuta: the tasks' rewards, termination and observation", "[furuta]")
   hympo::Rng rng(3);
   hympo::TimeStep t = env.reset(rng);
   REQUIRE(t.observation.size() == 6);
-  CHECK(t.observation(1) == Approx(1.0).margin(1e-3));  // cos theta: the arm points to the front
-  CHECK(t.observation(3) == Approx(1.0).margin(1e-3));  // cos alpha: the pendulum hangs
+  CHECK_THAT(t.observation(1), tol::near(1.0, tol::approx_rel, 1e-3));  // cos theta: the arm points to the front
+  CHECK_THAT(t.observation(3), tol::near(1.0, tol::approx_rel, 1e-3));  // cos alpha: the pendulum hangs
   int steps = 0;
   while (t.type != hympo::StepType::last) {
     t = env.step(act(0));

@@ -2,8 +2,8 @@
 // Cartpole variants of hympo_validate: continuous MPO, fully discrete (3 bins), act-or-repeat.
 // Cartpole has one actuator, so "hybrid" (the paper discretizes the last two of several dims)
 // is the fully discrete agent here, and action attention does not apply.
-#include "cartpole.hpp"
-#include "experiment.hpp"
+#include "../box2d/cartpole.hpp"
+#include "validate.hpp"
 
 namespace control {
 

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "../common/sweep.hpp"
-#include "furuta.hpp"
+#include "../ode/furuta.hpp"
 
 namespace {
 

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // Cartpole argmax-MPO of hympo_validate: continuous MPO on K weights per discretized dim,
 // the environment applying the argmax (ArgmaxRelax<Discretize<Cartpole, K>>), K in 3, 11, 21, 61.
-#include "cartpole.hpp"
-#include "experiment.hpp"
+#include "../box2d/cartpole.hpp"
+#include "validate.hpp"
 
 namespace control {
 

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "peg_in_hole.hpp"
+#include "tolerance.hpp"
 
 using peg_in_hole::Params;
 using peg_in_hole::PegInHole;
@@ -70,7 +71,7 @@ TEST_CASE("PegInHole: ModeSelect's coarse and fine modes are the paper's 0.07 an
     for (int i = 0; i < 5; ++i) env.step(a);
     const hympo::TimeStep ts = env.step(a);
     INFO("mode " << mode);
-    CHECK(ts.observation(3) * 0.07 == Approx(mode == 0 ? 0.07 : 0.01).epsilon(0.02));
+    CHECK_THAT(ts.observation(3) * 0.07, tol::near(mode == 0 ? 0.07 : 0.01, 0.02));
   }
 }
 

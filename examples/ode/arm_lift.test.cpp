@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "arm_lift.hpp"
+#include "tolerance.hpp"
 
 using arm_lift::ArmLift;
 
@@ -33,7 +34,7 @@ TEST_CASE("ArmLift: a scripted descend-close-lift holds the cube, and the wrist 
   CHECK(reach_before > 0.95);
   for (int i = 0; i < 20; ++i) ts = env.step(cmd(0, 0, 0, 0, -1));  // close: 1 s
   CHECK(env.grasp());
-  CHECK(env.opening() == Approx(0.05).margin(0.003));  // stopped by the 5 cm cube
+  CHECK_THAT(env.opening(), tol::near(0.05, tol::approx_rel, 0.003));  // stopped by the 5 cm cube
   for (int i = 0; i < 40; ++i) ts = env.step(cmd(0, 0, 1, 0, -1));  // lift 14 cm
   for (int i = 0; i < 40; ++i) ts = env.step(cmd(0, 0, 0, 0, -1));  // hold 2 s
   REQUIRE(ts.type == hympo::StepType::mid);
@@ -41,9 +42,9 @@ TEST_CASE("ArmLift: a scripted descend-close-lift holds the cube, and the wrist 
   CHECK(env.cube_height() > 0.12);
   CHECK(env.grasp());
   // Holding, the flange carries the cube's weight on top of the tared tool weight.
-  CHECK(env.wrist_force().z == Approx(env.params().cube_mass * 9.81).margin(0.1));
+  CHECK_THAT(env.wrist_force().z, tol::near(env.params().cube_mass * 9.81, tol::approx_rel, 0.1));
   CHECK(env.reward() > 0.9);  // reach ~1, grasp 1, lift ~0.9
-  CHECK(env.lift_reward() == Approx(robot::tanh_reward(env.cube_height() - 0.15, 0.15)));
+  CHECK_THAT(env.lift_reward(), tol::near(robot::tanh_reward(env.cube_height() - 0.15, 0.15)));
 }
 
 TEST_CASE("ArmLift: pushing into the floor exceeds the 15 N force limit and ends the episode", "[arm_lift]") {

@@ -13,6 +13,7 @@
 #include "lunar_lander.hpp"
 #include "reacher.hpp"
 #include "swimmer.hpp"
+#include "tolerance.hpp"
 
 using control::Cartpole;
 using control::LunarLander;
@@ -128,13 +129,13 @@ TEST_CASE("LunarLander: deterministic, crashes when idle, the main engine slows 
 
 TEST_CASE("Reacher: dm_control's masses, the reward radius, conserved angular momentum", "[control]") {
   using control::Reacher;
-  CHECK(Reacher::capsule_mass(0.12) == Approx(0.0419).epsilon(0.01));
-  CHECK(Reacher::capsule_mass(0.10) == Approx(0.0356).epsilon(0.01));
+  CHECK_THAT(Reacher::capsule_mass(0.12), tol::near(0.0419, 0.01));
+  CHECK_THAT(Reacher::capsule_mass(0.10), tol::near(0.0356, 0.01));
   Reacher env;
   // Arm along +x: finger at 0.12 + 0.12 = 0.24 m. A target 0.05 m beyond it is inside the
   // reward radius (0.05 + 0.01), 0.07 m beyond is not.
   env.reset_to(0, 0, 0.29, 0);
-  CHECK(env.finger().x == Approx(0.24).margin(1e-5));
+  CHECK_THAT(env.finger().x, tol::near(0.24, tol::approx_rel, 1e-5));
   hympo::Action<Reacher::action_space> zero;
   CHECK(env.step(zero).reward == 1.0);
   env.reset_to(0, 0, 0.31, 0);
@@ -153,7 +154,7 @@ TEST_CASE("Reacher: dm_control's masses, the reward radius, conserved angular mo
     w_prev = w;
   }
   INFO("L0 " << l0 << ", L " << env.angular_momentum() << ", damping impulse " << impulse);
-  CHECK(env.angular_momentum() - l0 == Approx(impulse).epsilon(0.02));
+  CHECK_THAT(env.angular_momentum() - l0, tol::near(impulse, 0.02));
   // Torque drives the shoulder the right way, and runs are deterministic.
   Reacher a, b;
   hympo::Rng ra(2), rb(2);
@@ -274,9 +275,9 @@ TEST_CASE("Swimmer: joint limits hold, reward and observation follow dm_control"
   const std::array<double, 5> straight{};
   // Heading 0: the head's front end at (0, -0.05), the nose 1 cm ahead of it at (0, -0.06).
   s.reset_to(0.0, straight, 0.0, -0.06 - 0.05);  // the nose 5 cm inside the target's radius
-  CHECK(s.reward() == Approx(1.0).margin(1e-6));
+  CHECK_THAT(s.reward(), tol::near(1.0, tol::approx_rel, 1e-6));
   s.reset_to(0.0, straight, 0.0, -0.06 - 0.6);  // radius 0.1 + margin 0.5 from the nose
-  CHECK(s.reward() == Approx(0.1).epsilon(1e-4));
+  CHECK_THAT(s.reward(), tol::near(0.1, 1e-4));
   hympo::Action<Swimmer6::action_space> full;
   for (int i = 0; i < Swimmer6::joints; ++i) full.continuous(i) = 1.0f;
   double worst = 0;
@@ -289,8 +290,8 @@ TEST_CASE("Swimmer: joint limits hold, reward and observation follow dm_control"
   CHECK(worst > 0.9 * Swimmer6::joint_limit);  // full torque does reach the limit
   CHECK(worst < Swimmer6::joint_limit + 0.05);  // Box2D's angular slop is 2 degrees
   REQUIRE(ts.observation.size() == Swimmer6::observation_dims);
-  for (int i = 0; i < Swimmer6::joints; ++i) CHECK(ts.observation(i) == Approx(s.joint_angle(i)).margin(1e-6));
-  CHECK(std::hypot(ts.observation(5), ts.observation(6)) == Approx(s.nose_distance()).epsilon(1e-4));
+  for (int i = 0; i < Swimmer6::joints; ++i) CHECK_THAT(ts.observation(i), tol::near(s.joint_angle(i), tol::approx_rel, 1e-6));
+  CHECK_THAT(std::hypot(ts.observation(5), ts.observation(6)), tol::near(s.nose_distance(), 1e-4));
   hympo::Action<Swimmer6::action_space> bad;
   bad.continuous(2) = std::numeric_limits<float>::quiet_NaN();
   CHECK_THROWS_AS(s.step(bad), hympo::EnvironmentError);

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // Cartpole bin sweep of hympo_validate: Hybrid MPO with Discretize<Cartpole, K>, K in 3, 11, 21, 61.
-#include "cartpole.hpp"
-#include "experiment.hpp"
+#include "../box2d/cartpole.hpp"
+#include "validate.hpp"
 
 namespace control {
 

@@ -40,7 +40,7 @@
 #include <numbers>
 #include <string>
 
-#include "../ode/ode_world.hpp"
+#include "ode_world.hpp"
 
 namespace furuta {
 

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "../common/sweep.hpp"
-#include "arm_lift.hpp"
+#include "../ode/arm_lift.hpp"
 
 namespace {
 

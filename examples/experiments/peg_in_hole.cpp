@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "../common/sweep.hpp"
-#include "peg_in_hole.hpp"
+#include "../ode/peg_in_hole.hpp"
 
 namespace {
 

@@ -24,7 +24,7 @@
 #include <cmath>
 #include <string>
 
-#include "../ode/gripper.hpp"
+#include "gripper.hpp"
 
 namespace peg_in_hole {
 

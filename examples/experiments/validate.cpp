@@ -19,8 +19,8 @@
 #include <vector>
 
 #include "../common/sweep.hpp"
-#include "box2d_world.hpp"
-#include "experiment.hpp"
+#include "../box2d/box2d_world.hpp"
+#include "validate.hpp"
 
 using control::RunArgs;
 using control::RunResult;

@@ -1,0 +1,33 @@
+// SPDX-License-Identifier: Apache-2.0
+// hympo_pendulum's runs, one function per group of action spaces, each group in its own
+// translation unit (train_*.cpp) so that the 14 agent stacks compile in parallel.
+#pragma once
+
+#include <string>
+
+#include "../common/run.hpp"
+#include "pendulum.hpp"
+
+namespace pendulum {
+
+/// The run on `env`, through ActOrRepeat when `act_or_repeat`.
+template <class Env>
+int train(Env env, bool act_or_repeat, const hympo_examples::RunArgs& args, const hympo_examples::Options& o,
+          const hympo_examples::JsonFields& extra) {
+  if (act_or_repeat) {
+    hympo::ActOrRepeat<Env> a(env), b(env);
+    return hympo_examples::run("pendulum", a, b, args, o, extra);
+  }
+  Env eval_env = env;
+  return hympo_examples::run("pendulum", env, eval_env, args, o, extra);
+}
+
+using Args = hympo_examples::RunArgs;
+using Opts = hympo_examples::Options;
+using Extra = hympo_examples::JsonFields;
+int train_gears(bool act_or_repeat, const Args&, const Opts&, const Extra&);       // train_gears.cpp
+int train_continuous(bool act_or_repeat, const Args&, const Opts&, const Extra&);  // train_gears.cpp
+int train_bins_small(int bins, bool act_or_repeat, const Args&, const Opts&, const Extra&);  // 3, 5, 11
+int train_bins_large(int bins, bool act_or_repeat, const Args&, const Opts&, const Extra&);  // 21, 61
+
+}  // namespace pendulum
