@@ -32,7 +32,7 @@ double mlp_flops(Index in, const std::vector<Index>& h, Index out, double cols, 
   dims.push_back(out);
   for (std::size_t l = 0; l < dims.size(); ++l) {
     const double layer = 2.0 * cols * static_cast<double>(prev) * static_cast<double>(dims[l]);
-    f += layer;                                   // forward
+    f += layer;                                      // forward
     if (backward) f += layer + (l > 0 ? layer : 0);  // weight grad + input grad (not for the input)
     prev = dims[l];
   }
@@ -52,9 +52,9 @@ double step_flops(const Flags& fl) {
   const Index pout = 2 * fl.dc + fl.dd * fl.k;
   double f = 0;
   f += mlp_flops(fl.obs, fl.policy_hidden, pout, B * (T + 1), false);  // target policy, all states
-  f += critic_flops(fl, B * (T + 1), B * (T + 1) * N, false);         // target critic, samples
-  f += critic_flops(fl, B * T, B * T, false);                         // target critic, replayed
-  f += critic_flops(fl, B * T, B * T, true);                          // online critic fwd + bwd
+  f += critic_flops(fl, B * (T + 1), B * (T + 1) * N, false);          // target critic, samples
+  f += critic_flops(fl, B * T, B * T, false);                          // target critic, replayed
+  f += critic_flops(fl, B * T, B * T, true);                           // online critic fwd + bwd
   f += mlp_flops(fl.obs, fl.policy_hidden, pout, B * T, true);         // online policy fwd + bwd
   return f;
 }
@@ -88,9 +88,11 @@ int run(const Flags& fl) {
   Rng rng(2);
   for (Index i = 0; i < batch.observations.size(); ++i) batch.observations.data()[i] = static_cast<float>(rng.normal());
   for (Index c = 0; c < batch.actions.cols(); ++c) {
-    for (Index d = 0; d < Space::continuous_dims; ++d) batch.actions.continuous(d, c) = static_cast<float>(rng.uniform(-1, 1));
+    for (Index d = 0; d < Space::continuous_dims; ++d)
+      batch.actions.continuous(d, c) = static_cast<float>(rng.uniform(-1, 1));
     for (Index d = 0; d < Space::discrete_dims; ++d)
-      batch.actions.discrete(d, c) = static_cast<int>(rng.uniform_int(static_cast<std::uint64_t>(Space::choices[static_cast<std::size_t>(d)])));
+      batch.actions.discrete(d, c) =
+          static_cast<int>(rng.uniform_int(static_cast<std::uint64_t>(Space::choices[static_cast<std::size_t>(d)])));
     batch.rewards(c) = static_cast<float>(rng.normal());
     batch.discounts(c) = 1.0f;
     batch.behaviour_log_probs(c) = -1.0f;
@@ -126,10 +128,14 @@ int run(const Flags& fl) {
 template <int DC, int DD, int K>
 struct Combo {
   static int go(const Flags& f) {
-    if constexpr (DC == 0) return run<HybridSpace<Categorical<K>>>(f);
-    else if constexpr (DD == 0) return run<HybridSpace<Continuous<DC>>>(f);
-    else if constexpr (DD == 1) return run<HybridSpace<Continuous<DC>, Categorical<K>>>(f);
-    else return run<HybridSpace<Continuous<DC>, Categorical<K>, Categorical<K>>>(f);
+    if constexpr (DC == 0)
+      return run<HybridSpace<Categorical<K>>>(f);
+    else if constexpr (DD == 0)
+      return run<HybridSpace<Continuous<DC>>>(f);
+    else if constexpr (DD == 1)
+      return run<HybridSpace<Continuous<DC>, Categorical<K>>>(f);
+    else
+      return run<HybridSpace<Continuous<DC>, Categorical<K>, Categorical<K>>>(f);
   }
 };
 }  // namespace
@@ -146,7 +152,8 @@ int main(int argc, char** argv) {
   app.add_option("--samples", f.samples, "actions sampled per state")->capture_default_str();
   app.add_option("--policy-hidden", f.policy_hidden)->delimiter(',');
   app.add_option("--q-hidden", f.q_hidden)->delimiter(',');
-  app.add_option("--threads", f.threads, "hympo's step runs on 1 thread; other values are refused")->capture_default_str();
+  app.add_option("--threads", f.threads, "hympo's step runs on 1 thread; other values are refused")
+      ->capture_default_str();
   app.add_option("--seconds", f.seconds, "timing budget")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   if (f.threads != 1) {

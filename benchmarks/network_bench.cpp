@@ -35,15 +35,15 @@ std::vector<Shape> q_shapes(const std::vector<Index>& h, Index states, Index n) 
   s.push_back({h[0], states, kObs, false, false});  // W_o obs
   s.push_back({h[0], m, dc, false, false});         // W_c a_c
   for (std::size_t l = 1; l < h.size(); ++l) s.push_back({h[l], m, h[l - 1], false, false});
-  s.push_back({1, m, h.back(), false, false});     // output
-  s.push_back({1, h.back(), m, false, true});      // dW_out
-  s.push_back({h.back(), m, 1, true, false});      // dh_last
+  s.push_back({1, m, h.back(), false, false});  // output
+  s.push_back({1, h.back(), m, false, true});   // dW_out
+  s.push_back({h.back(), m, 1, true, false});   // dh_last
   for (std::size_t l = h.size() - 1; l >= 1; --l) {
     s.push_back({h[l], h[l - 1], m, false, true});  // dW_l
     s.push_back({h[l - 1], m, h[l], true, false});  // dh_{l-1}
   }
-  s.push_back({h[0], kObs, states, false, true});   // dW_o
-  s.push_back({h[0], dc, m, false, true});          // dW_c
+  s.push_back({h[0], kObs, states, false, true});  // dW_o
+  s.push_back({h[0], dc, m, false, true});         // dW_c
   return s;
 }
 
@@ -76,10 +76,14 @@ void plain_eigen(benchmark::State& state, const std::vector<Shape>& shapes) {
   for (auto _ : state) {
     for (std::size_t i = 0; i < shapes.size(); ++i) {
       const auto& s = shapes[i];
-      if (!s.ta && !s.tb) c[i].noalias() = a[i] * b[i];
-      else if (s.ta && !s.tb) c[i].noalias() = a[i].transpose() * b[i];
-      else if (!s.ta && s.tb) c[i].noalias() = a[i] * b[i].transpose();
-      else c[i].noalias() = a[i].transpose() * b[i].transpose();
+      if (!s.ta && !s.tb)
+        c[i].noalias() = a[i] * b[i];
+      else if (s.ta && !s.tb)
+        c[i].noalias() = a[i].transpose() * b[i];
+      else if (!s.ta && s.tb)
+        c[i].noalias() = a[i] * b[i].transpose();
+      else
+        c[i].noalias() = a[i].transpose() * b[i].transpose();
     }
     benchmark::ClobberMemory();
   }
@@ -104,8 +108,8 @@ void BM_QNetwork_ForwardBackward(benchmark::State& state) {
     q.backward(obs, a, kSamples, dq);
     benchmark::ClobberMemory();
   }
-  state.counters["FLOP/s"] = benchmark::Counter(flops(q_shapes(kQHidden, kStates, kSamples)),
-                                                benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["FLOP/s"] =
+      benchmark::Counter(flops(q_shapes(kQHidden, kStates, kSamples)), benchmark::Counter::kIsIterationInvariantRate);
 }
 
 void BM_QNetwork_EigenGemmSameShapes(benchmark::State& state) {

@@ -39,7 +39,9 @@ Figures measure(hympo::PolicyRunner<Space>& runner, bool sample, int calls) {
   for (double v : us) mean += v;
   mean /= calls;
   std::sort(us.begin(), us.end());
-  auto pct = [&](double q) { return us[std::min(us.size() - 1, static_cast<std::size_t>(q * static_cast<double>(us.size())))]; };
+  auto pct = [&](double q) {
+    return us[std::min(us.size() - 1, static_cast<std::size_t>(q * static_cast<double>(us.size())))];
+  };
   return {pct(0.5), pct(0.99), us.back(), mean};
 }
 
@@ -52,8 +54,9 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   std::string json = "{\"calls\":" + std::to_string(calls) + ",\"results\":[";
   bool first = true;
-  for (const auto& [name, hidden] : {std::pair<std::string, std::vector<hympo::Index>>{"small 64-64", {64, 64}},
-                                     std::pair<std::string, std::vector<hympo::Index>>{"paper 200-200-200", {200, 200, 200}}}) {
+  for (const auto& [name, hidden] :
+       {std::pair<std::string, std::vector<hympo::Index>>{"small 64-64", {64, 64}},
+        std::pair<std::string, std::vector<hympo::Index>>{"paper 200-200-200", {200, 200, 200}}}) {
     for (int obs : {3, 24, 64}) {
       hympo::PolicyConfig pc;
       pc.hidden = hidden;

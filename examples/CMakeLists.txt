@@ -191,10 +191,3 @@ if(hympo_example_tests)
                    -P ${check})
   set_tests_properties("example: hympo_udp_deploy runs the policy file through the bridge" PROPERTIES FIXTURES_REQUIRED udp_policy)
 endif()
-
-# The bridge's packet parser under libFuzzer (clang, HYMPO_FUZZ; see tests/CMakeLists.txt).
-if(HYMPO_FUZZ AND hympo_example_tests)
-  add_executable(hympo_udp_fuzz_seeds hardware/udp_fuzz_seeds.cpp)
-  hympo_target_defaults(hympo_udp_fuzz_seeds)
-  hympo_add_fuzz_target(udp_packet hardware/udp_packet.fuzz.cpp hympo_udp_fuzz_seeds)
-endif()

@@ -14,12 +14,12 @@
 #include <iostream>
 #include <string>
 
-#include "ode/arm_lift.hpp"
 #include "box2d/acrobot.hpp"
 #include "box2d/cartpole.hpp"
 #include "box2d/lunar_lander.hpp"
 #include "box2d/reacher.hpp"
 #include "box2d/swimmer.hpp"
+#include "ode/arm_lift.hpp"
 #include "ode/furuta.hpp"
 #include "ode/peg_in_hole.hpp"
 #include "pendulum/pendulum.hpp"

@@ -132,6 +132,16 @@ endforeach()
 add_test(NAME "meta: every include follows the layer order, no header over 350 lines"
          COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake)
 
+# The sources follow .clang-format (a check; the gcc suite runs it). clang-format 14 is the one
+# whose output the tree is formatted with.
+find_program(HYMPO_CLANG_FORMAT NAMES clang-format-14 clang-format)
+option(HYMPO_FORMAT_CHECK "Check that every source follows .clang-format" ON)
+if(HYMPO_FORMAT_CHECK AND HYMPO_CLANG_FORMAT)
+  add_test(NAME "meta: every source follows .clang-format"
+           COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -DCLANG_FORMAT=${HYMPO_CLANG_FORMAT}
+                   -P ${PROJECT_SOURCE_DIR}/cmake/check_format.cmake)
+endif()
+
 # Test case names must not contain ';' (see the script).
 add_test(NAME "meta: no test case name holds a ';'"
          COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_test_names.cmake)
@@ -191,4 +201,9 @@ if(HYMPO_FUZZ)
     set_tests_properties("fuzz: ${target} for ${HYMPO_FUZZ_SECONDS} s, no crash, no sanitizer report" PROPERTIES
                          FIXTURES_REQUIRED fuzz_seeds TIMEOUT 600)
   endforeach()
+  # The robot bridge's packet parser: its fuzz target and seed writer live with the example
+  # (examples/hardware), registered here so that a suite without the examples still runs it.
+  add_executable(hympo_udp_fuzz_seeds ${PROJECT_SOURCE_DIR}/examples/hardware/udp_fuzz_seeds.cpp)
+  hympo_target_defaults(hympo_udp_fuzz_seeds)
+  hympo_add_fuzz_target(udp_packet ${PROJECT_SOURCE_DIR}/examples/hardware/udp_packet.fuzz.cpp hympo_udp_fuzz_seeds)
 endif()

@@ -96,7 +96,8 @@ class Acrobot {
       const b2Vec2 v = b->GetLinearVelocity();
       const double i_cm = b->GetInertia() - b->GetMass() * b->GetLocalCenter().LengthSquared();
       const double w = b->GetAngularVelocity();
-      e += 0.5 * b->GetMass() * (v.x * v.x + v.y * v.y) + 0.5 * i_cm * w * w + b->GetMass() * 9.81 * b->GetWorldCenter().y;
+      e += 0.5 * b->GetMass() * (v.x * v.x + v.y * v.y) + 0.5 * i_cm * w * w +
+           b->GetMass() * 9.81 * b->GetWorldCenter().y;
     }
     return e;
   }

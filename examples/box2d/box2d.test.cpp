@@ -108,7 +108,7 @@ TEST_CASE("LunarLander: deterministic, crashes when idle, the main engine slows 
   CHECK(ta.last());
   CHECK(k < 1000);  // free fall ends long before the time limit
   CHECK(ta.discount == 0.0);
-  CHECK(ta.reward == -100.0);  // the hull hit the moon (legs first, then the hull)
+  CHECK(ta.reward == -100.0);                 // the hull hit the moon (legs first, then the hull)
   CHECK(a.episode_stats()[1].second == 1.0);  // crashed
   // Thrust: after 20 steps of full main engine the lander falls slower than idle.
   LunarLander idle_env, burn_env;
@@ -212,7 +212,8 @@ hympo::Action<Swimmer6::action_space> wave(int t) {
 double distance(b2Vec2 a, b2Vec2 b) { return std::hypot(a.x - b.x, a.y - b.y); }
 }  // namespace
 
-TEST_CASE("Swimmer: internal torques alone cannot move the centre of mass - the fluid makes the wave swim", "[control]") {
+TEST_CASE("Swimmer: internal torques alone cannot move the centre of mass - the fluid makes the wave swim",
+          "[control]") {
   const std::array<double, 5> straight{};
   // Without fluid the motors are internal forces: the chain starts at rest, so its linear
   // momentum stays zero and its centre of mass stays where it was (up to float round-off).
@@ -264,7 +265,8 @@ TEST_CASE("Swimmer: the fluid brings a coasting swimmer to rest, anisotropically
   const double k_lat = 2 * Swimmer6::density * Swimmer6::half_y * Swimmer6::half_z;
   const double k_ax = 2 * Swimmer6::density * Swimmer6::half_x * Swimmer6::half_z;
   const double lat_expected = 0.1 / (1 + k_lat * 0.1 * t / m), ax_expected = 0.1 / (1 + k_ax * 0.1 * t / m);
-  INFO("lateral " << lateral << " (analytic " << lat_expected << "), axial " << axial << " (analytic " << ax_expected << ")");
+  INFO("lateral " << lateral << " (analytic " << lat_expected << "), axial " << axial << " (analytic " << ax_expected
+                  << ")");
   CHECK(std::abs(lateral - lat_expected) / lat_expected < 0.02);
   CHECK(std::abs(axial - ax_expected) / ax_expected < 0.02);
   CHECK(lateral < 0.2 * axial);
@@ -287,10 +289,11 @@ TEST_CASE("Swimmer: joint limits hold, reward and observation follow dm_control"
     for (int i = 0; i < Swimmer6::joints; ++i) worst = std::max(worst, std::abs(s.joint_angle(i)));
   }
   INFO("worst joint angle " << worst << " rad, limit " << Swimmer6::joint_limit);
-  CHECK(worst > 0.9 * Swimmer6::joint_limit);  // full torque does reach the limit
+  CHECK(worst > 0.9 * Swimmer6::joint_limit);   // full torque does reach the limit
   CHECK(worst < Swimmer6::joint_limit + 0.05);  // Box2D's angular slop is 2 degrees
   REQUIRE(ts.observation.size() == Swimmer6::observation_dims);
-  for (int i = 0; i < Swimmer6::joints; ++i) CHECK_THAT(ts.observation(i), tol::near(s.joint_angle(i), tol::approx_rel, 1e-6));
+  for (int i = 0; i < Swimmer6::joints; ++i)
+    CHECK_THAT(ts.observation(i), tol::near(s.joint_angle(i), tol::approx_rel, 1e-6));
   CHECK_THAT(std::hypot(ts.observation(5), ts.observation(6)), tol::near(s.nose_distance(), 1e-4));
   hympo::Action<Swimmer6::action_space> bad;
   bad.continuous(2) = std::numeric_limits<float>::quiet_NaN();

@@ -74,7 +74,8 @@ class Cartpole {
     for (int i = 0; i < substeps; ++i) {
       const double v = cart_->GetLinearVelocity().x;
       cart_->ApplyForceToCenter(b2Vec2(static_cast<float>(force_gear * u - slider_damping * v), 0.0f), true);
-      const float tau = static_cast<float>(-hinge_damping * (pole_->GetAngularVelocity() - cart_->GetAngularVelocity()));
+      const float tau =
+          static_cast<float>(-hinge_damping * (pole_->GetAngularVelocity() - cart_->GetAngularVelocity()));
       pole_->ApplyTorque(tau, true);
       world_->Step(static_cast<float>(dt / substeps), 8, 3);
     }
@@ -165,8 +166,8 @@ class Cartpole {
     cart_->SetLinearVelocity(b2Vec2(static_cast<float>(v), 0.0f));
     // Angular velocity w about the hinge: the pole's centre moves with the cart plus w x r.
     pole_->SetAngularVelocity(static_cast<float>(w));
-    pole_->SetLinearVelocity(b2Vec2(static_cast<float>(v - w * half * std::cos(angle)),
-                                    static_cast<float>(-w * half * std::sin(angle))));
+    pole_->SetLinearVelocity(
+        b2Vec2(static_cast<float>(v - w * half * std::cos(angle)), static_cast<float>(-w * half * std::sin(angle))));
   }
 
   hympo::VectorX observation() const {

@@ -174,7 +174,8 @@ class LunarLander {
     lander_ = world_->CreateBody(&ld);
     const double poly[6][2] = {{-14, 17}, {-17, 0}, {-17, -10}, {17, -10}, {17, 0}, {14, 17}};
     b2Vec2 pts[6];
-    for (int i = 0; i < 6; ++i) pts[i].Set(static_cast<float>(poly[i][0] / scale), static_cast<float>(poly[i][1] / scale));
+    for (int i = 0; i < 6; ++i)
+      pts[i].Set(static_cast<float>(poly[i][0] / scale), static_cast<float>(poly[i][1] / scale));
     b2PolygonShape hull;
     hull.Set(pts, 6);
     b2FixtureDef hf;
@@ -241,9 +242,9 @@ class LunarLander {
       m_power = power;
       const double ox = tip[0] * (4 / scale + 2 * disp[0]) + side[0] * disp[1];
       const double oy = -tip[1] * (4 / scale + 2 * disp[0]) - side[1] * disp[1];
-      lander_->ApplyLinearImpulse(b2Vec2(static_cast<float>(-ox * main_power * m_power),
-                                         static_cast<float>(-oy * main_power * m_power)),
-                                  b2Vec2(static_cast<float>(p.x + ox), static_cast<float>(p.y + oy)), true);
+      lander_->ApplyLinearImpulse(
+          b2Vec2(static_cast<float>(-ox * main_power * m_power), static_cast<float>(-oy * main_power * m_power)),
+          b2Vec2(static_cast<float>(p.x + ox), static_cast<float>(p.y + oy)), true);
       ++main_frames_;
     } else if (engine == left || engine == right) {
       s_power = power;
@@ -252,9 +253,9 @@ class LunarLander {
       const double oy = -tip[1] * disp[0] - side[1] * (3 * disp[1] + direction * side_engine_away / scale);
       const b2Vec2 at(static_cast<float>(p.x + ox - tip[0] * 17 / scale),
                       static_cast<float>(p.y + oy + tip[1] * side_engine_height / scale));
-      lander_->ApplyLinearImpulse(b2Vec2(static_cast<float>(-ox * side_power * s_power),
-                                         static_cast<float>(-oy * side_power * s_power)),
-                                  at, true);
+      lander_->ApplyLinearImpulse(
+          b2Vec2(static_cast<float>(-ox * side_power * s_power), static_cast<float>(-oy * side_power * s_power)), at,
+          true);
       ++side_frames_;
     }
     world_->Step(static_cast<float>(1.0 / fps), 6 * 30, 2 * 30);

@@ -41,7 +41,8 @@ class Reacher {
   }
 
   static double capsule_mass(double length) {
-    return 1000.0 * (std::numbers::pi * radius * radius * length + 4.0 / 3.0 * std::numbers::pi * radius * radius * radius);
+    return 1000.0 *
+           (std::numbers::pi * radius * radius * length + 4.0 / 3.0 * std::numbers::pi * radius * radius * radius);
   }
   static double finger_mass() { return 1000.0 * 4.0 / 3.0 * std::numbers::pi * radius * radius * radius; }
 

@@ -45,7 +45,7 @@ class Swimmer {
   static constexpr double half_x = 0.001, half_y = 0.05, half_z = 0.01;  // the inertial box
   static constexpr double gear = 5e-4, density = 3000.0;
   static constexpr double joint_limit = 2 * std::numbers::pi / N;  // 360/N degrees
-  static constexpr double nose_offset = 0.06;                       // ahead of the head's centre
+  static constexpr double nose_offset = 0.06;                      // ahead of the head's centre
   static constexpr double target_size = 0.1;
   static constexpr double physics_dt = 0.002, dt = 0.03;
   static constexpr int substeps = 15, episode_steps = 1000;
@@ -83,7 +83,8 @@ class Swimmer {
   /// directly (tests, demonstrations). The head's front end starts at (0, -0.05).
   hympo::TimeStep reset_to(double heading, const std::array<double, joints>& q, double target_x, double target_y) {
     for (double x : q)
-      if (!(std::abs(x) <= joint_limit)) throw hympo::EnvironmentError("Swimmer::reset_to: a joint angle is outside +-360/N degrees");
+      if (!(std::abs(x) <= joint_limit))
+        throw hympo::EnvironmentError("Swimmer::reset_to: a joint angle is outside +-360/N degrees");
     target_x_ = target_x;
     target_y_ = target_y;
     world_ = make_world(b2Vec2(0.0f, 0.0f));
@@ -92,7 +93,8 @@ class Swimmer {
     for (int i = 0; i < N; ++i) {
       if (i > 0) angle += q[static_cast<std::size_t>(i - 1)];
       // make_rod puts the body origin at the front end and the rod along local +y.
-      body_[static_cast<std::size_t>(i)] = make_rod(*world_, front, angle, b2Vec2(0, 1), segment_length, half_x, segment_mass);
+      body_[static_cast<std::size_t>(i)] =
+          make_rod(*world_, front, angle, b2Vec2(0, 1), segment_length, half_x, segment_mass);
       front = body_[static_cast<std::size_t>(i)]->GetWorldPoint(b2Vec2(0.0f, static_cast<float>(segment_length)));
     }
     for (int i = 0; i < joints; ++i) {
@@ -134,7 +136,9 @@ class Swimmer {
   double reward() const {
     return tolerance(nose_distance(), 0.0, target_size, 5 * target_size, 0.1, Sigmoid::long_tail);
   }
-  b2Vec2 nose() const { return body_[0]->GetWorldPoint(b2Vec2(0.0f, static_cast<float>(segment_length / 2 - nose_offset))); }
+  b2Vec2 nose() const {
+    return body_[0]->GetWorldPoint(b2Vec2(0.0f, static_cast<float>(segment_length / 2 - nose_offset)));
+  }
   double nose_distance() const {
     const b2Vec2 n = nose();
     return std::hypot(target_x_ - n.x, target_y_ - n.y);
@@ -181,7 +185,8 @@ class Swimmer {
     int k = 0;
     for (int i = 0; i < joints; ++i) o(k++) = static_cast<float>(joint_angle(i));
     const b2Vec2 n = nose();
-    const b2Vec2 to = body_[0]->GetLocalVector(b2Vec2(static_cast<float>(target_x_) - n.x, static_cast<float>(target_y_) - n.y));
+    const b2Vec2 to =
+        body_[0]->GetLocalVector(b2Vec2(static_cast<float>(target_x_) - n.x, static_cast<float>(target_y_) - n.y));
     o(k++) = to.x;
     o(k++) = to.y;
     for (const b2Body* b : body_) {

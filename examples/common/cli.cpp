@@ -20,7 +20,8 @@ void add_shared_flags(CLI::App& app, Options& o, bool single_run) {
       ->capture_default_str()
       ->check(steps_range)
       ->take_last();
-  app.add_option("--config", o.config, "JSON file overriding AgentConfig and run-option fields (strict: unknown keys are errors)")
+  app.add_option("--config", o.config,
+                 "JSON file overriding AgentConfig and run-option fields (strict: unknown keys are errors)")
       ->check(CLI::ExistingFile);
   app.add_flag("--quick", o.quick, "a short run (a few minutes at most)");
   app.add_option("--eval-episodes", o.eval_episodes, "episodes of the final evaluation (policy mode)")
@@ -35,7 +36,8 @@ void add_shared_flags(CLI::App& app, Options& o, bool single_run) {
       ->check(CLI::Range(1, 1'000'000));
   app.add_flag("--threaded", o.threaded, "actor thread + learner thread (not bit-reproducible)");
   if (!single_run) return;  // the sweeps name their runs' files themselves (sweep.cpp)
-  app.add_option("--out", o.out, "directory for curve.csv, config.json, result.json (and checkpoint.hympo)")->take_last();
+  app.add_option("--out", o.out, "directory for curve.csv, config.json, result.json (and checkpoint.hympo)")
+      ->take_last();
   app.add_option("--checkpoint-every", o.checkpoint_every,
                  "write <out>/checkpoint.hympo at the first episode end after every N env steps (atomic)")
       ->check(steps_range);
@@ -49,7 +51,8 @@ Flags::Flags(const std::string& description, Options& o) : app_(std::make_unique
 
 Flags::~Flags() = default;
 
-Flags& Flags::option(const std::string& name, std::string& v, const std::string& help, const std::vector<std::string>& choices) {
+Flags& Flags::option(const std::string& name, std::string& v, const std::string& help,
+                     const std::vector<std::string>& choices) {
   auto* opt = app_->add_option(name, v, help)->capture_default_str();
   if (!choices.empty()) opt->check(CLI::IsMember(choices));
   return *this;

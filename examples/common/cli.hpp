@@ -44,7 +44,8 @@ class Flags {
  public:
   Flags(const std::string& description, Options& o);
   ~Flags();
-  Flags& option(const std::string& name, std::string& v, const std::string& help, const std::vector<std::string>& choices = {});
+  Flags& option(const std::string& name, std::string& v, const std::string& help,
+                const std::vector<std::string>& choices = {});
   Flags& option(const std::string& name, int& v, const std::string& help, const std::vector<int>& choices = {});
   Flags& flag(const std::string& name, bool& v, const std::string& help);
   /// Parses and checks the shared flags (e.g. --checkpoint-every needs --out), creating --out.

@@ -63,7 +63,8 @@ void read_value(const json& v, const std::string& key, T& out) {
       out = static_cast<T>(u);
     } else {
       const auto i = v.get<std::int64_t>();
-      if (i < static_cast<std::int64_t>(std::numeric_limits<T>::min()) || i > static_cast<std::int64_t>(std::numeric_limits<T>::max()))
+      if (i < static_cast<std::int64_t>(std::numeric_limits<T>::min()) ||
+          i > static_cast<std::int64_t>(std::numeric_limits<T>::max()))
         bad(key, v.dump() + " is out of range");
       out = static_cast<T>(i);
     }

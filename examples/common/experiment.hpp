@@ -31,8 +31,8 @@ struct RunArgs {
   std::int64_t steps = 100000;   ///< env steps in total (a resumed run trains the rest)
   int final_eval_episodes = 20;  ///< after training
   hympo::AgentConfig config;
-  hympo::TrainOptions options;   ///< eval_every, eval_episodes, threaded, progress, csv and checkpoint paths
-  std::string resume_path;       ///< continue from this checkpoint (empty: a new run)
+  hympo::TrainOptions options;      ///< eval_every, eval_episodes, threaded, progress, csv and checkpoint paths
+  std::string resume_path;          ///< continue from this checkpoint (empty: a new run)
   double threshold = std::nan("");  ///< report the first periodic evaluation >= this
   bool time_learner_step = false;   ///< measure the learner step on a synthetic batch (the sweeps' table)
 };
@@ -46,7 +46,7 @@ struct RunResult {
   double learner_step_s = 0;  ///< median wall time of one learner step (synthetic batch, same config)
   std::optional<hympo::EvalInfo> first_at_threshold;
   hympo::EpisodeStats last_episode;
-  std::string space;  ///< the agent's action space, e.g. "c0;d3"
+  std::string space;                      ///< the agent's action space, e.g. "c0;d3"
   std::map<std::string, double> metrics;  ///< a task's own evaluation figures (e.g. successes)
 };
 
@@ -96,7 +96,8 @@ template <class Env, class Extra = NoExtraEval>
 RunResult run_experiment(Env env, Env eval_env, const RunArgs& args, Extra extra = {}) {
   RunResult out;
   out.space = hympo::space_signature<typename Env::action_space>();
-  if (args.time_learner_step) out.learner_step_s = time_learner_step<typename Env::action_space>(env.spec(), args.config);
+  if (args.time_learner_step)
+    out.learner_step_s = time_learner_step<typename Env::action_space>(env.spec(), args.config);
   hympo::Agent<Env> agent = make_agent(env, args);
   if (!args.resume_path.empty()) out.resumed_at = agent.total_env_steps();
   struct Watch {

@@ -4,9 +4,9 @@
 #include <hympo/core/serialize.hpp>
 #include <nlohmann/json.hpp>
 
+#include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
-#include <fcntl.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -111,8 +111,10 @@ int report_single_run(const std::string& name, const RunResult& r, const RunArgs
   if (!stats.empty()) j["last_eval_episode"] = stats;
   if (!std::isnan(args.threshold)) {
     j["threshold"] = args.threshold;
-    j["first_env_steps_to_threshold"] = r.first_at_threshold ? nlohmann::json(r.first_at_threshold->env_steps) : nlohmann::json();
-    j["first_wall_s_to_threshold"] = r.first_at_threshold ? nlohmann::json(r.first_at_threshold->wall_s) : nlohmann::json();
+    j["first_env_steps_to_threshold"] =
+        r.first_at_threshold ? nlohmann::json(r.first_at_threshold->env_steps) : nlohmann::json();
+    j["first_wall_s_to_threshold"] =
+        r.first_at_threshold ? nlohmann::json(r.first_at_threshold->wall_s) : nlohmann::json();
   }
   if (!o.out.empty()) write_file(fs::path(o.out) / "result.json", j.dump(2) + "\n");
   std::cout << j.dump() << std::endl;
@@ -144,11 +146,13 @@ std::string gp_quote(const std::string& s) {
 
 // One line per variant (mean over seeds) with a min/max band; the script goes to gnuplot's
 // standard input (no shell: any --out path is just data). False when gnuplot is missing or fails.
-bool plot(const fs::path& dir, const std::string& task, const std::string& group, const std::vector<std::string>& variants) {
+bool plot(const fs::path& dir, const std::string& task, const std::string& group,
+          const std::vector<std::string>& variants) {
   std::ostringstream f;
   f << "set terminal pngcairo size 900,560\nset output " << gp_quote((dir / (group + ".png")).string()) << "\n";
   f << "set title " << gp_quote(task + ": " + group + " (mean over seeds, band = min/max)") << "\n";
-  f << "set xlabel 'environment steps'\nset ylabel 'evaluation return'\nset key bottom right\nset datafile separator ','\n";
+  f << "set xlabel 'environment steps'\nset ylabel 'evaluation return'\nset key bottom right\nset datafile separator "
+       "','\n";
   f << "plot ";
   for (std::size_t i = 0; i < variants.size(); ++i) {
     const std::string data = gp_quote((dir / ("band_" + variants[i] + ".csv")).string());
@@ -170,7 +174,8 @@ nlohmann::json write_sweep_report(const fs::path& dir, const SweepReport& rep, c
   std::ostringstream curves;
   curves << "variant,seed,env_steps,mean_return\n";
   for (const auto& j : runs)
-    for (const auto& e : j.result.curve) curves << j.variant << "," << j.seed << "," << e.env_steps << "," << e.mean_return << "\n";
+    for (const auto& e : j.result.curve)
+      curves << j.variant << "," << j.seed << "," << e.env_steps << "," << e.mean_return << "\n";
   write_file(dir / "curves.csv", curves.str());
   for (const auto& v : rep.variants) {
     std::ostringstream band;
@@ -197,7 +202,8 @@ nlohmann::json write_sweep_report(const fs::path& dir, const SweepReport& rep, c
   for (auto s : rep.seeds) md << " " << s;
   md << "; final evaluation " << rep.final_episodes << " episodes (policy mode); AgentConfig::small() with "
      << rep.warmup_steps << " warm-up steps.\n\n";
-  md << "| variant | space | final return mean | min | max | best periodic eval (mean over seeds) | learner step (ms) | updates/s | last eval episode |\n";
+  md << "| variant | space | final return mean | min | max | best periodic eval (mean over seeds) | learner step (ms) "
+        "| updates/s | last eval episode |\n";
   md << "|---|---|---|---|---|---|---|---|---|\n";
   std::int64_t env_total = 0, learner_total = 0;
   for (const auto& v : rep.variants) {
@@ -234,8 +240,8 @@ nlohmann::json write_sweep_report(const fs::path& dir, const SweepReport& rep, c
     char best_s[32] = "-";
     if (!at.empty()) std::snprintf(best_s, sizeof best_s, "%.1f", best);
     char row[512];
-    std::snprintf(row, sizeof row, "| %s | %s | %.1f | %.1f | %.1f | %s | %.2f | %.0f | %s |\n", v.c_str(), space.c_str(),
-                  f.mean, f.lo, f.hi, best_s, sm.mean, u.mean, stats.c_str());
+    std::snprintf(row, sizeof row, "| %s | %s | %.1f | %.1f | %.1f | %s | %.2f | %.0f | %s |\n", v.c_str(),
+                  space.c_str(), f.mean, f.lo, f.hi, best_s, sm.mean, u.mean, stats.c_str());
     md << row;
     results[v] = {{"final_mean", f.mean},
                   {"final_min", f.lo},

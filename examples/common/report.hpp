@@ -68,6 +68,7 @@ struct SweepReport {
 /// results.md and result.json into `dir` from the finished runs, and returns the JSON
 /// summary (the programs' last stdout line). Failed runs are listed, not dropped silently.
 nlohmann::json write_sweep_report(const std::filesystem::path& dir, const SweepReport& rep,
-                                  const std::vector<SweepRun>& runs, const std::vector<std::string>& groups_of_variants);
+                                  const std::vector<SweepRun>& runs,
+                                  const std::vector<std::string>& groups_of_variants);
 
 }  // namespace hympo_examples

@@ -21,7 +21,8 @@ template <class Env>
 int run(const std::string& name, Env& env, Env& eval_env, const RunArgs& args, const Options& o,
         const JsonFields& extra = {}) {
   if (!o.out.empty()) write_config(o.out, args.config, args.options);
-  std::fprintf(stderr, "[%s] seed %llu, %lld env steps, %s; agent: policy %zu layers, critic %zu layers, batch %td x %td\n",
+  std::fprintf(stderr,
+               "[%s] seed %llu, %lld env steps, %s; agent: policy %zu layers, critic %zu layers, batch %td x %td\n",
                name.c_str(), static_cast<unsigned long long>(args.seed), static_cast<long long>(args.steps),
                args.options.threaded ? "actor+learner threads" : "single thread", args.config.policy.hidden.size(),
                args.config.critic.hidden.size(), args.config.batch_size, args.config.replay.sequence_length);

@@ -67,7 +67,9 @@ int run_sweep(int argc, char** argv, const SweepSpec& spec) {
         ->capture_default_str();
     app.add_option("--seeds", seeds_arg, "comma list of seeds")->capture_default_str();
     app.add_option("--seed", seed, "a single seed (overrides --seeds)");
-    app.add_option("--jobs", jobs, "runs trained at the same time (one thread each)")->capture_default_str()->check(CLI::Range(1, 256));
+    app.add_option("--jobs", jobs, "runs trained at the same time (one thread each)")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 256));
     app.add_option("--out", out, "output directory")->capture_default_str();
     app.add_option("--checkpoint-every", o.checkpoint_every,
                    "write <out>/<task>/runs/<variant>_seed<k>.hympo at the first episode end after every N env steps")
@@ -91,8 +93,10 @@ int run_sweep(int argc, char** argv, const SweepSpec& spec) {
     }
     // Everything is checked before the first run starts.
     std::vector<std::uint64_t> seeds;
-    if (app.count("--seed")) seeds.push_back(seed);
-    else for (const auto& s : split_list(seeds_arg)) seeds.push_back(parse_seed(s));
+    if (app.count("--seed"))
+      seeds.push_back(seed);
+    else
+      for (const auto& s : split_list(seeds_arg)) seeds.push_back(parse_seed(s));
     const std::vector<std::string> variants = spec.expand(task, split_list(experiments));
     if (variants.empty() || seeds.empty()) throw hympo::ConfigError(spec.program + ": no variants or no seeds");
     if (spec.variants_of) {
@@ -101,7 +105,8 @@ int run_sweep(int argc, char** argv, const SweepSpec& spec) {
         if (std::find(known.begin(), known.end(), v) == known.end()) {
           std::string list;
           for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-          throw hympo::ConfigError(spec.program + ": variant \"" + v + "\" does not apply to " + task + " (it has: " + list + ")");
+          throw hympo::ConfigError(spec.program + ": variant \"" + v + "\" does not apply to " + task +
+                                   " (it has: " + list + ")");
         }
     }
     RunArgs base;
@@ -123,7 +128,8 @@ int run_sweep(int argc, char** argv, const SweepSpec& spec) {
       for (auto s : seeds) queue.push_back({v, s, {}, {}});
     if (!o.resume.empty() && !fs::is_directory(o.resume) && queue.size() != 1)
       throw hympo::ConfigError(spec.program + ": --resume FILE continues one run; this sweep has " +
-                               std::to_string(queue.size()) + " (give one variant and one seed, or an --out directory)");
+                               std::to_string(queue.size()) +
+                               " (give one variant and one seed, or an --out directory)");
     const fs::path dir = fs::path(out) / task;
     fs::create_directories(dir / "runs");
     write_file(dir / "config.json", to_json(base.config, base.options).dump(2) + "\n");
@@ -153,8 +159,10 @@ int run_sweep(int argc, char** argv, const SweepSpec& spec) {
           a.options.checkpoint_path = run_file(out, j);
         }
         if (!o.resume.empty()) {
-          if (!fs::is_directory(o.resume)) a.resume_path = o.resume;
-          else if (fs::exists(run_file(o.resume, j))) a.resume_path = run_file(o.resume, j);
+          if (!fs::is_directory(o.resume))
+            a.resume_path = o.resume;
+          else if (fs::exists(run_file(o.resume, j)))
+            a.resume_path = run_file(o.resume, j);
         }
         try {
           j.result = spec.dispatch(a);
@@ -164,13 +172,14 @@ int run_sweep(int argc, char** argv, const SweepSpec& spec) {
         std::lock_guard<std::mutex> lock(io);
         const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         if (j.error.empty())
-          std::fprintf(stderr, "[%s %s] %zu/%zu %s seed %llu: final eval %.1f, %lld env steps, %.0f s (elapsed %.0f s)\n",
+          std::fprintf(stderr,
+                       "[%s %s] %zu/%zu %s seed %llu: final eval %.1f, %lld env steps, %.0f s (elapsed %.0f s)\n",
                        spec.program.c_str(), task.c_str(), i + 1, queue.size(), j.variant.c_str(),
                        static_cast<unsigned long long>(j.seed), j.result.final_return,
                        static_cast<long long>(j.result.env_steps), j.result.wall_s, el);
         else
-          std::fprintf(stderr, "[%s %s] %s seed %llu failed: %s\n", spec.program.c_str(), task.c_str(), j.variant.c_str(),
-                       static_cast<unsigned long long>(j.seed), j.error.c_str());
+          std::fprintf(stderr, "[%s %s] %s seed %llu failed: %s\n", spec.program.c_str(), task.c_str(),
+                       j.variant.c_str(), static_cast<unsigned long long>(j.seed), j.error.c_str());
       }
     };
     std::vector<std::thread> pool;

@@ -35,7 +35,7 @@ struct SweepSpec {
   std::function<std::vector<std::string>(const std::string& task)> variants_of;
   std::function<RunResult(const RunArgs&)> dispatch;
   std::function<std::string(const std::string& variant)> group_of;  ///< the plot a variant goes into
-  std::function<void()> before_threads;                               ///< once, before the worker threads
+  std::function<void()> before_threads;                             ///< once, before the worker threads
 };
 
 /// Splits "a,b,c" (empty items dropped).

@@ -55,9 +55,13 @@ int main(int argc, char** argv) {
   spec.quick_experiments = "comparison";
   spec.base.warmup_steps = 2000;
   spec.expand = expand;
-  spec.variants_of = [](const std::string&) { return std::vector<std::string>{"continuous", "discrete", "repeat", "both"}; };
+  spec.variants_of = [](const std::string&) {
+    return std::vector<std::string>{"continuous", "discrete", "repeat", "both"};
+  };
   spec.dispatch = dispatch;
-  spec.group_of = [](const std::string& v) { return v == "repeat" || v == "both" ? std::string("meta") : std::string("comparison"); };
+  spec.group_of = [](const std::string& v) {
+    return v == "repeat" || v == "both" ? std::string("meta") : std::string("comparison");
+  };
   spec.before_threads = [] { ode_support::init(); };
   return hympo_examples::run_sweep(argc, argv, spec);
 }

@@ -21,8 +21,10 @@ using peg_in_hole::PegInHole;
 std::vector<std::string> expand(const std::string&, const std::vector<std::string>& names) {
   std::vector<std::string> v;
   for (const auto& n : names) {
-    if (n == "comparison") v.insert(v.end(), {"hybrid", "coarse", "fine"});
-    else v.push_back(n);
+    if (n == "comparison")
+      v.insert(v.end(), {"hybrid", "coarse", "fine"});
+    else
+      v.push_back(n);
   }
   return v;
 }

@@ -18,8 +18,8 @@
 #include <string>
 #include <vector>
 
-#include "../common/sweep.hpp"
 #include "../box2d/box2d_world.hpp"
+#include "../common/sweep.hpp"
 #include "validate.hpp"
 
 using control::RunArgs;
@@ -35,15 +35,21 @@ std::vector<std::string> expand(const std::string& task, const std::vector<std::
   };
   for (const auto& n : names) {
     if (n == "comparison") {
-      if (lander) add("hybrid");
-      else if (reacher) for (const char* x : {"continuous", "hybrid", "discrete"}) add(x);
-      else if (swimmer) for (const char* x : {"continuous", "hybrid"}) add(x);
-      else for (const char* x : {"continuous", "discrete"}) add(x);
+      if (lander)
+        add("hybrid");
+      else if (reacher)
+        for (const char* x : {"continuous", "hybrid", "discrete"}) add(x);
+      else if (swimmer)
+        for (const char* x : {"continuous", "hybrid"}) add(x);
+      else
+        for (const char* x : {"continuous", "discrete"}) add(x);
     } else if (n == "bins") {
       for (const char* x : {"bins3", "bins11", "bins21", "bins61"}) add(x);
     } else if (n == "argmax") {
-      if (lander) add("argmax");
-      else for (const char* x : {"argmax3", "argmax61"}) add(x);
+      if (lander)
+        add("argmax");
+      else
+        for (const char* x : {"argmax3", "argmax61"}) add(x);
     } else {
       add(n);
     }
@@ -66,8 +72,8 @@ std::vector<std::string> variants_of(const std::string& task) {
   if (task == "reacher-easy") return {"continuous", "hybrid", "discrete", "attention", "repeat"};
   if (task == "acrobot-swingup") return {"continuous", "discrete", "hybrid", "repeat"};
   if (task == "swimmer6") return {"continuous", "hybrid", "attention", "repeat"};
-  return {"continuous", "discrete", "hybrid", "repeat", "bins3", "bins11", "bins21", "bins61",
-          "argmax3", "argmax11", "argmax21", "argmax61"};
+  return {"continuous", "discrete", "hybrid",  "repeat",   "bins3",    "bins11",
+          "bins21",     "bins61",   "argmax3", "argmax11", "argmax21", "argmax61"};
 }
 
 std::string group_of(const std::string& variant) {

@@ -6,9 +6,9 @@
 
 namespace control {
 
+using hympo_examples::run_experiment;
 using hympo_examples::RunArgs;
 using hympo_examples::RunResult;
-using hympo_examples::run_experiment;
 
 /// Runs `variant` of `task` (defined in the experiments_*.cpp files); throws hympo::ConfigError
 /// for a combination that does not exist (e.g. attention on a one-actuator task).

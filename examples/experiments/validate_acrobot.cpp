@@ -8,7 +8,8 @@ namespace control {
 
 RunResult run_acrobot(const RunArgs& a) {
   if (a.variant == "continuous") return run_experiment(Acrobot{}, a);
-  if (a.variant == "discrete" || a.variant == "hybrid") return run_experiment(hympo::Discretize<Acrobot, 3>{Acrobot{}}, a);
+  if (a.variant == "discrete" || a.variant == "hybrid")
+    return run_experiment(hympo::Discretize<Acrobot, 3>{Acrobot{}}, a);
   if (a.variant == "repeat") return run_experiment(hympo::ActOrRepeat<Acrobot>{Acrobot{}}, a);
   throw hympo::ConfigError("hympo_validate: variant \"" + a.variant + "\" does not apply to " + a.task);
 }

@@ -9,7 +9,8 @@ namespace control {
 RunResult run_cartpole_argmax(const RunArgs& a) {
   const Cartpole::Task task = a.task == "cartpole-balance" ? Cartpole::Task::balance : Cartpole::Task::swingup;
   using hympo::ArgmaxRelax, hympo::Discretize;
-  if (a.variant == "argmax3") return run_experiment(ArgmaxRelax<Discretize<Cartpole, 3>>{Discretize<Cartpole, 3>{Cartpole(task)}}, a);
+  if (a.variant == "argmax3")
+    return run_experiment(ArgmaxRelax<Discretize<Cartpole, 3>>{Discretize<Cartpole, 3>{Cartpole(task)}}, a);
   if (a.variant == "argmax11")
     return run_experiment(ArgmaxRelax<Discretize<Cartpole, 11>>{Discretize<Cartpole, 11>{Cartpole(task)}}, a);
   if (a.variant == "argmax21")

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // Lunar-lander variants of hympo_validate: the natively hybrid agent (engine choice + throttle),
 // argmax-MPO on it (4 continuous engine weights + throttle), and act-or-repeat.
-#include "validate.hpp"
 #include "../box2d/lunar_lander.hpp"
+#include "validate.hpp"
 
 namespace control {
 

@@ -2,8 +2,8 @@
 // Reacher variants of hympo_validate: continuous MPO; hybrid (the wrist discretized into 3
 // bins, the shoulder continuous: with two dims, "the last two" of the paper would be all of
 // them); fully discrete (3 bins each); action attention (one actuator at a time); act-or-repeat.
-#include "validate.hpp"
 #include "../box2d/reacher.hpp"
+#include "validate.hpp"
 
 namespace control {
 

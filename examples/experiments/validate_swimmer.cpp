@@ -3,8 +3,8 @@
 // two motors discretized into 3 bins, the paper's split); action attention (one motor at a
 // time, the paper's section 5.3.4: "the agent's action attention travels in wave form through
 // the body"); act-or-repeat.
-#include "validate.hpp"
 #include "../box2d/swimmer.hpp"
+#include "validate.hpp"
 
 namespace control {
 

@@ -65,7 +65,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--max-seconds", max_seconds, "exit after this long")->capture_default_str();
   app.add_option("--idle-exit", idle_exit, "exit after this many seconds without a packet")->capture_default_str();
-  app.add_option("--drop", f.drop, "probability of dropping each packet (both directions)")->check(CLI::Range(0.0, 1.0));
+  app.add_option("--drop", f.drop, "probability of dropping each packet (both directions)")
+      ->check(CLI::Range(0.0, 1.0));
   app.add_option("--duplicate", f.duplicate, "probability of sending a state twice")->check(CLI::Range(0.0, 1.0));
   app.add_option("--reorder", f.reorder, "probability of holding a state back behind the next one")
       ->check(CLI::Range(0.0, 1.0));
@@ -113,7 +114,7 @@ int main(int argc, char** argv) {
       std::size_t n;
       std::uint8_t bytes[bridge::kMaxPacket];
     };
-    std::deque<Out> queue;   // delayed states
+    std::deque<Out> queue;    // delayed states
     std::optional<Out> held;  // a state held back for reordering
 
     auto transmit = [&](const std::uint8_t* b, std::size_t n) {
@@ -178,7 +179,8 @@ int main(int argc, char** argv) {
         stall_start = now;
       }
       if (stalled) {
-        if (f.stall_ms > 0 && now - stall_start > std::chrono::microseconds(static_cast<std::int64_t>(f.stall_ms * 1000))) {
+        if (f.stall_ms > 0 &&
+            now - stall_start > std::chrono::microseconds(static_cast<std::int64_t>(f.stall_ms * 1000))) {
           stalled = false;
           std::uint8_t junk[bridge::kMaxPacket + 16];
           while (sock.receive(junk, sizeof junk, std::chrono::microseconds(0)) > 0) {
@@ -204,7 +206,8 @@ int main(int argc, char** argv) {
           ++c.bad_in;
           continue;
         }
-        const bool new_client = !have_client || from.sin_port != client.sin_port || from.sin_addr.s_addr != client.sin_addr.s_addr;
+        const bool new_client =
+            !have_client || from.sin_port != client.sin_port || from.sin_addr.s_addr != client.sin_addr.s_addr;
         if (new_client && p.type != bridge::Type::reset) continue;  // a new agent starts with a reset
         client = from;
         have_client = true;
@@ -237,7 +240,9 @@ int main(int argc, char** argv) {
             ++c.stops;
             holding = true;
             break;
-          case bridge::Type::state: ++c.bad_in; break;  // robots do not take states
+          case bridge::Type::state:
+            ++c.bad_in;
+            break;  // robots do not take states
         }
       }
       if (reset_now) {  // answer a reset at once, from the reset state

@@ -56,7 +56,8 @@ int main(int argc, char** argv) {
         while (!ts.last()) {
           const auto a0 = std::chrono::steady_clock::now();
           const auto& a = sample ? runner.sample(ts.observation, act_rng) : runner.act(ts.observation);
-          latency_us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - a0).count());
+          latency_us.push_back(
+              std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - a0).count());
           ts = env.step(a);
           ret += ts.reward;
           ++steps;
@@ -73,7 +74,9 @@ int main(int argc, char** argv) {
     }
     std::sort(latency_us.begin(), latency_us.end());
     auto pct = [&](double q) {
-      return latency_us.empty() ? 0.0 : latency_us[std::min(latency_us.size() - 1, static_cast<std::size_t>(q * latency_us.size()))];
+      return latency_us.empty()
+                 ? 0.0
+                 : latency_us[std::min(latency_us.size() - 1, static_cast<std::size_t>(q * latency_us.size()))];
     };
     nlohmann::json j;
     j["example"] = "udp_deploy";
@@ -84,7 +87,8 @@ int main(int argc, char** argv) {
     j["env_steps"] = env.stats().steps;
     j["learner_steps"] = 0;
     j["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    j["policy_latency_us"] = {{"p50", pct(0.5)}, {"p99", pct(0.99)}, {"max", latency_us.empty() ? 0.0 : latency_us.back()}};
+    j["policy_latency_us"] = {
+        {"p50", pct(0.5)}, {"p99", pct(0.99)}, {"max", latency_us.empty() ? 0.0 : latency_us.back()}};
     j["robot_env"] = bridge::env_report(env);
     j["bridge"] = robot.stop();
     {

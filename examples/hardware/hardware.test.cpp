@@ -142,7 +142,8 @@ TEST_CASE("bridge: clean episodes complete and the robot is stopped after each",
   CHECK(b["commands"].get<long>() == 400 + rig.env.stats().resends);
 }
 
-TEST_CASE("bridge faults: duplicated, reordered and corrupted states are dropped by the adapter", "[hardware][bridge][fault]") {
+TEST_CASE("bridge faults: duplicated, reordered and corrupted states are dropped by the adapter",
+          "[hardware][bridge][fault]") {
   Rig rig({"--duplicate", "0.3", "--reorder", "0.3", "--corrupt", "0.1", "--seed", "3"});
   const Outcome o = run(rig.env, 2);
   // A dropped corrupt state is a lost reply: recovered by a re-send, or (rarely) a read timeout.
@@ -150,8 +151,8 @@ TEST_CASE("bridge faults: duplicated, reordered and corrupted states are dropped
   CHECK(all_contain(o.reports, "read timeout"));
   CHECK(o.observations_finite);
   const AdapterStats& a = rig.env.adapter().stats();
-  CHECK(a.bad_packets > 0);                            // corrupt ones
-  CHECK(a.old_states + a.repeated_states > 0);         // duplicates and reordered ones
+  CHECK(a.bad_packets > 0);                     // corrupt ones
+  CHECK(a.old_states + a.repeated_states > 0);  // duplicates and reordered ones
   const nlohmann::json b = rig.process.stop();
   check_bridge_saw_only_safe_commands(b);
   CHECK(b["corrupted"].get<long>() > 0);
@@ -173,7 +174,8 @@ TEST_CASE("bridge faults: dropped and delayed packets are recovered by re-sendin
   CHECK(b["delayed"].get<long>() > 0);
 }
 
-TEST_CASE("bridge faults: a NaN sensor stops the robot and aborts the episode - the next one runs", "[hardware][bridge][fault]") {
+TEST_CASE("bridge faults: a NaN sensor stops the robot and aborts the episode - the next one runs",
+          "[hardware][bridge][fault]") {
   Rig rig({"--nan-prob", "0.01", "--seed", "5"});
   const Outcome o = run(rig.env, 4);
   CHECK(o.aborted >= 1);
@@ -186,7 +188,8 @@ TEST_CASE("bridge faults: a NaN sensor stops the robot and aborts the episode - 
   CHECK(b["stops"].get<long>() >= o.aborted);
 }
 
-TEST_CASE("bridge faults: an agent trains through NaN sensors - replay holds only good data", "[hardware][bridge][fault][agent]") {
+TEST_CASE("bridge faults: an agent trains through NaN sensors - replay holds only good data",
+          "[hardware][bridge][fault][agent]") {
   Rig rig({"--nan-prob", "0.005", "--seed", "6"});
   hympo::AgentConfig c = hympo::AgentConfig::small();
   c.policy.hidden = {16, 16};
@@ -212,7 +215,8 @@ TEST_CASE("bridge faults: an agent trains through NaN sensors - replay holds onl
   check_bridge_saw_only_safe_commands(rig.process.stop());
 }
 
-TEST_CASE("bridge faults: a robot that stalls for ever ends in a safe stop and HardwareError", "[hardware][bridge][fault]") {
+TEST_CASE("bridge faults: a robot that stalls for ever ends in a safe stop and HardwareError",
+          "[hardware][bridge][fault]") {
   hympo::hw::RobotEnvConfig cfg = Rig::config();
   cfg.reset_timeout = std::chrono::milliseconds(300);
   Rig rig({"--stall-after", "100"}, cfg);
@@ -229,7 +233,8 @@ TEST_CASE("bridge faults: a robot that stalls for ever ends in a safe stop and H
   check_bridge_saw_only_safe_commands(rig.process.stop());
 }
 
-TEST_CASE("bridge faults: a stall that ends is an aborted episode, then training goes on", "[hardware][bridge][fault]") {
+TEST_CASE("bridge faults: a stall that ends is an aborted episode, then training goes on",
+          "[hardware][bridge][fault]") {
   Rig rig({"--stall-after", "100", "--stall-ms", "300"});
   const Outcome o = run(rig.env, 2);
   CHECK(o.aborted == 1);

@@ -47,14 +47,22 @@ enum class ParseError { ok, too_short, bad_magic, bad_version, bad_type, bad_cou
 
 inline const char* to_string(ParseError e) {
   switch (e) {
-    case ParseError::ok: return "ok";
-    case ParseError::too_short: return "shorter than a header";
-    case ParseError::bad_magic: return "bad magic";
-    case ParseError::bad_version: return "unsupported protocol version";
-    case ParseError::bad_type: return "unknown packet type";
-    case ParseError::bad_count: return "too many values";
-    case ParseError::bad_length: return "length does not match the value count";
-    case ParseError::bad_checksum: return "checksum mismatch";
+    case ParseError::ok:
+      return "ok";
+    case ParseError::too_short:
+      return "shorter than a header";
+    case ParseError::bad_magic:
+      return "bad magic";
+    case ParseError::bad_version:
+      return "unsupported protocol version";
+    case ParseError::bad_type:
+      return "unknown packet type";
+    case ParseError::bad_count:
+      return "too many values";
+    case ParseError::bad_length:
+      return "length does not match the value count";
+    case ParseError::bad_checksum:
+      return "checksum mismatch";
   }
   return "?";
 }

@@ -23,10 +23,10 @@ namespace bridge {
 using PendulumRobotEnv = hympo::hw::RobotEnv<UdpAdapter, PendulumTask>;
 
 struct RobotOptions {
-  int port = 0;              ///< a running bridge; 0: start one
-  std::string bridge_exe;    ///< default: next to this program
-  double speed = 10.0;       ///< real-time factor of a bridge started here
-  std::string bridge_args;   ///< extra flags for a bridge started here (fault injection)
+  int port = 0;             ///< a running bridge; 0: start one
+  std::string bridge_exe;   ///< default: next to this program
+  double speed = 10.0;      ///< real-time factor of a bridge started here
+  std::string bridge_args;  ///< extra flags for a bridge started here (fault injection)
 };
 
 inline void add_robot_options(CLI::App& app, RobotOptions& r) {
@@ -55,7 +55,8 @@ inline Robot connect(const RobotOptions& o, const char* argv0) {
     std::vector<std::string> args{"--speed", std::to_string(o.speed), "--idle-exit", "30"};
     std::istringstream extra(o.bridge_args);
     for (std::string a; extra >> a;) args.push_back(a);
-    r.process = std::make_unique<BridgeProcess>(o.bridge_exe.empty() ? BridgeProcess::default_exe(argv0) : o.bridge_exe, args);
+    r.process =
+        std::make_unique<BridgeProcess>(o.bridge_exe.empty() ? BridgeProcess::default_exe(argv0) : o.bridge_exe, args);
     port = r.process->port();
   }
   PendulumTask task;

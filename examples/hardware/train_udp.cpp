@@ -36,8 +36,8 @@ int main(int argc, char** argv) {
     if (o.quick && !flags.given("--steps")) o.steps = 6000;
     if (o.quick && !flags.given("--speed")) ro.speed = 20;
     hympo_examples::RunArgs args = hympo_examples::make_args(o, hympo::AgentConfig::small());
-    args.options.eval_every = 0;   // evaluated here between chunks: the robot cannot be copied
-    args.options.csv_path.clear(); // this program writes its own curve (robot and simulator returns)
+    args.options.eval_every = 0;    // evaluated here between chunks: the robot cannot be copied
+    args.options.csv_path.clear();  // this program writes its own curve (robot and simulator returns)
     hympo_examples::write_config(o.out, args.config, args.options);
 
     bridge::Robot robot = bridge::connect(ro, argv[0]);
@@ -51,7 +51,8 @@ int main(int argc, char** argv) {
     hympo::Agent<bridge::PendulumRobotEnv> agent = hympo_examples::make_agent(env, args);
     const std::string curve = (std::filesystem::path(o.out) / "curve.csv").string();
     std::ofstream csv(curve, o.resume.empty() ? std::ios::trunc : std::ios::app);
-    if (o.resume.empty()) csv << "env_steps,learner_steps,wall_s,train_return,eval_return,sim_eval_return,aborted_episodes\n";
+    if (o.resume.empty())
+      csv << "env_steps,learner_steps,wall_s,train_return,eval_return,sim_eval_return,aborted_episodes\n";
     if (!csv) throw hympo::IoError("cannot write " + curve);
     const auto t0 = std::chrono::steady_clock::now();
     auto wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
@@ -70,9 +71,10 @@ int main(int argc, char** argv) {
           << sim_return << ',' << aborted << '\n';
       csv.flush();
       if (!csv) throw hympo::IoError("writing " + curve + " failed (disk full?)");
-      std::fprintf(stderr, "[udp_train] step %lld/%lld  robot eval %.1f  simulator eval %.1f  train %.1f  aborted %lld  %.0fs\n",
-                   static_cast<long long>(done), static_cast<long long>(o.steps), eval_return, sim_return, train_return,
-                   static_cast<long long>(aborted), wall());
+      std::fprintf(
+          stderr, "[udp_train] step %lld/%lld  robot eval %.1f  simulator eval %.1f  train %.1f  aborted %lld  %.0fs\n",
+          static_cast<long long>(done), static_cast<long long>(o.steps), eval_return, sim_return, train_return,
+          static_cast<long long>(aborted), wall());
     }
     if (o.checkpoint_every > 0 && agent.between_episodes()) agent.save(args.options.checkpoint_path);
     const std::string policy = (std::filesystem::path(o.out) / "policy.hympo").string();

@@ -6,8 +6,8 @@
 #include <fcntl.h>
 #include <netinet/in.h>
 #include <poll.h>
-#include <time.h>
 #include <sys/socket.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -83,7 +83,8 @@ class UdpSocket {
       if (errno != EAGAIN && errno != EWOULDBLOCK) return -1;
       if (timeout.count() <= 0) return 0;
       pollfd p{fd_, POLLIN, 0};
-      const timespec ts{static_cast<time_t>(timeout.count() / 1000000), static_cast<long>(timeout.count() % 1000000) * 1000};
+      const timespec ts{static_cast<time_t>(timeout.count() / 1000000),
+                        static_cast<long>(timeout.count() % 1000000) * 1000};
       const auto t0 = std::chrono::steady_clock::now();
       const int r = ::ppoll(&p, 1, &ts, nullptr);
       if (r < 0 && errno != EINTR) return -1;

@@ -21,10 +21,10 @@
 namespace bridge {
 
 struct AdapterStats {
-  std::int64_t states = 0;          ///< states returned by read()
-  std::int64_t bad_packets = 0;     ///< failed parse (checksum, length, ...)
-  std::int64_t old_states = 0;      ///< states that followed an older command (late or reordered)
-  std::int64_t repeated_states = 0; ///< states not newer than the last returned (duplicates)
+  std::int64_t states = 0;           ///< states returned by read()
+  std::int64_t bad_packets = 0;      ///< failed parse (checksum, length, ...)
+  std::int64_t old_states = 0;       ///< states that followed an older command (late or reordered)
+  std::int64_t repeated_states = 0;  ///< states not newer than the last returned (duplicates)
   std::int64_t reset_resends = 0;
 };
 
@@ -32,15 +32,23 @@ class UdpAdapter {
  public:
   UdpAdapter(std::uint16_t robot_port, hympo::Index sensor_dims, hympo::Index command_dims,
              const std::string& host = "127.0.0.1")
-      : sock_(0, host), robot_(UdpSocket::address(host, robot_port)), sensor_dims_(sensor_dims),
+      : sock_(0, host),
+        robot_(UdpSocket::address(host, robot_port)),
+        sensor_dims_(sensor_dims),
         command_dims_(command_dims) {
     if (command_dims > static_cast<hympo::Index>(kMaxValues) || sensor_dims > static_cast<hympo::Index>(kMaxValues))
       throw hympo::ConfigError("UdpAdapter: at most " + std::to_string(kMaxValues) + " sensor and command values");
   }
 
   UdpAdapter(UdpAdapter&& o) noexcept
-      : sock_(std::move(o.sock_)), robot_(o.robot_), sensor_dims_(o.sensor_dims_), command_dims_(o.command_dims_),
-        seq_(o.seq_.load()), wait_ack_(o.wait_ack_), last_tick_(o.last_tick_), stats_(o.stats_) {}
+      : sock_(std::move(o.sock_)),
+        robot_(o.robot_),
+        sensor_dims_(o.sensor_dims_),
+        command_dims_(o.command_dims_),
+        seq_(o.seq_.load()),
+        wait_ack_(o.wait_ack_),
+        last_tick_(o.last_tick_),
+        stats_(o.stats_) {}
 
   hympo::Index sensor_dims() const { return sensor_dims_; }
   hympo::Index command_dims() const { return command_dims_; }
@@ -76,7 +84,7 @@ class UdpAdapter {
 
   hympo::hw::ReadStatus read(hympo::hw::Sensors& s, std::chrono::microseconds timeout) {
     return receive_state(s, std::chrono::steady_clock::now() + timeout) ? hympo::hw::ReadStatus::ok
-                                                                         : hympo::hw::ReadStatus::timeout;
+                                                                        : hympo::hw::ReadStatus::timeout;
   }
 
   /// Sends a stop (twice: one may be lost; the bridge also stops by itself when commands
@@ -103,7 +111,8 @@ class UdpAdapter {
     std::uint8_t buf[kMaxPacket + 16];
     Packet p;
     for (;;) {
-      const auto left = std::chrono::duration_cast<std::chrono::microseconds>(deadline - std::chrono::steady_clock::now());
+      const auto left =
+          std::chrono::duration_cast<std::chrono::microseconds>(deadline - std::chrono::steady_clock::now());
       if (left.count() <= 0) return false;
       const long n = sock_.receive(buf, sizeof buf, left);
       if (n <= 0) {

@@ -102,7 +102,8 @@ class ArmLift {
     physics(a);
     ++t_;
     const robot::Vec3 f = flange_.force();
-    const bool over = std::abs(f.x) > p_.force_limit || std::abs(f.y) > p_.force_limit || std::abs(f.z) > p_.force_limit;
+    const bool over =
+        std::abs(f.x) > p_.force_limit || std::abs(f.y) > p_.force_limit || std::abs(f.z) > p_.force_limit;
     const double r = reward();
     if (over) return {hympo::StepType::last, r, 0.0, observation()};
     return {t_ >= p_.episode_steps ? hympo::StepType::last : hympo::StepType::mid, r, 1.0, observation()};
@@ -214,7 +215,8 @@ class ArmLift {
     for (dBodyID b : {cube_, palm_, left_body_, right_body_, flange_.body()})
       if (!robot::finite_body(b)) {
         scene_.poison();
-        throw hympo::EnvironmentError("arm-lift: the simulated state became NaN or inf (the world is rebuilt on reset)");
+        throw hympo::EnvironmentError(
+            "arm-lift: the simulated state became NaN or inf (the world is rebuilt on reset)");
       }
     grasp_ = closing_ && scene_.touched(0) && scene_.touched(1);
   }
@@ -229,11 +231,34 @@ class ArmLift {
     const robot::Vec3 q = pinch();
     const double rel[3] = {cp[0] - q.x, cp[1] - q.y, cp[2] - q.z};
     const double open_rate = dJointGetSliderPositionRate(left_) + dJointGetSliderPositionRate(right_);
-    const double values[observation_dims] = {
-        h.x, h.y, h.z, v.x / p_.max_speed, v.y / p_.max_speed, v.z / p_.max_speed, std::sin(yaw), std::cos(yaw),
-        opening() / p_.max_opening, open_rate / p_.finger_speed, grasp_ ? 1.0 : 0.0,
-        f.x / p_.force_limit, f.y / p_.force_limit, f.z / p_.force_limit, tq.x, tq.y, tq.z,
-        cp[0], cp[1], cp[2], cq[0], cq[1], cq[2], cq[3], rel[0], rel[1], rel[2], cv[2] / p_.max_speed};
+    const double values[observation_dims] = {h.x,
+                                             h.y,
+                                             h.z,
+                                             v.x / p_.max_speed,
+                                             v.y / p_.max_speed,
+                                             v.z / p_.max_speed,
+                                             std::sin(yaw),
+                                             std::cos(yaw),
+                                             opening() / p_.max_opening,
+                                             open_rate / p_.finger_speed,
+                                             grasp_ ? 1.0 : 0.0,
+                                             f.x / p_.force_limit,
+                                             f.y / p_.force_limit,
+                                             f.z / p_.force_limit,
+                                             tq.x,
+                                             tq.y,
+                                             tq.z,
+                                             cp[0],
+                                             cp[1],
+                                             cp[2],
+                                             cq[0],
+                                             cq[1],
+                                             cq[2],
+                                             cq[3],
+                                             rel[0],
+                                             rel[1],
+                                             rel[2],
+                                             cv[2] / p_.max_speed};
     for (int i = 0; i < observation_dims; ++i) o(i) = static_cast<float>(values[i]);
     return o;
   }

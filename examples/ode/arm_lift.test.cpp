@@ -35,8 +35,8 @@ TEST_CASE("ArmLift: a scripted descend-close-lift holds the cube, and the wrist 
   for (int i = 0; i < 20; ++i) ts = env.step(cmd(0, 0, 0, 0, -1));  // close: 1 s
   CHECK(env.grasp());
   CHECK_THAT(env.opening(), tol::near(0.05, tol::approx_rel, 0.003));  // stopped by the 5 cm cube
-  for (int i = 0; i < 40; ++i) ts = env.step(cmd(0, 0, 1, 0, -1));  // lift 14 cm
-  for (int i = 0; i < 40; ++i) ts = env.step(cmd(0, 0, 0, 0, -1));  // hold 2 s
+  for (int i = 0; i < 40; ++i) ts = env.step(cmd(0, 0, 1, 0, -1));     // lift 14 cm
+  for (int i = 0; i < 40; ++i) ts = env.step(cmd(0, 0, 0, 0, -1));     // hold 2 s
   REQUIRE(ts.type == hympo::StepType::mid);
   INFO("cube bottom at " << env.cube_height() << " m, wrist Fz " << env.wrist_force().z << " N");
   CHECK(env.cube_height() > 0.12);

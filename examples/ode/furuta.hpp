@@ -49,11 +49,11 @@ struct Params {
   double pendulum_mass = 0.024, pendulum_length = 0.129, pendulum_damping = 0.0005;
   double rotor_inertia = 4.0e-6 + 0.6e-6;  ///< motor rotor + hub, on the arm's axis
   double rod_width = 0.006;
-  double max_speed = 20.0;      ///< velocity set-point at u = 1 (rad/s)
-  double max_torque = 0.1;      ///< servo torque limit (N m); 0 = no motor (a free arm)
+  double max_speed = 20.0;  ///< velocity set-point at u = 1 (rad/s)
+  double max_torque = 0.1;  ///< servo torque limit (N m); 0 = no motor (a free arm)
   double gravity = 9.81;
   double physics_dt = 0.001;
-  int substeps = 10;            ///< physics steps per 10 ms control step
+  int substeps = 10;  ///< physics steps per 10 ms control step
   int episode_steps = 1000;
   double max_pendulum_speed = 30.0;  ///< faster ends the episode
   double reset_noise = 2.0 * std::numbers::pi / 180.0;
@@ -63,9 +63,12 @@ enum class Task { sparse_back, sparse_front, shaped };
 
 inline const char* task_name(Task t) {
   switch (t) {
-    case Task::sparse_back: return "furuta-sparse-back";
-    case Task::sparse_front: return "furuta-sparse-front";
-    case Task::shaped: return "furuta-shaped";
+    case Task::sparse_back:
+      return "furuta-sparse-back";
+    case Task::sparse_front:
+      return "furuta-sparse-front";
+    case Task::shaped:
+      return "furuta-shaped";
   }
   return "furuta";
 }
@@ -112,9 +115,11 @@ class Furuta {
   }
 
   hympo::TimeStep step(const hympo::Action<action_space>& a) {
-    if (!world_) throw hympo::EnvironmentError(std::string(task_name(task_)) + ": step() before reset() (or after an ODE error)");
+    if (!world_)
+      throw hympo::EnvironmentError(std::string(task_name(task_)) + ": step() before reset() (or after an ODE error)");
     const double u = static_cast<double>(a.continuous(0));
-    if (!std::isfinite(u)) throw hympo::EnvironmentError(std::string(task_name(task_)) + ": the velocity set-point is NaN or inf");
+    if (!std::isfinite(u))
+      throw hympo::EnvironmentError(std::string(task_name(task_)) + ": the velocity set-point is NaN or inf");
     u_ = std::fmin(std::fmax(u, -1.0), 1.0);
     dJointSetHingeParam(arm_joint_, dParamVel, u_ * p_.max_speed);
     try {
@@ -124,11 +129,13 @@ class Furuta {
         world_.step(p_.physics_dt);
       }
     } catch (const ode_support::OdeError& e) {
-      throw hympo::EnvironmentError(std::string(task_name(task_)) + ": " + e.what() + " (the world is rebuilt on reset)");
+      throw hympo::EnvironmentError(std::string(task_name(task_)) + ": " + e.what() +
+                                    " (the world is rebuilt on reset)");
     }
     if (!finite_state()) {
       world_.poison();  // never step a world holding NaN: ODE would abort later
-      throw hympo::EnvironmentError(std::string(task_name(task_)) + ": the simulated state became NaN or inf (the world is rebuilt on reset)");
+      throw hympo::EnvironmentError(std::string(task_name(task_)) +
+                                    ": the simulated state became NaN or inf (the world is rebuilt on reset)");
     }
     ++t_;
     const bool too_fast = std::abs(alpha_rate()) > p_.max_pendulum_speed;
@@ -148,7 +155,8 @@ class Furuta {
     constexpr double deg = std::numbers::pi / 180.0;
     switch (task_) {
       case Task::sparse_back:
-        return std::abs(ode_support::wrap(theta() - std::numbers::pi)) < 15 * deg && std::abs(beta()) < 5 * deg ? 1.0 : 0.0;
+        return std::abs(ode_support::wrap(theta() - std::numbers::pi)) < 15 * deg && std::abs(beta()) < 5 * deg ? 1.0
+                                                                                                                : 0.0;
       case Task::sparse_front:
         return std::abs(ode_support::wrap(theta())) < 15 * deg && std::abs(beta()) < 5 * deg ? 1.0 : 0.0;
       case Task::shaped: {
@@ -177,7 +185,8 @@ class Furuta {
       double rot = 0;
       for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) rot += wb[i] * m.I[i * 4 + j] * wb[j];
-      e += 0.5 * m.mass * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) + 0.5 * rot + m.mass * p_.gravity * dBodyGetPosition(b)[2];
+      e += 0.5 * m.mass * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) + 0.5 * rot +
+           m.mass * p_.gravity * dBodyGetPosition(b)[2];
     }
     return e;
   }

@@ -78,7 +78,8 @@ TEST_CASE("Furuta: a free arm follows the Lagrangian equations of motion", "[fur
   for (int k = 0; k < 100; ++k) {  // 1 s
     env.step(act(0));
     for (int i = 0; i < 500; ++i) x = model.rk4(x, Furuta::dt / 500);
-    worst = std::max({worst, std::abs(ode_support::wrap(env.theta() - x[0])), std::abs(ode_support::wrap(env.alpha() - x[1]))});
+    worst = std::max(
+        {worst, std::abs(ode_support::wrap(env.theta() - x[0])), std::abs(ode_support::wrap(env.alpha() - x[1]))});
     worst_e = std::max(worst_e, std::abs(env.energy() - e0));
   }
   INFO("worst angle error " << worst << " rad, worst energy change " << worst_e << " J of " << e0);

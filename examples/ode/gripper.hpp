@@ -184,8 +184,11 @@ class Flange {
     from_ = to_;
     yaw_rate_from_ = yaw_rate_to_;
     const dReal* p = dBodyGetPosition(body_);
-    auto cut = [](double v_, double x, double lo, double hi) { return (x <= lo && v_ < 0) || (x >= hi && v_ > 0) ? 0.0 : v_; };
-    to_ = {cut(v.x, p[0], reach_lo.x, reach_hi.x), cut(v.y, p[1], reach_lo.y, reach_hi.y), cut(v.z, p[2], reach_lo.z, reach_hi.z)};
+    auto cut = [](double v_, double x, double lo, double hi) {
+      return (x <= lo && v_ < 0) || (x >= hi && v_ > 0) ? 0.0 : v_;
+    };
+    to_ = {cut(v.x, p[0], reach_lo.x, reach_hi.x), cut(v.y, p[1], reach_lo.y, reach_hi.y),
+           cut(v.z, p[2], reach_lo.z, reach_hi.z)};
     yaw_rate_to_ = yaw_rate;
   }
 
@@ -212,7 +215,9 @@ class Flange {
 
   /// Force on the tool from the flange (N), world frame, minus the tare.
   Vec3 force() const { return {feedback_.f2[0] - tare_.x, feedback_.f2[1] - tare_.y, feedback_.f2[2] - tare_.z}; }
-  Vec3 torque() const { return {feedback_.t2[0] - tare_t_.x, feedback_.t2[1] - tare_t_.y, feedback_.t2[2] - tare_t_.z}; }
+  Vec3 torque() const {
+    return {feedback_.t2[0] - tare_t_.x, feedback_.t2[1] - tare_t_.y, feedback_.t2[2] - tare_t_.z};
+  }
   void tare() {
     tare_ = {feedback_.f2[0], feedback_.f2[1], feedback_.f2[2]};
     tare_t_ = {feedback_.t2[0], feedback_.t2[1], feedback_.t2[2]};

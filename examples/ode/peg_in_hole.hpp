@@ -151,16 +151,26 @@ class PegInHole {
     for (dBodyID b : {peg_, flange_.body()})
       if (!robot::finite_body(b)) {
         scene_.poison();
-        throw hympo::EnvironmentError("peg-in-hole: the simulated state became NaN or inf (the world is rebuilt on reset)");
+        throw hympo::EnvironmentError(
+            "peg-in-hole: the simulated state became NaN or inf (the world is rebuilt on reset)");
       }
   }
 
   hympo::VectorX observation() const {
     hympo::VectorX o(observation_dims);
     const robot::Vec3 t = tip(), v = flange_.velocity(), f = flange_.force(), tq = flange_.torque();
-    const double values[observation_dims] = {t.x, t.y, t.z, v.x / 0.07, v.y / 0.07, v.z / 0.07,
-                                             f.x / p_.force_limit, f.y / p_.force_limit, f.z / p_.force_limit,
-                                             tq.x, tq.y, tq.z};
+    const double values[observation_dims] = {t.x,
+                                             t.y,
+                                             t.z,
+                                             v.x / 0.07,
+                                             v.y / 0.07,
+                                             v.z / 0.07,
+                                             f.x / p_.force_limit,
+                                             f.y / p_.force_limit,
+                                             f.z / p_.force_limit,
+                                             tq.x,
+                                             tq.y,
+                                             tq.z};
     for (int i = 0; i < observation_dims; ++i) o(i) = static_cast<float>(values[i]);
     return o;
   }

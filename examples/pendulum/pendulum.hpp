@@ -42,8 +42,8 @@ struct Physics {
     u = std::clamp(u, -max_torque, max_torque);
     const double th = normalize(theta);
     const double cost = th * th + 0.1 * theta_dot * theta_dot + 0.001 * u * u;
-    theta_dot = std::clamp(theta_dot + (3 * g / (2 * l) * std::sin(theta) + 3.0 / (m * l * l) * u) * dt, -max_speed,
-                           max_speed);
+    theta_dot =
+        std::clamp(theta_dot + (3 * g / (2 * l) * std::sin(theta) + 3.0 / (m * l * l) * u) * dt, -max_speed, max_speed);
     theta += theta_dot * dt;
     ++t;
     hympo::TimeStep ts;
@@ -88,9 +88,7 @@ struct PendulumGears {
     return s;
   }
   hympo::TimeStep reset(hympo::Rng& rng) { return p.reset(rng); }
-  hympo::TimeStep step(const hympo::Action<action_space>& a) {
-    return p.apply(range[a.discrete[0]] * a.continuous(0));
-  }
+  hympo::TimeStep step(const hympo::Action<action_space>& a) { return p.apply(range[a.discrete[0]] * a.continuous(0)); }
 };
 
 static_assert(hympo::Environment<PendulumContinuous>);

@@ -25,8 +25,8 @@ int train(Env env, bool act_or_repeat, const hympo_examples::RunArgs& args, cons
 using Args = hympo_examples::RunArgs;
 using Opts = hympo_examples::Options;
 using Extra = hympo_examples::JsonFields;
-int train_gears(bool act_or_repeat, const Args&, const Opts&, const Extra&);       // train_gears.cpp
-int train_continuous(bool act_or_repeat, const Args&, const Opts&, const Extra&);  // train_gears.cpp
+int train_gears(bool act_or_repeat, const Args&, const Opts&, const Extra&);                 // train_gears.cpp
+int train_continuous(bool act_or_repeat, const Args&, const Opts&, const Extra&);            // train_gears.cpp
 int train_bins_small(int bins, bool act_or_repeat, const Args&, const Opts&, const Extra&);  // 3, 5, 11
 int train_bins_large(int bins, bool act_or_repeat, const Args&, const Opts&, const Extra&);  // 21, 61
 

@@ -5,6 +5,6 @@ struct NotASpace {};
 #ifdef HYMPO_SHOULD_FAIL_TO_BUILD
 using A = hympo::Action<NotASpace>;
 #else
-using A = hympo::Action<hympo::Continuous<1>>;
+using A = hympo::Action<hympo::Continuous<1> >;
 #endif
 int main() { return A::continuous_dims; }

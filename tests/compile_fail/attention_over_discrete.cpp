@@ -16,7 +16,9 @@ struct Env {
     return s;
   }
   hympo::TimeStep reset(hympo::Rng&) { return {hympo::StepType::first, 0, 1, hympo::VectorX::Zero(1)}; }
-  hympo::TimeStep step(const hympo::Action<action_space>&) { return {hympo::StepType::mid, 0, 1, hympo::VectorX::Zero(1)}; }
+  hympo::TimeStep step(const hympo::Action<action_space>&) {
+    return {hympo::StepType::mid, 0, 1, hympo::VectorX::Zero(1)};
+  }
 };
 
 int main() {

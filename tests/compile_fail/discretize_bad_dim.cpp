@@ -12,7 +12,9 @@ struct Env {
     return s;
   }
   hympo::TimeStep reset(hympo::Rng&) { return {hympo::StepType::first, 0, 1, hympo::VectorX::Zero(1)}; }
-  hympo::TimeStep step(const hympo::Action<action_space>&) { return {hympo::StepType::mid, 0, 1, hympo::VectorX::Zero(1)}; }
+  hympo::TimeStep step(const hympo::Action<action_space>&) {
+    return {hympo::StepType::mid, 0, 1, hympo::VectorX::Zero(1)};
+  }
 };
 
 #ifdef HYMPO_SHOULD_FAIL_TO_BUILD

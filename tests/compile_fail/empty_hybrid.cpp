@@ -4,6 +4,6 @@
 #ifdef HYMPO_SHOULD_FAIL_TO_BUILD
 using Space = hympo::HybridSpace<>;
 #else
-using Space = hympo::HybridSpace<hympo::Categorical<2>>;
+using Space = hympo::HybridSpace<hympo::Categorical<2> >;
 #endif
 int main() { return Space::discrete_dims; }

@@ -4,6 +4,6 @@
 #ifdef HYMPO_SHOULD_FAIL_TO_BUILD
 using Space = hympo::HybridSpace<hympo::Continuous<2>, int>;
 #else
-using Space = hympo::HybridSpace<hympo::Continuous<2>, hympo::HybridSpace<hympo::Categorical<3>>>;
+using Space = hympo::HybridSpace<hympo::Continuous<2>, hympo::HybridSpace<hympo::Categorical<3> > >;
 #endif
 int main() { return Space::continuous_dims + Space::discrete_dims; }

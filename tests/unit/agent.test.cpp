@@ -108,7 +108,8 @@ TEST_CASE("A callback returning true stops training - hooks are optional", "[age
     }
     void on_end(const RunStatus&) { ++ends; }
   } statuses;
-  struct Nothing {} nothing;
+  struct Nothing {
+  } nothing;
   const TrainResult r = agent.train(env, 100000, stop, episodes, nothing, statuses);
   CHECK(r.stopped_by_callback);
   CHECK(r.learner_steps == 10);

@@ -98,12 +98,14 @@ TEST_CASE("Resume is exact: train(N), save, load, train(M) equals train(N + M)",
   REQUIRE(rest.evals.size() == 4);
   for (int i = 0; i < 4; ++i) {
     CHECK(rest.evals[static_cast<std::size_t>(i)].env_steps == full.evals[static_cast<std::size_t>(i + 4)].env_steps);
-    CHECK(rest.evals[static_cast<std::size_t>(i)].mean_return == full.evals[static_cast<std::size_t>(i + 4)].mean_return);
+    CHECK(rest.evals[static_cast<std::size_t>(i)].mean_return ==
+          full.evals[static_cast<std::size_t>(i + 4)].mean_return);
   }
   fs::remove_all(dir);
 }
 
-TEST_CASE("checkpoint_every writes at episode ends - resuming the last one finishes the run identically", "[checkpoint]") {
+TEST_CASE("checkpoint_every writes at episode ends - resuming the last one finishes the run identically",
+          "[checkpoint]") {
   const fs::path dir = temp_dir(), file = dir / "periodic.hympo";
   TrainOptions o = toy::quiet();
   o.checkpoint_every = 150;
@@ -159,7 +161,8 @@ TEST_CASE("Bad checkpoint files fail with an error that says what is wrong", "[c
   fs::remove_all(dir);
 }
 
-TEST_CASE("A checkpoint of the previous format (version 1, hympo 0.1) fails with a clear version error", "[checkpoint]") {
+TEST_CASE("A checkpoint of the previous format (version 1, hympo 0.1) fails with a clear version error",
+          "[checkpoint]") {
   // tests/data/pendulum_v1.hympo: written by hympo_pendulum at 12963dc (--steps 400 --config
   // tests/data/pendulum_tiny.json --checkpoint-every 200).
   const std::string path = std::string(HYMPO_TEST_DATA) + "/pendulum_v1.hympo";
@@ -188,7 +191,8 @@ TEST_CASE("A failed save leaves the previous checkpoint intact and no temporary 
   CHECK_THROWS_WITH(a.save(blocker.string()), Catch::Contains("rename"));
   CHECK(fs::is_directory(blocker / "x"));
   CHECK_THROWS_AS(a.save((dir / "no" / "such" / "dir.hympo").string()), IoError);
-  for (const auto& e : fs::directory_iterator(dir)) CHECK(e.path().filename().string().find(".tmp.") == std::string::npos);
+  for (const auto& e : fs::directory_iterator(dir))
+    CHECK(e.path().filename().string().find(".tmp.") == std::string::npos);
   CHECK(slurp(file) == before);
   fs::remove_all(dir);
 }

@@ -61,8 +61,10 @@ TEST_CASE("Adam on the temperature dual finds the minimiser of g and KL(q||pi) ~
   const double phi = (std::sqrt(5.0) - 1) / 2;
   for (int i = 0; i < 200; ++i) {
     const double a = hi - phi * (hi - lo), b = lo + phi * (hi - lo);
-    if (dual(q, states, n, std::exp(a), eps) < dual(q, states, n, std::exp(b), eps)) hi = b;
-    else lo = a;
+    if (dual(q, states, n, std::exp(a), eps) < dual(q, states, n, std::exp(b), eps))
+      hi = b;
+    else
+      lo = a;
   }
   const double eta_star = std::exp(0.5 * (lo + hi));
   // hympo's parameterisation and optimiser: softplus(raw) + 1e-8, Adam 1e-2, many steps.

@@ -71,7 +71,7 @@ TEST_CASE("Gaussian KL closed forms agree with Monte-Carlo estimates", "[gaussia
     const double se = std::sqrt((d.array() - mean).square().sum() / (n - 1) / n);
     return std::pair{mean, se};
   };
-  const auto [m_mean, se_mean] = mc_kl(mu, so);  // mean part: sigma fixed at sigma_old
+  const auto [m_mean, se_mean] = mc_kl(mu, so);   // mean part: sigma fixed at sigma_old
   const auto [m_std, se_std] = mc_kl(mu_old, s);  // std part: mu fixed at mu_old
   const auto [m_full, se_full] = mc_kl(mu, s);
   CHECK(std::abs(m_mean - klm(0, 0)) < 5 * se_mean);
@@ -98,7 +98,8 @@ TEST_CASE("Gaussian entropy matches -E[log p] by Monte Carlo", "[gaussian]") {
 }
 
 TEST_CASE("softplus, its inverse and sigmoid are consistent", "[gaussian]") {
-  for (double y : {1e-4, 0.1, 1.0, 5.0, 30.0}) CHECK_THAT(gaussian::softplus(gaussian::softplus_inverse(y)), tol::near(y, 1e-10));
+  for (double y : {1e-4, 0.1, 1.0, 5.0, 30.0})
+    CHECK_THAT(gaussian::softplus(gaussian::softplus_inverse(y)), tol::near(y, 1e-10));
   for (double x : {-30.0, -2.0, 0.0, 3.0, 25.0}) {
     const double h = 1e-6;
     const double fd = (gaussian::softplus(x + h) - gaussian::softplus(x - h)) / (2 * h);

@@ -9,7 +9,7 @@ TEMPLATE_TEST_CASE("gemm accumulates op(A) op(B) for every transpose combination
   using M = MatrixXT<TestType>;
   nn::GemmWorkspace<TestType> ws;
   for (auto [m, n, k] : {std::tuple{3, 4, 5}, std::tuple{64, 300, 70}, std::tuple{1, 513, 257}, std::tuple{129, 2, 1},
-                            std::tuple{77, 1, 33}, std::tuple{1, 1, 9}, std::tuple{1, 40, 1}}) {
+                         std::tuple{77, 1, 33}, std::tuple{1, 1, 9}, std::tuple{1, 40, 1}}) {
     const M a = M::Random(m, k), at = a.transpose(), b = M::Random(k, n), bt = b.transpose();
     const M c0 = M::Random(m, n);
     const M want = c0 + TestType(0.5) * (a * b);
@@ -52,15 +52,15 @@ TEST_CASE("matrix-vector products (m or n = 1) on strided rows and blocks", "[ge
   using M = MatrixXT<double>;
   nn::GemmWorkspace<double> ws;
   const M big = M::Random(5, 30);
-  const auto row = big.row(2);          // 1 x 30 with stride 5 between elements
+  const auto row = big.row(2);  // 1 x 30 with stride 5 between elements
   const M w = M::Random(30, 8);
   M c = M::Random(1, 8);
   const M want = c + row * w;
-  auto rb = big.middleRows(2, 1);       // the same row as a block with an outer stride
+  auto rb = big.middleRows(2, 1);  // the same row as a block with an outer stride
   nn::gemm(c, rb, false, w, false, 1.0, ws);
   CHECK((c - want).cwiseAbs().maxCoeff() < 1e-12);
   M out = M::Zero(12, 20);
-  auto col = out.block(0, 3, 12, 1);    // a column of a bigger matrix
+  auto col = out.block(0, 3, 12, 1);  // a column of a bigger matrix
   const M a = M::Random(12, 30);
   nn::gemm(col, a, false, big.row(1).transpose().eval(), false, 2.0, ws);
   CHECK((out.col(3) - 2.0 * a * big.row(1).transpose()).cwiseAbs().maxCoeff() < 1e-12);

@@ -28,8 +28,8 @@ namespace {
 struct ToyRobot {
   struct Log {
     std::mutex m;
-    std::vector<double> commands;        // every command written
-    std::vector<int> after_stop;         // commands written while stopped
+    std::vector<double> commands;  // every command written
+    std::vector<int> after_stop;   // commands written while stopped
     std::atomic<int> stops{0};
     std::atomic<bool> stopped{true};
   };
@@ -38,11 +38,11 @@ struct ToyRobot {
   std::uint64_t seq = 0;
   int step = 0;
   // Faults.
-  int drop_replies = 0;             // the next N reads time out (a reply is lost), the command still applies
-  int nan_at = -1;                  // sensors NaN from this step
-  int force_spike_at = -1;          // contact force 100 N at this step
-  bool stall = false;               // no reply to anything (reads and resets time out)
-  bool stale_replies = false;       // replies repeat the last sequence number (a frozen sensor)
+  int drop_replies = 0;                // the next N reads time out (a reply is lost), the command still applies
+  int nan_at = -1;                     // sensors NaN from this step
+  int force_spike_at = -1;             // contact force 100 N at this step
+  bool stall = false;                  // no reply to anything (reads and resets time out)
+  bool stale_replies = false;          // replies repeat the last sequence number (a frozen sensor)
   std::chrono::microseconds delay{0};  // every reply arrives this late
 
   Index sensor_dims() const { return 3; }
@@ -340,7 +340,7 @@ TEST_CASE("The watchdog stops the robot when the loop stalls - the next step abo
   env.reset(rng);
   env.step(push(0.3f));
   std::this_thread::sleep_for(300ms);  // a learner hogging the actor
-  CHECK(env.adapter().log->stopped);  // stopped by the watchdog's thread already
+  CHECK(env.adapter().log->stopped);   // stopped by the watchdog's thread already
   const std::size_t before = env.adapter().log->commands.size();
   CHECK_THAT(abort_message(env, 1), Catch::Contains("watchdog"));
   CHECK(env.adapter().log->commands.size() == before);  // nothing written after the stop

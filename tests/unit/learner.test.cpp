@@ -48,7 +48,8 @@ struct Bandit {
     return m;
   }
   Bandit(std::function<double(const Action<Space>&)> r, std::uint64_t seed)
-      : reward(std::move(r)), learner(spec(), mpo(), PolicyConfig{.hidden = {32, 32}}, QConfig{.hidden = {64, 64}}, seed) {}
+      : reward(std::move(r)),
+        learner(spec(), mpo(), PolicyConfig{.hidden = {32, 32}}, QConfig{.hidden = {64, 64}}, seed) {}
 
   UpdateStats step(Index B = 64) {
     batch.resize(1, B, 1);

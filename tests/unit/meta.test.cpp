@@ -5,8 +5,8 @@
 
 #include <type_traits>
 
-#include "toy_envs.hpp"
 #include "tolerance.hpp"
+#include "toy_envs.hpp"
 
 using namespace hympo;
 
@@ -147,7 +147,7 @@ TEST_CASE("ActOrRepeat: repeat resends the applied action, which is appended to 
   CHECK(s[0].first == "repeat_rate");
   CHECK_THAT(s[0].second, tol::near(2.0 / 3.0));
   CHECK(s[1].second == 1);  // decisions
-  env.reset(rng);  // until the new episode takes a step, the figures are the finished episode's
+  env.reset(rng);           // until the new episode takes a step, the figures are the finished episode's
   CHECK_THAT(env.episode_stats()[0].second, tol::near(2.0 / 3.0));
   a.discrete = {1, Env::act};
   env.step(a);

@@ -8,19 +8,19 @@
 #include <stdexcept>
 
 #define EIGEN_RUNTIME_NO_MALLOC
-#define eigen_assert(x)                                                      \
-  do {                                                                       \
-    if (!(x)) throw std::runtime_error("Eigen assertion failed: " #x);       \
+#define eigen_assert(x)                                                \
+  do {                                                                 \
+    if (!(x)) throw std::runtime_error("Eigen assertion failed: " #x); \
   } while (false)
 
 #include <catch2/catch.hpp>
 
+#include <hympo/agent/agent.hpp>
 #include <hympo/distributions/hybrid.hpp>
+#include <hympo/mpo/learner.hpp>
 #include <hympo/networks/policy_network.hpp>
 #include <hympo/networks/q_network.hpp>
 #include <hympo/nn/adam.hpp>
-#include <hympo/mpo/learner.hpp>
-#include <hympo/agent/agent.hpp>
 
 #include "toy_envs.hpp"
 

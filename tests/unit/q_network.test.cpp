@@ -16,7 +16,8 @@ ActionBatch<Sp, double> random_actions(Index m, Rng& rng) {
   for (Index c = 0; c < m; ++c) {
     for (Index i = 0; i < Sp::continuous_dims; ++i) a.continuous(i, c) = rng.uniform(-1, 1);
     for (std::size_t j = 0; j < Sp::choices.size(); ++j)
-      a.discrete(static_cast<Index>(j), c) = static_cast<int>(rng.uniform_int(static_cast<std::uint64_t>(Sp::choices[j])));
+      a.discrete(static_cast<Index>(j), c) =
+          static_cast<int>(rng.uniform_int(static_cast<std::uint64_t>(Sp::choices[j])));
   }
   return a;
 }

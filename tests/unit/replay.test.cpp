@@ -51,7 +51,7 @@ TEST_CASE("Sequences stay inside one episode and carry the right transitions", "
   for (Index i = 0; i < 500; ++i) {
     const float ep = b.observations(0, i), t0 = b.observations(1, i);
     for (Index t = 0; t <= 4; ++t) {
-      CHECK(b.observations(0, t * 500 + i) == ep);            // same episode throughout
+      CHECK(b.observations(0, t * 500 + i) == ep);  // same episode throughout
       CHECK(b.observations(1, t * 500 + i) == t0 + static_cast<float>(t));
     }
     for (Index t = 0; t < 4; ++t) {
@@ -99,7 +99,8 @@ TEST_CASE("Eviction in the ring keeps the valid-sequence count exact", "[replay]
 
 TEST_CASE("Storage is flat and per observation slot", "[replay]") {
   // 2,000,000 transitions with a 40-float observation (the paper's replay) fit in 1 GiB.
-  const double bytes = static_cast<double>(SequenceReplay<HybridSpace<Continuous<4>, Categorical<2>>>::bytes_per_slot(40));
+  const double bytes =
+      static_cast<double>(SequenceReplay<HybridSpace<Continuous<4>, Categorical<2>>>::bytes_per_slot(40));
   CHECK(bytes * 2e6 < 1024.0 * 1024 * 1024);
   CHECK_THROWS_AS(SequenceReplay<Space>(2, 3, 3), ConfigError);
   SequenceReplay<Space> r(2, 10, 2);

@@ -50,8 +50,8 @@ class Actor {
 
   /// What one call of step() did.
   struct Outcome {
-    bool stepped = false;       ///< an env step was taken and stored (false: the episode was aborted)
-    bool episode_ended = false; ///< that step ended the episode; `episode` describes it
+    bool stepped = false;        ///< an env step was taken and stored (false: the episode was aborted)
+    bool episode_ended = false;  ///< that step ended the episode; `episode` describes it
     EpisodeInfo episode{};
   };
 

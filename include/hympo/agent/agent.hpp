@@ -165,8 +165,10 @@ class Agent {
     TrainResult r;
     LoopContext<Env> loop(c_, eval_env, env_steps, r);
     auto run = [&](auto&... all) {
-      if (o.threaded) train_threaded(c_, env, loop, env_steps, r, all...);
-      else train_single(c_, env, loop, r, all...);
+      if (o.threaded)
+        train_threaded(c_, env, loop, env_steps, r, all...);
+      else
+        train_single(c_, env, loop, r, all...);
       loop.finish(all...);
     };
     OptionalCallback<ProgressLine> pl{progress ? &*progress : nullptr};

@@ -31,7 +31,8 @@ namespace hympo {
 namespace agent_detail {
 template <class C, class A>
 bool dispatch_result(C&& call, const A&) {
-  if constexpr (std::is_convertible_v<decltype(call()), bool>) return static_cast<bool>(call());
+  if constexpr (std::is_convertible_v<decltype(call()), bool>)
+    return static_cast<bool>(call());
   else {
     call();
     return false;
@@ -44,7 +45,8 @@ template <class... C>
 bool notify_episode(const EpisodeInfo& e, C&... cbs) {
   bool stop = false;
   auto one = [&](auto& c) {
-    if constexpr (requires { c.on_episode(e); }) stop = agent_detail::dispatch_result([&] { return c.on_episode(e); }, e) || stop;
+    if constexpr (requires { c.on_episode(e); })
+      stop = agent_detail::dispatch_result([&] { return c.on_episode(e); }, e) || stop;
   };
   (one(cbs), ...);
   return stop;
@@ -53,7 +55,8 @@ template <class... C>
 bool notify_update(const mpo::UpdateStats& s, C&... cbs) {
   bool stop = false;
   auto one = [&](auto& c) {
-    if constexpr (requires { c.on_update(s); }) stop = agent_detail::dispatch_result([&] { return c.on_update(s); }, s) || stop;
+    if constexpr (requires { c.on_update(s); })
+      stop = agent_detail::dispatch_result([&] { return c.on_update(s); }, s) || stop;
   };
   (one(cbs), ...);
   return stop;
@@ -62,7 +65,8 @@ template <class... C>
 bool notify_eval(const EvalInfo& e, C&... cbs) {
   bool stop = false;
   auto one = [&](auto& c) {
-    if constexpr (requires { c.on_eval(e); }) stop = agent_detail::dispatch_result([&] { return c.on_eval(e); }, e) || stop;
+    if constexpr (requires { c.on_eval(e); })
+      stop = agent_detail::dispatch_result([&] { return c.on_eval(e); }, e) || stop;
   };
   (one(cbs), ...);
   return stop;
@@ -71,7 +75,8 @@ template <class... C>
 bool notify_status(const RunStatus& s, C&... cbs) {
   bool stop = false;
   auto one = [&](auto& c) {
-    if constexpr (requires { c.on_status(s); }) stop = agent_detail::dispatch_result([&] { return c.on_status(s); }, s) || stop;
+    if constexpr (requires { c.on_status(s); })
+      stop = agent_detail::dispatch_result([&] { return c.on_status(s); }, s) || stop;
   };
   (one(cbs), ...);
   return stop;
@@ -88,18 +93,15 @@ void notify_end(const RunStatus& s, C&... cbs) {
 template <class T>
 struct OptionalCallback {
   T* p = nullptr;
-  void on_status(const RunStatus& s)
-    requires requires(T& t) { t.on_status(s); }
+  void on_status(const RunStatus& s) requires requires(T& t) { t.on_status(s); }
   {
     if (p) p->on_status(s);
   }
-  void on_eval(const EvalInfo& e)
-    requires requires(T& t) { t.on_eval(e); }
+  void on_eval(const EvalInfo& e) requires requires(T& t) { t.on_eval(e); }
   {
     if (p) p->on_eval(e);
   }
-  void on_end(const RunStatus& s)
-    requires requires(T& t) { t.on_end(s); }
+  void on_end(const RunStatus& s) requires requires(T& t) { t.on_end(s); }
   {
     if (p) p->on_end(s);
   }
@@ -170,8 +172,9 @@ class CsvCurve {
   void row(const RunStatus& s, double eval_return) {
     const auto& t = s.last_stats;
     f_ << s.env_steps << ',' << s.learner_steps << ',' << s.episodes << ',' << s.wall_s << ',' << s.train_return << ','
-       << eval_return << ',' << t.critic_loss << ',' << t.temperature << ',' << t.kl_q_rel << ',' << t.kl_mean_rel << ','
-       << t.kl_std_rel << ',' << t.kl_discrete_rel << ',' << t.std_min << ',' << t.std_max << ',' << t.q_mean << '\n';
+       << eval_return << ',' << t.critic_loss << ',' << t.temperature << ',' << t.kl_q_rel << ',' << t.kl_mean_rel
+       << ',' << t.kl_std_rel << ',' << t.kl_discrete_rel << ',' << t.std_min << ',' << t.std_max << ',' << t.q_mean
+       << '\n';
     flush();
   }
   void flush() {

@@ -72,8 +72,9 @@ AgentCore<Env> load_checkpoint(std::string_view bytes, const std::string& name) 
     r.fail(std::string("holds an invalid configuration: ") + e.what());
   }
   const double obs = static_cast<double>(spec.observation_dims);
-  r.need(sizeof(S) * (io::mlp_weight_count(obs, cfg.policy.hidden, static_cast<double>(PolicyNetwork<Space, S>::head_rows)) +
-                      io::mlp_weight_count(obs + Space::continuous_dims + Space::logits_dims, cfg.critic.hidden, 1.0)),
+  r.need(sizeof(S) *
+             (io::mlp_weight_count(obs, cfg.policy.hidden, static_cast<double>(PolicyNetwork<Space, S>::head_rows)) +
+              io::mlp_weight_count(obs + Space::continuous_dims + Space::logits_dims, cfg.critic.hidden, 1.0)),
          "the networks' parameters");
   AgentCore<Env> a = [&] {
     try {

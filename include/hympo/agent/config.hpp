@@ -24,9 +24,9 @@
 namespace hympo {
 
 struct ReplayConfig {
-  Index capacity = 2'000'000;      ///< transitions (paper: 2,000,000)
-  Index sequence_length = 6;       ///< T transitions per sampled sequence (Retrace horizon)
-  double max_transition_use = 500; ///< cap on sampled transitions per inserted one (paper: 500; 0 = no cap)
+  Index capacity = 2'000'000;       ///< transitions (paper: 2,000,000)
+  Index sequence_length = 6;        ///< T transitions per sampled sequence (Retrace horizon)
+  double max_transition_use = 500;  ///< cap on sampled transitions per inserted one (paper: 500; 0 = no cap)
 };
 
 struct AgentConfig {
@@ -34,9 +34,9 @@ struct AgentConfig {
   PolicyConfig policy{};
   QConfig critic{};
   ReplayConfig replay{};
-  Index batch_size = 512;            ///< sequences per learner step (512 x T=6 = the paper's 3072 transitions)
-  std::int64_t warmup_steps = 10'000;  ///< env steps before the first learner step
-  double updates_per_step = 1.0;     ///< learner steps per env step after warm-up (may be fractional)
+  Index batch_size = 512;                ///< sequences per learner step (512 x T=6 = the paper's 3072 transitions)
+  std::int64_t warmup_steps = 10'000;    ///< env steps before the first learner step
+  double updates_per_step = 1.0;         ///< learner steps per env step after warm-up (may be fractional)
   std::int64_t actor_update_period = 1;  ///< learner steps between refreshes of the acting policy
 
   /// The CPU preset for small tasks (pendulum-sized): 64x64 networks, 64 sequences of 5, looser
@@ -84,7 +84,8 @@ struct AgentConfig {
       fail("replay.capacity", static_cast<double>(replay.capacity), "[replay.sequence_length + 1, 2^40]");
     if (!(replay.max_transition_use >= 0 && std::isfinite(replay.max_transition_use)))
       fail("replay.max_transition_use", replay.max_transition_use, "[0, inf) (0: no cap)");
-    if (batch_size < 1 || batch_size > (Index{1} << 24)) fail("batch_size", static_cast<double>(batch_size), "[1, 2^24]");
+    if (batch_size < 1 || batch_size > (Index{1} << 24))
+      fail("batch_size", static_cast<double>(batch_size), "[1, 2^24]");
     if (warmup_steps < 0) fail("warmup_steps", static_cast<double>(warmup_steps), ">= 0");
     if (!(updates_per_step > 0 && updates_per_step <= 1000)) fail("updates_per_step", updates_per_step, "(0, 1000]");
     if (actor_update_period < 1) fail("actor_update_period", static_cast<double>(actor_update_period), ">= 1");
@@ -94,7 +95,7 @@ struct AgentConfig {
 /// Calls v(name, field) for every AgentConfig field, in the checkpoint's order; names are
 /// dotted paths ("mpo.epsilon", "policy.hidden", "batch_size").
 template <class C, class V>
-  requires std::is_same_v<std::remove_const_t<C>, AgentConfig>
+requires std::is_same_v<std::remove_const_t<C>, AgentConfig>
 void visit_fields(C& c, V&& v) {
   auto adam = [&](const std::string& p, auto& a) {
     v(p + ".learning_rate", a.learning_rate);
@@ -150,7 +151,8 @@ inline AgentConfig get_config(Reader& r) {
   AgentConfig c;
   visit_fields(c, [&](const std::string& name, auto& x) {
     const std::string got = r.str("configuration field name", 256);
-    if (got != name) r.fail("configuration field \"" + got + "\" where \"" + name + "\" was expected (another hympo version?)");
+    if (got != name)
+      r.fail("configuration field \"" + got + "\" where \"" + name + "\" was expected (another hympo version?)");
     detail::get_value(r, x, name.c_str());
   });
   return c;

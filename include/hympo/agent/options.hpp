@@ -15,13 +15,13 @@
 namespace hympo {
 
 struct TrainOptions {
-  std::int64_t eval_every = 0;   ///< evaluate at every multiple of this many env steps (0: never)
-  int eval_episodes = 10;        ///< episodes per periodic evaluation
-  bool threaded = false;         ///< actor thread + learner thread (else one deterministic thread)
+  std::int64_t eval_every = 0;  ///< evaluate at every multiple of this many env steps (0: never)
+  int eval_episodes = 10;       ///< episodes per periodic evaluation
+  bool threaded = false;        ///< actor thread + learner thread (else one deterministic thread)
   /// Threaded mode: the actor waits while it is more than this many env steps ahead of the
   /// learner (at updates_per_step learner steps per env step after warm-up).
   std::int64_t actor_lead = 64;
-  double progress_seconds = 2.0; ///< seconds between progress lines on stderr (0: silent)
+  double progress_seconds = 2.0;  ///< seconds between progress lines on stderr (0: silent)
   /// The learning curve (one row per evaluation and at the end of train()); empty: none. A
   /// new agent starts the file; an agent that has trained before (a second train() call, a
   /// resumed run) appends to it.
@@ -41,8 +41,10 @@ struct TrainOptions {
     if (eval_every < 0) fail("eval_every", static_cast<double>(eval_every), ">= 0 (0: no periodic evaluation)");
     if (actor_lead < 1) fail("actor_lead", static_cast<double>(actor_lead), ">= 1");
     if (eval_episodes < 1) fail("eval_episodes", eval_episodes, ">= 1");
-    if (!(progress_seconds >= 0 && std::isfinite(progress_seconds))) fail("progress_seconds", progress_seconds, ">= 0 (0: silent)");
-    if (checkpoint_every < 0) fail("checkpoint_every", static_cast<double>(checkpoint_every), ">= 0 (0: no checkpoints)");
+    if (!(progress_seconds >= 0 && std::isfinite(progress_seconds)))
+      fail("progress_seconds", progress_seconds, ">= 0 (0: silent)");
+    if (checkpoint_every < 0)
+      fail("checkpoint_every", static_cast<double>(checkpoint_every), ">= 0 (0: no checkpoints)");
     if (checkpoint_every > 0 && checkpoint_path.empty())
       throw ConfigError(p + ".checkpoint_path is empty while checkpoint_every = " + std::to_string(checkpoint_every));
   }
@@ -51,7 +53,7 @@ struct TrainOptions {
 /// Calls v(name, field) for the options a configuration file may set (the paths and the
 /// checkpoint cadence come from a program's flags).
 template <class O, class V>
-  requires std::is_same_v<std::remove_const_t<O>, TrainOptions>
+requires std::is_same_v<std::remove_const_t<O>, TrainOptions>
 void visit_fields(O& o, V&& v) {
   v(std::string("eval_every"), o.eval_every);
   v(std::string("eval_episodes"), o.eval_episodes);

@@ -13,9 +13,9 @@
 /// Pacing (acme's SampleToInsertRatio): updates_per_step learner steps per env step taken in
 /// this call after warm-up, as in the single-thread loop. The learner waits when it would get
 /// ahead of that ratio; the actor waits when it is more than TrainOptions::actor_lead env
-/// steps ahead of the learner, so the acting policy stays close to the learner's. Every exit (the actor finishing or failing, the
-/// learner, an evaluation or a callback throwing) stops and joins the actor thread before
-/// train() returns or rethrows.
+/// steps ahead of the learner, so the acting policy stays close to the learner's. Every exit (the actor finishing or
+/// failing, the learner, an evaluation or a callback throwing) stops and joins the actor thread before train() returns
+/// or rethrows.
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
@@ -40,10 +40,10 @@ struct Shared {
   std::condition_variable cv;
   std::atomic<bool> stop{false};
   bool actor_done = false, checkpoint_wanted = false;
-  std::int64_t steps = 0;              // the actor's total env steps
-  std::vector<EpisodeInfo> finished;   // handed to the learner thread
-  std::int64_t published = 0;          // policy snapshot version
-  std::int64_t learner_steps = 0;      // the learner's total, published after each step
+  std::int64_t steps = 0;             // the actor's total env steps
+  std::vector<EpisodeInfo> finished;  // handed to the learner thread
+  std::int64_t published = 0;         // policy snapshot version
+  std::int64_t learner_steps = 0;     // the learner's total, published after each step
   std::exception_ptr actor_error;
 };
 
@@ -90,7 +90,8 @@ void train_threaded(AgentCore<Env>& a, Env& env, LoopContext<Env>& loop, std::in
   // the learner owes more than `actor_lead` and can pay: it never waits on a learner that
   // cannot learn, so neither side blocks the other for ever.
   auto owed = [&] {
-    return a.cfg.updates_per_step * static_cast<double>(sh.steps - e0) - static_cast<double>(sh.learner_steps - learner0);
+    return a.cfg.updates_per_step * static_cast<double>(sh.steps - e0) -
+           static_cast<double>(sh.learner_steps - learner0);
   };
   auto learnable = [&] {
     return sh.steps >= a.cfg.warmup_steps && a.replay.sequences() > 0 && a.limiter.can_sample(a.per_step());

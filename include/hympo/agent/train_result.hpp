@@ -24,9 +24,9 @@ struct EpisodeInfo {
 };
 
 struct EvalInfo {
-  std::int64_t env_steps = 0;      ///< the agent's total env steps at the evaluation
+  std::int64_t env_steps = 0;  ///< the agent's total env steps at the evaluation
   std::int64_t learner_steps = 0;
-  double wall_s = 0;               ///< since the start of this train() call
+  double wall_s = 0;  ///< since the start of this train() call
   double mean_return = 0;
 };
 
@@ -37,23 +37,23 @@ struct RunStatus {
   std::int64_t call_target = 0;     ///< this train() call's env_steps argument
   std::int64_t learner_steps = 0;   ///< the learner's total
   std::int64_t call_learner_steps = 0;
-  std::int64_t episodes = 0;        ///< the agent's total
-  double wall_s = 0;                ///< since the start of this call
+  std::int64_t episodes = 0;  ///< the agent's total
+  double wall_s = 0;          ///< since the start of this call
   double train_return = std::numeric_limits<double>::quiet_NaN();
   double eval_return = std::numeric_limits<double>::quiet_NaN();
   mpo::UpdateStats last_stats{};
 };
 
 struct TrainResult {
-  std::int64_t env_steps = 0;      ///< this call's
-  std::int64_t learner_steps = 0;  ///< the learner's total
-  std::int64_t episodes = 0;       ///< this call's
+  std::int64_t env_steps = 0;        ///< this call's
+  std::int64_t learner_steps = 0;    ///< the learner's total
+  std::int64_t episodes = 0;         ///< this call's
   std::int64_t total_env_steps = 0;  ///< the agent's, resumed runs included
   std::int64_t total_episodes = 0;   ///< the agent's, resumed runs included
   double wall_s = 0;
   double train_return = std::numeric_limits<double>::quiet_NaN();  ///< mean of the agent's last 10 episodes
   double eval_return = std::numeric_limits<double>::quiet_NaN();   ///< the latest periodic evaluation
-  std::vector<EvalInfo> evals;  ///< this call's periodic evaluations
+  std::vector<EvalInfo> evals;                                     ///< this call's periodic evaluations
   mpo::UpdateStats last_stats{};
   bool stopped_by_callback = false;
   /// Episodes ended by EpisodeAborted (a robot's safety stop, a timeout): their last good

@@ -62,8 +62,8 @@ namespace detail {
 /// Throws DimensionError("<where>: <what> has <got>, expected <want>") when got != want.
 inline void check_dim(const char* where, const char* what, long got, long want) {
   if (got != want) {
-    throw DimensionError(std::string(where) + ": " + what + " has " + std::to_string(got) +
-                         ", expected " + std::to_string(want));
+    throw DimensionError(std::string(where) + ": " + what + " has " + std::to_string(got) + ", expected " +
+                         std::to_string(want));
   }
 }
 }  // namespace detail

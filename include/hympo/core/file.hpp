@@ -39,9 +39,7 @@ inline constexpr std::uint32_t kByteOrderMark = 0x01020304u;
 inline constexpr std::size_t kHeaderBytes = 40;
 
 enum class Kind : std::uint32_t { checkpoint = 1, policy = 2 };
-inline const char* kind_name(std::uint32_t k) {
-  return k == 1 ? "checkpoint" : k == 2 ? "policy" : "unknown";
-}
+inline const char* kind_name(std::uint32_t k) { return k == 1 ? "checkpoint" : k == 2 ? "policy" : "unknown"; }
 /// Each kind has its own format version. Checkpoints: 1 = hympo 0.1 up to 12963dc; 2 = the run
 /// state (episode count, the last returns, the update budget) and the learned configuration
 /// only (the run options are not stored). Policy files: 1.
@@ -77,7 +75,8 @@ inline std::string_view unseal(std::string_view file, Kind kind, const std::stri
   if (file.size() < kHeaderBytes)
     throw CheckpointError(ctx + ": " + std::to_string(file.size()) + " bytes, shorter than the " +
                           std::to_string(kHeaderBytes) + "-byte header (truncated or not a hympo file)");
-  if (std::memcmp(file.data(), kMagic, sizeof kMagic) != 0) throw CheckpointError(ctx + ": not a hympo file (bad magic)");
+  if (std::memcmp(file.data(), kMagic, sizeof kMagic) != 0)
+    throw CheckpointError(ctx + ": not a hympo file (bad magic)");
   Reader r(file.substr(8, kHeaderBytes - 8), ctx);
   const auto version = r.get<std::uint32_t>("version");
   const auto k = r.get<std::uint32_t>("kind");
@@ -87,7 +86,8 @@ inline std::string_view unseal(std::string_view file, Kind kind, const std::stri
   const auto sum = r.get<std::uint64_t>("checksum");
   if (bom != kByteOrderMark) throw CheckpointError(ctx + ": written on a machine of the other byte order");
   if (k != static_cast<std::uint32_t>(kind))
-    throw CheckpointError(ctx + ": is a " + kind_name(k) + " file, expected a " + kind_name(static_cast<std::uint32_t>(kind)) + " file");
+    throw CheckpointError(ctx + ": is a " + kind_name(k) + " file, expected a " +
+                          kind_name(static_cast<std::uint32_t>(kind)) + " file");
   if (version != format_version(kind))
     throw CheckpointError(ctx + ": " + kind_name(k) + " format version " + std::to_string(version) +
                           ", this hympo reads version " + std::to_string(format_version(kind)) +
@@ -95,8 +95,8 @@ inline std::string_view unseal(std::string_view file, Kind kind, const std::stri
                                ? " (a checkpoint of an older hympo: train anew, or resume with the hympo that wrote it)"
                                : ""));
   if (size != file.size() - kHeaderBytes)
-    throw CheckpointError(ctx + ": payload of " + std::to_string(file.size() - kHeaderBytes) + " bytes, the header says " +
-                          std::to_string(size) + " (truncated or appended to)");
+    throw CheckpointError(ctx + ": payload of " + std::to_string(file.size() - kHeaderBytes) +
+                          " bytes, the header says " + std::to_string(size) + " (truncated or appended to)");
   const std::string_view payload = file.substr(kHeaderBytes);
   if (fnv1a64(payload.data(), payload.size()) != sum) throw CheckpointError(ctx + ": checksum mismatch (corrupt file)");
   return payload;

@@ -11,8 +11,8 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <limits>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <string_view>
@@ -54,10 +54,8 @@ inline std::uint64_t fnv1a64(const char* data, std::size_t n, std::uint64_t h = 
 class Writer {
  public:
   template <class T>
-    requires std::is_trivially_copyable_v<T>
-  void put(const T& v) {
-    bytes(&v, sizeof(T));
-  }
+  requires std::is_trivially_copyable_v<T>
+  void put(const T& v) { bytes(&v, sizeof(T)); }
   void bytes(const void* p, std::size_t n) {
     if (n > 0) buf_.append(static_cast<const char*>(p), n);
   }
@@ -89,8 +87,7 @@ class Reader {
   Reader(std::string_view data, std::string context) : d_(data), ctx_(std::move(context)) {}
 
   template <class T>
-    requires std::is_trivially_copyable_v<T>
-  T get(const char* field) {
+  requires std::is_trivially_copyable_v<T> T get(const char* field) {
     T v;
     bytes(&v, sizeof(T), field);
     return v;
@@ -103,7 +100,8 @@ class Reader {
   }
   std::string str(const char* field, std::size_t max_len = 1 << 20) {
     const auto n = get<std::uint64_t>(field);
-    if (n > max_len || n > d_.size() - pos_) fail(std::string(field) + " has an impossible length " + std::to_string(n));
+    if (n > max_len || n > d_.size() - pos_)
+      fail(std::string(field) + " has an impossible length " + std::to_string(n));
     std::string s(d_.data() + pos_, static_cast<std::size_t>(n));
     pos_ += static_cast<std::size_t>(n);
     return s;
@@ -115,7 +113,9 @@ class Reader {
     using T = typename M::Scalar;
     const auto rows = get<std::int64_t>(field), cols = get<std::int64_t>(field);
     const auto size = get<std::uint32_t>(field);
-    if (size != sizeof(T)) fail(std::string(field) + " is stored with " + std::to_string(size) + "-byte scalars, expected " + std::to_string(sizeof(T)));
+    if (size != sizeof(T))
+      fail(std::string(field) + " is stored with " + std::to_string(size) + "-byte scalars, expected " +
+           std::to_string(sizeof(T)));
     if (rows != m.rows() || cols != m.cols())
       fail(std::string(field) + " is " + std::to_string(rows) + " x " + std::to_string(cols) + ", expected " +
            std::to_string(m.rows()) + " x " + std::to_string(m.cols()));
@@ -130,7 +130,8 @@ class Reader {
     const auto rows = get<std::int64_t>(field), cols = get<std::int64_t>(field);
     const auto size = get<std::uint32_t>(field);
     if (size != sizeof(T)) fail(std::string(field) + " has the wrong scalar size");
-    if (rows < 0 || cols < 0 || (cols > 0 && rows > max_size / std::max<std::int64_t>(cols, 1)) || rows * cols > max_size)
+    if (rows < 0 || cols < 0 || (cols > 0 && rows > max_size / std::max<std::int64_t>(cols, 1)) ||
+        rows * cols > max_size)
       fail(std::string(field) + " has impossible dimensions " + std::to_string(rows) + " x " + std::to_string(cols));
     if ((M::RowsAtCompileTime != Eigen::Dynamic && rows != M::RowsAtCompileTime) ||
         (M::ColsAtCompileTime != Eigen::Dynamic && cols != M::ColsAtCompileTime))
@@ -187,10 +188,11 @@ inline void get_value(Reader& r, bool& x, const char* f) {
   x = b != 0;
 }
 template <class I>
-  requires std::is_integral_v<I>
+requires std::is_integral_v<I>
 void get_value(Reader& r, I& x, const char* f) {
   const auto v = r.get<std::int64_t>(f);
-  if (v < static_cast<std::int64_t>(std::numeric_limits<I>::min()) || v > static_cast<std::int64_t>(std::numeric_limits<I>::max()))
+  if (v < static_cast<std::int64_t>(std::numeric_limits<I>::min()) ||
+      v > static_cast<std::int64_t>(std::numeric_limits<I>::max()))
     r.fail(std::string(f) + " is out of range");
   x = static_cast<I>(v);
 }

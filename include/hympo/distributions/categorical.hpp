@@ -8,8 +8,8 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
-#include <vector>
 #include <limits>
+#include <vector>
 
 #include "hympo/core/rng.hpp"
 #include "hympo/core/types.hpp"
@@ -18,8 +18,8 @@ namespace hympo::categorical {
 
 /// out = log_softmax of every segment of every column of `logits` (max-subtracted).
 template <class S, std::size_t D>
-void log_softmax(const MatrixXT<S>& logits, const std::array<int, D>& choices,
-                 const std::array<int, D>& offsets, MatrixXT<S>& out) {
+void log_softmax(const MatrixXT<S>& logits, const std::array<int, D>& choices, const std::array<int, D>& offsets,
+                 MatrixXT<S>& out) {
   out.resize(logits.rows(), logits.cols());
   for (Index b = 0; b < logits.cols(); ++b) {
     for (std::size_t j = 0; j < D; ++j) {
@@ -34,8 +34,8 @@ void log_softmax(const MatrixXT<S>& logits, const std::array<int, D>& choices,
 /// out(j, b*n + k) ~ Cat(exp(log_probs segment j of column b)), by inverse CDF on one uniform.
 /// The CDF of each state is computed once and serves its n samples.
 template <class S, std::size_t D, class Out>
-void sample(const MatrixXT<S>& log_probs, const std::array<int, D>& choices, const std::array<int, D>& offsets,
-            int n, Rng& rng, Out& out) {
+void sample(const MatrixXT<S>& log_probs, const std::array<int, D>& choices, const std::array<int, D>& offsets, int n,
+            Rng& rng, Out& out) {
   // The CDFs of one state, laid out like the logits; on the stack up to 256 logits in all.
   const Index total = log_probs.rows();
   double stack[256];

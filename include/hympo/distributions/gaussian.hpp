@@ -46,7 +46,7 @@ void standard_normals(Rng& rng, S* eps, Index count) {
     const Index pairs = std::min<Index>(chunk, (count - done + 1) / 2);
     for (Index p = 0; p < pairs; ++p) {
       const std::uint64_t r = rng.next_u64();
-      u1[p] = (static_cast<S>(r >> 40) + S(0.5)) * static_cast<S>(0x1.0p-24);  // (0, 1)
+      u1[p] = (static_cast<S>(r >> 40) + S(0.5)) * static_cast<S>(0x1.0p-24);    // (0, 1)
       u2[p] = static_cast<S>((r >> 16) & 0xFFFFFF) * static_cast<S>(0x1.0p-24);  // [0, 1)
     }
     using A = Eigen::Map<Eigen::Array<S, Eigen::Dynamic, 1>>;
@@ -81,8 +81,8 @@ void sample(const MatrixXT<S>& mean, const MatrixXT<S>& std, int n, Rng& rng, Ou
 
 /// out(c) (+)= sum_i log N(actions(i, c); mean(i, c / n), std(i, c / n)).
 template <class S, class Actions>
-void log_prob(const MatrixXT<S>& mean, const MatrixXT<S>& std, const Actions& actions, int n,
-              RowVectorXT<S>& out, bool accumulate) {
+void log_prob(const MatrixXT<S>& mean, const MatrixXT<S>& std, const Actions& actions, int n, RowVectorXT<S>& out,
+              bool accumulate) {
   const Index d = mean.rows();
   Index cached = -1;
   S norm = 0;  // sum_i log sigma_i + log(2 pi)/2, computed once per state
@@ -121,18 +121,16 @@ void kl_mean(const MatrixXT<S>& mu_old, const MatrixXT<S>& sigma_old, const Matr
 /// Std part of the decoupled KL: out(i, b) = log(sigma / sigma_old) + sigma_old^2 / (2 sigma^2) - 1/2.
 template <class S>
 void kl_std(const MatrixXT<S>& sigma_old, const MatrixXT<S>& sigma, MatrixXT<S>& out) {
-  out = ((sigma.array() / sigma_old.array()).log() +
-         S(0.5) * (sigma_old.array() / sigma.array()).square() - S(0.5))
+  out = ((sigma.array() / sigma_old.array()).log() + S(0.5) * (sigma_old.array() / sigma.array()).square() - S(0.5))
             .matrix();
 }
 
 /// Full KL(N(mu_old, sigma_old) || N(mu, sigma)) per dimension (for diagnostics and tests).
 template <class S>
-void kl_full(const MatrixXT<S>& mu_old, const MatrixXT<S>& sigma_old, const MatrixXT<S>& mu,
-             const MatrixXT<S>& sigma, MatrixXT<S>& out) {
+void kl_full(const MatrixXT<S>& mu_old, const MatrixXT<S>& sigma_old, const MatrixXT<S>& mu, const MatrixXT<S>& sigma,
+             MatrixXT<S>& out) {
   out = ((sigma.array() / sigma_old.array()).log() +
-         (sigma_old.array().square() + (mu_old - mu).array().square()) / (S(2) * sigma.array().square()) -
-         S(0.5))
+         (sigma_old.array().square() + (mu_old - mu).array().square()) / (S(2) * sigma.array().square()) - S(0.5))
             .matrix();
 }
 

@@ -126,9 +126,9 @@ struct WeightedLogLik {
 /// Adds `scale` times its gradient to grad.mean, grad.std and grad.logits; returns the values.
 template <ActionSpace Space, class S>
 WeightedLogLik<S> weighted_log_likelihood(const HybridDistribution<Space, S>& old,
-                                          const HybridDistribution<Space, S>& cur,
-                                          const ActionBatch<Space, S>& actions, int n,
-                                          const RowVectorXT<S>& weights, S scale, DistributionGrad<Space, S>& grad) {
+                                          const HybridDistribution<Space, S>& cur, const ActionBatch<Space, S>& actions,
+                                          int n, const RowVectorXT<S>& weights, S scale,
+                                          DistributionGrad<Space, S>& grad) {
   constexpr int Dc = Space::continuous_dims;
   constexpr int Dd = Space::discrete_dims;
   const Index B = cur.states();
@@ -151,8 +151,8 @@ WeightedLogLik<S> weighted_log_likelihood(const HybridDistribution<Space, S>& ol
         for (Index i = 0; i < Dc; ++i) {
           const S a = actions.continuous(i, c);
           const S so = old.std(i, b), s = cur.std(i, b);
-          const S dm = a - cur.mean(i, b);        // mean term: N(a; mu, sigma_old)
-          const S ds = a - old.mean(i, b);        // std term:  N(a; mu_old, sigma)
+          const S dm = a - cur.mean(i, b);  // mean term: N(a; mu, sigma_old)
+          const S ds = a - old.mean(i, b);  // std term:  N(a; mu_old, sigma)
           v.mean += w * (S(-0.5) * dm * dm / (so * so) - log_so[static_cast<std::size_t>(i)] - half_log_2pi);
           v.std += w * (S(-0.5) * ds * ds / (s * s) - log_s[static_cast<std::size_t>(i)] - half_log_2pi);
           grad.mean(i, b) += scale * w * dm / (so * so);

@@ -34,9 +34,12 @@ enum class StepType { first, mid, last };
 
 inline const char* to_string(StepType t) {
   switch (t) {
-    case StepType::first: return "first";
-    case StepType::mid: return "mid";
-    case StepType::last: return "last";
+    case StepType::first:
+      return "first";
+    case StepType::mid:
+      return "mid";
+    case StepType::last:
+      return "last";
   }
   return "?";
 }
@@ -66,7 +69,10 @@ struct EnvSpec : SpaceSpec {
 
 namespace env_detail {
 template <class E>
-concept HasActionSpace = requires { typename E::action_space; } && ActionSpace<typename E::action_space>;
+concept HasActionSpace = requires {
+  typename E::action_space;
+}
+&&ActionSpace<typename E::action_space>;
 template <class E>
 concept HasSpec = requires(const E& e) {
   { e.spec() } -> std::convertible_to<EnvSpec>;
@@ -104,8 +110,7 @@ constexpr bool check_environment() {
 /// return StepType::first. `step` is the environment step counter, for the message.
 inline void validate_timestep(const EnvSpec& spec, const TimeStep& ts, std::int64_t step, bool expect_first) {
   auto fail = [&](const std::string& what) {
-    throw EnvironmentError(spec.name + " at step " + std::to_string(step) + " (" + to_string(ts.type) +
-                           "): " + what);
+    throw EnvironmentError(spec.name + " at step " + std::to_string(step) + " (" + to_string(ts.type) + "): " + what);
   };
   if (expect_first && !ts.first()) fail(std::string("reset() must return StepType::first"));
   if (!expect_first && ts.first()) fail(std::string("step() returned StepType::first; only reset() may"));
@@ -116,7 +121,8 @@ inline void validate_timestep(const EnvSpec& spec, const TimeStep& ts, std::int6
     if (!std::isfinite(ts.observation(i)))
       fail("observation[" + std::to_string(i) + "] is " + std::to_string(ts.observation(i)));
   if (!std::isfinite(ts.reward)) fail("reward is " + std::to_string(ts.reward));
-  if (!(ts.discount >= 0.0 && ts.discount <= 1.0)) fail("discount is " + std::to_string(ts.discount) + ", allowed [0, 1]");
+  if (!(ts.discount >= 0.0 && ts.discount <= 1.0))
+    fail("discount is " + std::to_string(ts.discount) + ", allowed [0, 1]");
 }
 
 /// Throws ConfigError when `got` (an environment's spec) is not the spec an agent was made for
@@ -124,11 +130,13 @@ inline void validate_timestep(const EnvSpec& spec, const TimeStep& ts, std::int6
 /// resumed on another. `who` starts the message.
 inline void check_same_spec(const SpaceSpec& want, const SpaceSpec& got, const std::string& who) {
   auto fail = [&](const std::string& what) {
-    throw ConfigError(who + " \"" + got.name + "\" does not match the agent's (made for \"" + want.name + "\"): " + what);
+    throw ConfigError(who + " \"" + got.name + "\" does not match the agent's (made for \"" + want.name +
+                      "\"): " + what);
   };
   if (got.name != want.name) fail("another name");
   if (got.observation_dims != want.observation_dims)
-    fail("observation size " + std::to_string(got.observation_dims) + ", the agent's is " + std::to_string(want.observation_dims));
+    fail("observation size " + std::to_string(got.observation_dims) + ", the agent's is " +
+         std::to_string(want.observation_dims));
   if (got.action_low.size() != want.action_low.size() || got.action_high.size() != want.action_high.size() ||
       got.action_low != want.action_low || got.action_high != want.action_high)
     fail("other continuous action bounds");

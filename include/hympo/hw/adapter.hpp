@@ -44,9 +44,12 @@ enum class ReadStatus { ok, timeout, error };
 
 inline const char* to_string(ReadStatus s) {
   switch (s) {
-    case ReadStatus::ok: return "ok";
-    case ReadStatus::timeout: return "timeout";
-    case ReadStatus::error: return "error";
+    case ReadStatus::ok:
+      return "ok";
+    case ReadStatus::timeout:
+      return "timeout";
+    case ReadStatus::error:
+      return "error";
   }
   return "?";
 }
@@ -67,7 +70,8 @@ concept HardwareAdapter = requires(A& a, const A& ca, Sensors& s, const Eigen::V
   { a.reset(seed, s, timeout) } -> std::same_as<ReadStatus>;
   { a.write(command) } -> std::same_as<bool>;
   { a.read(s, timeout) } -> std::same_as<ReadStatus>;
-  { a.safe_stop() } noexcept;
+  { a.safe_stop() }
+  noexcept;
 };
 
 }  // namespace hympo::hw

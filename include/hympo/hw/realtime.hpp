@@ -31,7 +31,7 @@ struct LoopStats {
   std::int64_t missed_ticks = 0;  ///< deadlines skipped after long overruns
   double mean_jitter_us = 0;      ///< mean wake-up lateness of the ticks that slept
   double p50_jitter_us = 0, p99_jitter_us = 0, max_jitter_us = 0;
-  double max_overrun_us = 0;      ///< the latest an iteration came back, past its deadline
+  double max_overrun_us = 0;  ///< the latest an iteration came back, past its deadline
 };
 
 class RealTimeLoop {

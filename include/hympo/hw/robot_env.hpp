@@ -123,7 +123,8 @@ class RobotEnv {
       abort(r, "before step " + std::to_string(s.t + 1));
     }
     s.task.command(a, s.sensors, s.command);
-    if (SafetyReport r = s.monitor.check_command(s.command); !r.ok()) abort(r, "command of step " + std::to_string(s.t + 1));
+    if (SafetyReport r = s.monitor.check_command(s.command); !r.ok())
+      abort(r, "command of step " + std::to_string(s.t + 1));
     if (s.cfg.pace) s.loop.wait();
     ReadStatus st = ReadStatus::timeout;
     for (int attempt = 0; attempt <= s.cfg.read_retries; ++attempt) {

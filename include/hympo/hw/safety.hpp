@@ -33,31 +33,42 @@ struct SafetyLimits {
 
 enum class Fault {
   none,
-  sensor_not_finite,  ///< NaN or inf in a sensor channel
-  sensor_limit,       ///< a channel outside its range (e.g. wrist force > 15 N)
-  sensor_stale,       ///< no new reading for longer than max_sensor_age
-  sensor_size,        ///< the adapter returned the wrong number of channels
-  read_timeout,       ///< no reading within the timeout, after the retries
-  read_error,         ///< the adapter reported an error
-  command_not_finite, ///< the task produced NaN or inf
-  command_limit,      ///< the task produced a command outside its range
-  write_failed,       ///< the adapter could not send
-  watchdog,           ///< the control loop did not run for longer than the watchdog's timeout
+  sensor_not_finite,   ///< NaN or inf in a sensor channel
+  sensor_limit,        ///< a channel outside its range (e.g. wrist force > 15 N)
+  sensor_stale,        ///< no new reading for longer than max_sensor_age
+  sensor_size,         ///< the adapter returned the wrong number of channels
+  read_timeout,        ///< no reading within the timeout, after the retries
+  read_error,          ///< the adapter reported an error
+  command_not_finite,  ///< the task produced NaN or inf
+  command_limit,       ///< the task produced a command outside its range
+  write_failed,        ///< the adapter could not send
+  watchdog,            ///< the control loop did not run for longer than the watchdog's timeout
 };
 
 inline const char* to_string(Fault f) {
   switch (f) {
-    case Fault::none: return "none";
-    case Fault::sensor_not_finite: return "sensor not finite";
-    case Fault::sensor_limit: return "sensor limit";
-    case Fault::sensor_stale: return "stale sensor data";
-    case Fault::sensor_size: return "sensor size";
-    case Fault::read_timeout: return "read timeout";
-    case Fault::read_error: return "read error";
-    case Fault::command_not_finite: return "command not finite";
-    case Fault::command_limit: return "command limit";
-    case Fault::write_failed: return "write failed";
-    case Fault::watchdog: return "watchdog";
+    case Fault::none:
+      return "none";
+    case Fault::sensor_not_finite:
+      return "sensor not finite";
+    case Fault::sensor_limit:
+      return "sensor limit";
+    case Fault::sensor_stale:
+      return "stale sensor data";
+    case Fault::sensor_size:
+      return "sensor size";
+    case Fault::read_timeout:
+      return "read timeout";
+    case Fault::read_error:
+      return "read error";
+    case Fault::command_not_finite:
+      return "command not finite";
+    case Fault::command_limit:
+      return "command limit";
+    case Fault::write_failed:
+      return "write failed";
+    case Fault::watchdog:
+      return "watchdog";
   }
   return "?";
 }
@@ -67,7 +78,7 @@ struct SafetyReport {
   Fault fault = Fault::none;
   Index channel = -1;  ///< sensor or command channel, -1 if none
   double value = 0, low = 0, high = 0;
-  std::string name;    ///< the channel's name when the limits have one
+  std::string name;  ///< the channel's name when the limits have one
   bool ok() const { return fault == Fault::none; }
 
   std::string message() const {

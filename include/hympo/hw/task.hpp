@@ -34,18 +34,19 @@ namespace hympo::hw {
 ///     void command(const hympo::Action<action_space>&, const hympo::hw::Sensors&, Eigen::VectorXd& command) const;
 ///   };
 template <class T>
-concept RobotTask =
-    requires { typename T::action_space; } && ActionSpace<typename T::action_space> &&
-    requires(const T& t, const Sensors& s, VectorX& obs, Eigen::VectorXd& command,
-             const Action<typename T::action_space>& a) {
-      { t.spec() } -> std::convertible_to<EnvSpec>;
-      { t.limits() } -> std::convertible_to<SafetyLimits>;
-      { t.control_period() } -> std::convertible_to<std::chrono::nanoseconds>;
-      { t.episode_steps() } -> std::convertible_to<std::int64_t>;
-      t.observe(s, obs);
-      { t.reward(s) } -> std::convertible_to<double>;
-      { t.terminal(s) } -> std::convertible_to<bool>;
-      t.command(a, s, command);
-    };
+concept RobotTask = requires {
+  typename T::action_space;
+}
+&&ActionSpace<typename T::action_space>&& requires(const T& t, const Sensors& s, VectorX& obs, Eigen::VectorXd& command,
+                                                   const Action<typename T::action_space>& a) {
+  { t.spec() } -> std::convertible_to<EnvSpec>;
+  { t.limits() } -> std::convertible_to<SafetyLimits>;
+  { t.control_period() } -> std::convertible_to<std::chrono::nanoseconds>;
+  { t.episode_steps() } -> std::convertible_to<std::int64_t>;
+  t.observe(s, obs);
+  { t.reward(s) } -> std::convertible_to<double>;
+  { t.terminal(s) } -> std::convertible_to<bool>;
+  t.command(a, s, command);
+};
 
 }  // namespace hympo::hw

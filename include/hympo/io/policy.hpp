@@ -27,9 +27,9 @@
 #include "hympo/core/error.hpp"
 #include "hympo/core/file.hpp"
 #include "hympo/core/rng.hpp"
+#include "hympo/core/serialize.hpp"
 #include "hympo/core/types.hpp"
 #include "hympo/distributions/hybrid.hpp"
-#include "hympo/core/serialize.hpp"
 #include "hympo/networks/policy_network.hpp"
 #include "hympo/spaces/action.hpp"
 #include "hympo/spaces/hybrid.hpp"
@@ -140,8 +140,7 @@ class PolicyRunner {
   }
 
  private:
-  PolicyRunner(SpaceSpec spec, const PolicyConfig& cfg)
-      : spec_(std::move(spec)), net_(spec_.observation_dims, cfg) {
+  PolicyRunner(SpaceSpec spec, const PolicyConfig& cfg) : spec_(std::move(spec)), net_(spec_.observation_dims, cfg) {
     net_.set_training(false);
   }
 

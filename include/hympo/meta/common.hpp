@@ -28,8 +28,10 @@ namespace meta_detail {
 
 template <int Dc, auto Choices, std::size_t... I>
 auto make_space_impl(std::index_sequence<I...>) {
-  if constexpr (Dc > 0) return HybridSpace<Continuous<Dc>, Categorical<Choices[I]>...>{};
-  else return HybridSpace<Categorical<Choices[I]>...>{};
+  if constexpr (Dc > 0)
+    return HybridSpace<Continuous<Dc>, Categorical<Choices[I]>...>{};
+  else
+    return HybridSpace<Categorical<Choices[I]>...>{};
 }
 
 /// HybridSpace<Continuous<Dc>, Categorical<Choices[0]>, ...> (no continuous part when Dc = 0).
@@ -92,8 +94,10 @@ class ChoiceCounter {
 /// The figures an environment reports for its current episode (empty when it reports none).
 template <class E>
 EpisodeStats episode_stats_of(const E& env) {
-  if constexpr (meta_detail::HasEpisodeStats<E>) return env.episode_stats();
-  else return {};
+  if constexpr (meta_detail::HasEpisodeStats<E>)
+    return env.episode_stats();
+  else
+    return {};
 }
 
 /// The action that "does nothing" in `env`: its neutral_action() when it has one, else zero in

@@ -13,23 +13,23 @@
 namespace hympo::mpo {
 
 struct MpoConfig {
-  double epsilon = 0.1;            ///< E-step bound on KL(q || pi_old) (paper: 0.1)
-  double epsilon_mean = 1e-3;      ///< bound on the Gaussian mean KL (paper's epsilon_c = 0.001)
-  double epsilon_std = 1e-5;       ///< bound on the Gaussian std KL (decoupled M-step; ours: 100x tighter than the mean)
-  double epsilon_discrete = 1e-4;  ///< bound on the mean categorical KL (paper: 0.0001, 0.01 on hardware)
+  double epsilon = 0.1;        ///< E-step bound on KL(q || pi_old) (paper: 0.1)
+  double epsilon_mean = 1e-3;  ///< bound on the Gaussian mean KL (paper's epsilon_c = 0.001)
+  double epsilon_std = 1e-5;   ///< bound on the Gaussian std KL (decoupled M-step; ours: 100x tighter than the mean)
+  double epsilon_discrete = 1e-4;    ///< bound on the mean categorical KL (paper: 0.0001, 0.01 on hardware)
   bool per_dim_constraints = false;  ///< one multiplier per continuous dimension (each with the same epsilon)
-  int action_samples = 20;         ///< N actions sampled per state (paper: 20)
-  double discount = 0.99;          ///< gamma (paper: 0.99)
-  double retrace_lambda = 1.0;     ///< c_t = lambda * min(1, pi/b) (paper: lambda = 1)
-  int target_update_period = 250;  ///< learner steps between hard target copies (paper: 250)
-  double init_temperature = 1.0;   ///< eta at the start
-  double init_alpha_mean = 1.0;    ///< Lagrange multipliers at the start
+  int action_samples = 20;           ///< N actions sampled per state (paper: 20)
+  double discount = 0.99;            ///< gamma (paper: 0.99)
+  double retrace_lambda = 1.0;       ///< c_t = lambda * min(1, pi/b) (paper: lambda = 1)
+  int target_update_period = 250;    ///< learner steps between hard target copies (paper: 250)
+  double init_temperature = 1.0;     ///< eta at the start
+  double init_alpha_mean = 1.0;      ///< Lagrange multipliers at the start
   double init_alpha_std = 10.0;
   double init_alpha_discrete = 1.0;
-  double dual_raw_min = -18.0;     ///< raw dual values are clamped here after each step (softplus(-18) ~ 1.5e-8)
-  double grad_clip = 0.0;          ///< global gradient-norm clip for policy and critic (0: off, as in the paper)
-  nn::AdamConfig policy_optimizer{};  ///< Adam 3e-4 (paper)
-  nn::AdamConfig critic_optimizer{};  ///< Adam 3e-4 (paper)
+  double dual_raw_min = -18.0;          ///< raw dual values are clamped here after each step (softplus(-18) ~ 1.5e-8)
+  double grad_clip = 0.0;               ///< global gradient-norm clip for policy and critic (0: off, as in the paper)
+  nn::AdamConfig policy_optimizer{};    ///< Adam 3e-4 (paper)
+  nn::AdamConfig critic_optimizer{};    ///< Adam 3e-4 (paper)
   nn::AdamConfig dual_optimizer{1e-2};  ///< duals: Adam 1e-2 (acme, tonic)
 
   /// Throws ConfigError("MpoConfig.<field> = <value> is invalid; allowed: <range>").

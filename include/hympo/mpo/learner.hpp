@@ -19,9 +19,9 @@
 
 #include "hympo/core/error.hpp"
 #include "hympo/core/rng.hpp"
+#include "hympo/core/serialize.hpp"
 #include "hympo/core/types.hpp"
 #include "hympo/distributions/hybrid.hpp"
-#include "hympo/core/serialize.hpp"
 #include "hympo/mpo/config.hpp"
 #include "hympo/mpo/duals.hpp"
 #include "hympo/mpo/estep.hpp"
@@ -113,8 +113,8 @@ class Learner {
     for (Index c = 0; c < BT; ++c) v_next_(c) = qs.middleCols((c + B) * N, N).mean();
     clip_into(batch.actions, replay_clip_);
     q_replay_target_ = target_critic_replay_.forward(obs_now, replay_clip_, 1);
-    retrace_targets(B, T, q_replay_target_, v_next_, batch.rewards, batch.discounts, log_pi_,
-                    batch.behaviour_log_probs, gamma, lambda, targets_);
+    retrace_targets(B, T, q_replay_target_, v_next_, batch.rewards, batch.discounts, log_pi_, batch.behaviour_log_probs,
+                    gamma, lambda, targets_);
 
     // ---- Critic: 1/2 mean (Q - G)^2.
     const MatrixXT<S>& q = critic_.forward(obs_now, replay_clip_, 1);
@@ -212,8 +212,7 @@ class Learner {
   void clip_into(const ActionBatch<Space, S>& in, ActionBatch<Space, S>& out) const {
     out.resize(in.cols());
     if constexpr (Dc > 0) {
-      for (Index c = 0; c < in.cols(); ++c)
-        out.continuous.col(c) = in.continuous.col(c).cwiseMax(low_).cwiseMin(high_);
+      for (Index c = 0; c < in.cols(); ++c) out.continuous.col(c) = in.continuous.col(c).cwiseMax(low_).cwiseMin(high_);
     }
     if constexpr (Dd > 0) out.discrete = in.discrete;
   }

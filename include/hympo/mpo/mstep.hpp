@@ -34,8 +34,8 @@ class MStep {
   /// (grad()) and dual_grad(1..), and the KL and multiplier fields of `st`. Allocates nothing
   /// once the batch shape is fixed.
   void compute(const HybridDistribution<Space, S>& old, const HybridDistribution<Space, S>& cur,
-               const ActionBatch<Space, S>& samples, int n, const RowVectorXT<S>& weights,
-               const VectorXT<S>& duals_raw, Index k, const MpoConfig& cfg, VectorXT<S>& dual_grad, UpdateStats& st) {
+               const ActionBatch<Space, S>& samples, int n, const RowVectorXT<S>& weights, const VectorXT<S>& duals_raw,
+               Index k, const MpoConfig& cfg, VectorXT<S>& dual_grad, UpdateStats& st) {
     const Index BT = cur.states();
     grad_.resize(BT);
     grad_.set_zero();

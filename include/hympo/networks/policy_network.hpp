@@ -24,8 +24,8 @@ namespace hympo {
 struct PolicyConfig {
   std::vector<Index> hidden{200, 200, 200};  ///< Hybrid MPO appendix: policy net 200-200-200
   bool layer_norm_first = true;              ///< appendix: layer norm + tanh on the first layer
-  double init_std = 1.0;          ///< sigma at initialisation, in action units
-  double min_std = 1e-6;          ///< sigma = softplus(x) + min_std (appendix: "min variance zero"; 1e-6 keeps KLs finite)
+  double init_std = 1.0;                     ///< sigma at initialisation, in action units
+  double min_std = 1e-6;  ///< sigma = softplus(x) + min_std (appendix: "min variance zero"; 1e-6 keeps KLs finite)
   double head_init_scale = 1e-4;  ///< head weights ~ U(+-scale/sqrt(fan_in)): initial mean ~ 0
   /// Initial probabilities per discrete dimension (empty: uniform), e.g. {{0.05, 0.95}} for a
   /// 95% "repeat" prior. Each row must have the dimension's number of choices and sum to 1;
@@ -67,9 +67,9 @@ class PolicyNetwork {
         const auto& row = cfg.initial_probs[j];
         if (row.empty()) continue;  // uniform
         if (row.size() != static_cast<std::size_t>(Space::choices[j]))
-          throw ConfigError("PolicyConfig::initial_probs[" + std::to_string(j) + "] has " +
-                            std::to_string(row.size()) + " entries; dimension " + std::to_string(j) + " has " +
-                            std::to_string(Space::choices[j]) + " choices");
+          throw ConfigError("PolicyConfig::initial_probs[" + std::to_string(j) + "] has " + std::to_string(row.size()) +
+                            " entries; dimension " + std::to_string(j) + " has " + std::to_string(Space::choices[j]) +
+                            " choices");
         double sum = 0;
         for (double v : row) {
           if (!(v > 0 && v < 1))

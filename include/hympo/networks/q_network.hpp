@@ -94,22 +94,31 @@ class QNetwork {
       out_.forward_into(params_, h, q_.middleCols(c0, nc), ws);
     };
     if constexpr (Dc <= fused_continuous_dims) {
-      torso_.forward_fused_first(params_, m, [&](Index c, auto& z) {
-        [&]<std::size_t... J, std::size_t... I>(std::index_sequence<J...>, std::index_sequence<I...>) {
-          z = ((obs_proj_.col(c / n) + ... + wd.col(logits_offsets<Space>[J] + actions.discrete(Index(J), c))) + ... +
-               (actions.continuous(Index(I), c) * wc.col(Index(I))));
-        }(std::make_index_sequence<static_cast<std::size_t>(Dd)>{}, std::make_index_sequence<static_cast<std::size_t>(Dc)>{});
-      }, output);
+      torso_.forward_fused_first(
+          params_, m,
+          [&](Index c, auto& z) {
+            [&]<std::size_t... J, std::size_t... I>(std::index_sequence<J...>, std::index_sequence<I...>) {
+              z = ((obs_proj_.col(c / n) + ... + wd.col(logits_offsets<Space>[J] + actions.discrete(Index(J), c))) +
+                   ... + (actions.continuous(Index(I), c) * wc.col(Index(I))));
+            }
+            (std::make_index_sequence<static_cast<std::size_t>(Dd)>{},
+             std::make_index_sequence<static_cast<std::size_t>(Dc)>{});
+          },
+          output);
     } else {
       auto gemm_continuous = [&](Index c0, Index nc, auto&& z) {  // z = W_c a_c for the chunk
         z.setZero();
         nn::gemm(z, wc, false, actions.continuous.middleCols(c0, nc), false, S(1), ws);
       };
-      torso_.forward_fused_first(params_, m, [&](Index c, auto& z) {
-        [&]<std::size_t... J>(std::index_sequence<J...>) {
-          z += (obs_proj_.col(c / n) + ... + wd.col(logits_offsets<Space>[J] + actions.discrete(Index(J), c)));
-        }(std::make_index_sequence<static_cast<std::size_t>(Dd)>{});
-      }, output, gemm_continuous);
+      torso_.forward_fused_first(
+          params_, m,
+          [&](Index c, auto& z) {
+            [&]<std::size_t... J>(std::index_sequence<J...>) {
+              z += (obs_proj_.col(c / n) + ... + wd.col(logits_offsets<Space>[J] + actions.discrete(Index(J), c)));
+            }
+            (std::make_index_sequence<static_cast<std::size_t>(Dd)>{});
+          },
+          output, gemm_continuous);
     }
     return q_;
   }

@@ -46,8 +46,8 @@ void gemm_run(Index m, Index n, Index k, const S* a, Index lda, const S* b, Inde
 // m == 1 or n == 1. Vectors are read through strided maps (a row of a column-major matrix has
 // stride ld); the matrix operand is mapped with its leading dimension.
 template <class S>
-void gemv(bool trans_a, bool trans_b, Index m, Index n, Index k, S alpha, const S* a, Index lda, const S* b,
-          Index ldb, S* c, Index ldc) {
+void gemv(bool trans_a, bool trans_b, Index m, Index n, Index k, S alpha, const S* a, Index lda, const S* b, Index ldb,
+          S* c, Index ldc) {
   using Mat = Eigen::Map<const Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>, 0, Eigen::OuterStride<>>;
   using Vec = Eigen::Map<const Eigen::Matrix<S, Eigen::Dynamic, 1>, 0, Eigen::InnerStride<>>;
   using OutVec = Eigen::Map<Eigen::Matrix<S, Eigen::Dynamic, 1>, 0, Eigen::InnerStride<>>;
@@ -55,14 +55,18 @@ void gemv(bool trans_a, bool trans_b, Index m, Index n, Index k, S alpha, const 
     // c^T (n) += alpha op(B)^T (n x k) op(A)^T (k): op(A) is a 1 x k row.
     const Vec av(a, k, Eigen::InnerStride<>(trans_a ? 1 : lda));
     OutVec cv(c, n, Eigen::InnerStride<>(ldc));
-    if (!trans_b) cv.noalias() += alpha * (Mat(b, k, n, Eigen::OuterStride<>(ldb)).transpose() * av);
-    else cv.noalias() += alpha * (Mat(b, n, k, Eigen::OuterStride<>(ldb)) * av);
+    if (!trans_b)
+      cv.noalias() += alpha * (Mat(b, k, n, Eigen::OuterStride<>(ldb)).transpose() * av);
+    else
+      cv.noalias() += alpha * (Mat(b, n, k, Eigen::OuterStride<>(ldb)) * av);
   } else {
     // c (m) += alpha op(A) (m x k) op(B) (k): op(B) is a k x 1 column.
     const Vec bv(b, k, Eigen::InnerStride<>(trans_b ? ldb : 1));
     OutVec cv(c, m, Eigen::InnerStride<>(1));
-    if (!trans_a) cv.noalias() += alpha * (Mat(a, m, k, Eigen::OuterStride<>(lda)) * bv);
-    else cv.noalias() += alpha * (Mat(a, k, m, Eigen::OuterStride<>(lda)).transpose() * bv);
+    if (!trans_a)
+      cv.noalias() += alpha * (Mat(a, m, k, Eigen::OuterStride<>(lda)) * bv);
+    else
+      cv.noalias() += alpha * (Mat(a, k, m, Eigen::OuterStride<>(lda)).transpose() * bv);
   }
 }
 }  // namespace detail
@@ -70,8 +74,8 @@ void gemv(bool trans_a, bool trans_b, Index m, Index n, Index k, S alpha, const 
 /// C (m x n) += alpha * op(A) * op(B), where op(X) is X or X^T. A, B and C are column-major
 /// with leading dimensions lda, ldb, ldc; op(A) is m x k and op(B) is k x n.
 template <class S>
-void gemm(bool trans_a, bool trans_b, Index m, Index n, Index k, S alpha, const S* a, Index lda, const S* b,
-          Index ldb, S* c, Index ldc, GemmWorkspace<S>& ws) {
+void gemm(bool trans_a, bool trans_b, Index m, Index n, Index k, S alpha, const S* a, Index lda, const S* b, Index ldb,
+          S* c, Index ldc, GemmWorkspace<S>& ws) {
   if (m == 0 || n == 0 || k == 0) return;
   if (m == 1 || n == 1) {  // a matrix-vector product: Eigen's GEMV reads the matrix once, no packing
     detail::gemv(trans_a, trans_b, m, n, k, alpha, a, lda, b, ldb, c, ldc);
@@ -79,10 +83,14 @@ void gemm(bool trans_a, bool trans_b, Index m, Index n, Index k, S alpha, const 
   }
   ws.prepare(m, n, k);
   constexpr int C = Eigen::ColMajor, R = Eigen::RowMajor;
-  if (!trans_a && !trans_b) detail::gemm_run<S, C, C>(m, n, k, a, lda, b, ldb, c, ldc, alpha, ws);
-  else if (trans_a && !trans_b) detail::gemm_run<S, R, C>(m, n, k, a, lda, b, ldb, c, ldc, alpha, ws);
-  else if (!trans_a && trans_b) detail::gemm_run<S, C, R>(m, n, k, a, lda, b, ldb, c, ldc, alpha, ws);
-  else detail::gemm_run<S, R, R>(m, n, k, a, lda, b, ldb, c, ldc, alpha, ws);
+  if (!trans_a && !trans_b)
+    detail::gemm_run<S, C, C>(m, n, k, a, lda, b, ldb, c, ldc, alpha, ws);
+  else if (trans_a && !trans_b)
+    detail::gemm_run<S, R, C>(m, n, k, a, lda, b, ldb, c, ldc, alpha, ws);
+  else if (!trans_a && trans_b)
+    detail::gemm_run<S, C, R>(m, n, k, a, lda, b, ldb, c, ldc, alpha, ws);
+  else
+    detail::gemm_run<S, R, R>(m, n, k, a, lda, b, ldb, c, ldc, alpha, ws);
 }
 
 /// Eigen-object form: c += alpha * op(a) * op(b). Operands are plain matrices, Maps or blocks

@@ -37,8 +37,8 @@ class LayerNorm {
     inv_std.resize(x_hat.cols());
     for (Index c0 = 0; c0 < x_hat.cols(); c0 += block_columns) {
       const Index nc = std::min(block_columns, x_hat.cols() - c0);
-      forward_block<false, true>(p, &x_hat.coeffRef(0, c0), x_hat.outerStride(), &y.coeffRef(0, c0),
-                                 y.outerStride(), nc, inv_std.data() + c0);
+      forward_block<false, true>(p, &x_hat.coeffRef(0, c0), x_hat.outerStride(), &y.coeffRef(0, c0), y.outerStride(),
+                                 nc, inv_std.data() + c0);
     }
   }
 
@@ -76,8 +76,10 @@ class LayerNorm {
         const A xh = (xv - m) * s;
         if constexpr (KeepXhat) Eigen::Map<A>{xout} = xh;
         Eigen::Map<A> yv(yout);
-        if constexpr (Tanh) yv = (gv * xh + bv).tanh();
-        else yv = gv * xh + bv;
+        if constexpr (Tanh)
+          yv = (gv * xh + bv).tanh();
+        else
+          yv = gv * xh + bv;
       };
       for (Index i = 0; i < full; i += w) apply(xj + i, gp + i, bp + i, xj + i, yj + i);
       if (full < n_) {

@@ -28,8 +28,8 @@
 namespace hympo::nn {
 
 struct MlpConfig {
-  Index input = 0;             ///< input features
-  std::vector<Index> hidden{};  ///< width of each layer (at least one)
+  Index input = 0;               ///< input features
+  std::vector<Index> hidden{};   ///< width of each layer (at least one)
   bool layer_norm_first = true;  ///< Linear -> LayerNorm -> tanh on layer 0 (else ELU like the rest)
   bool external_first = false;   ///< layer 0's linear map is computed by the owner (see file comment)
 };
@@ -91,7 +91,8 @@ class Mlp {
     auto prologue = [&](Index c0, Index nc) {
       linear_[0].forward_into(p, x.middleCols(c0, nc), z0_.middleCols(c0, nc), ws_);
     };
-    return run(p, x.cols(), prologue, [](Index, auto&) {}, NoEpilogue{});
+    return run(
+        p, x.cols(), prologue, [](Index, auto&) {}, NoEpilogue{});
   }
 
   /// Forward where the owner writes layer 0's pre-activation one column at a time:
@@ -107,7 +108,8 @@ class Mlp {
   const MatrixXT<S>& forward_fused_first(const Parameters<S>& p, Index m, Fill&& fill, Epilogue&& epilogue = {},
                                          Prologue&& prologue = {}) {
     z0_.resize(cfg_.hidden[0], m);
-    return run(p, m, [&](Index c0, Index nc) { prologue(c0, nc, z0_.middleCols(c0, nc)); }, fill, epilogue);
+    return run(
+        p, m, [&](Index c0, Index nc) { prologue(c0, nc, z0_.middleCols(c0, nc)); }, fill, epilogue);
   }
 
   /// Columns per chunk in forward_fused_first(): about 128 KiB of the widest layer (so a chunk's
@@ -143,8 +145,9 @@ class Mlp {
   /// changes size between calls.
   const MatrixXT<S>& backward_to_first(Parameters<S>& p) {
     if (!training_)
-      throw Error("Mlp::backward: the network is in inference mode (its forward kept no LayerNorm state); "
-                  "call set_training(true) before a forward that will be back-propagated");
+      throw Error(
+          "Mlp::backward: the network is in inference mode (its forward kept no LayerNorm state); "
+          "call set_training(true) before a forward that will be back-propagated");
     for (std::size_t l = linear_.size() - 1; l >= 1; --l) {
       Elu::backward(h_[l], dh_[l]);
       linear_[l].backward(p, h_[l - 1], dh_[l], &dh_[l - 1], ws_);

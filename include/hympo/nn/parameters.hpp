@@ -33,7 +33,8 @@ struct Parameters {
   VectorXT<S> grad;
 
   Parameters() = default;
-  explicit Parameters(const ParamLayout& layout) : value(VectorXT<S>::Zero(layout.size)), grad(VectorXT<S>::Zero(layout.size)) {}
+  explicit Parameters(const ParamLayout& layout)
+      : value(VectorXT<S>::Zero(layout.size)), grad(VectorXT<S>::Zero(layout.size)) {}
 
   Index size() const { return value.size(); }
   void zero_grad() { grad.setZero(); }

@@ -30,10 +30,10 @@ namespace hympo {
 template <ActionSpace Space, class S = Scalar>
 struct SequenceBatch {
   Index batch = 0, length = 0;
-  MatrixXT<S> observations;        ///< obs_dims x B(T+1)
-  ActionBatch<Space, S> actions;   ///< B*T
-  RowVectorXT<S> rewards;          ///< B*T
-  RowVectorXT<S> discounts;        ///< B*T
+  MatrixXT<S> observations;            ///< obs_dims x B(T+1)
+  ActionBatch<Space, S> actions;       ///< B*T
+  RowVectorXT<S> rewards;              ///< B*T
+  RowVectorXT<S> discounts;            ///< B*T
   RowVectorXT<S> behaviour_log_probs;  ///< B*T
 
   void resize(Index obs_dims, Index b, Index t) {
@@ -60,7 +60,8 @@ class SequenceReplay {
     if (observation_dims <= 0)
       throw ConfigError("SequenceReplay: observation_dims = " + std::to_string(observation_dims) + "; allowed >= 1");
     if (sequence_length <= 0)
-      throw ConfigError("ReplayConfig::sequence_length = " + std::to_string(sequence_length) + " is invalid; allowed >= 1");
+      throw ConfigError("ReplayConfig::sequence_length = " + std::to_string(sequence_length) +
+                        " is invalid; allowed >= 1");
     if (capacity < sequence_length + 1)
       throw ConfigError("ReplayConfig::capacity = " + std::to_string(capacity) +
                         " is invalid; allowed >= sequence_length + 1 = " + std::to_string(sequence_length + 1));
@@ -142,16 +143,20 @@ class SequenceReplay {
   }
   template <class R>
   void load_state(R& r) {
-    const auto od = r.template get<std::int64_t>("replay observation size"), cap = r.template get<std::int64_t>("replay capacity"),
+    const auto od = r.template get<std::int64_t>("replay observation size"),
+               cap = r.template get<std::int64_t>("replay capacity"),
                len = r.template get<std::int64_t>("replay sequence length");
     if (od != obs_dims_ || cap != cap_ || len != len_)
       r.fail("the replay was saved with observation size " + std::to_string(od) + ", capacity " + std::to_string(cap) +
              ", sequence length " + std::to_string(len) + "; this agent has " + std::to_string(obs_dims_) + ", " +
              std::to_string(cap_) + ", " + std::to_string(len_));
-    const auto head = r.template get<std::int64_t>("replay head"), ep = r.template get<std::int64_t>("replay episode id"),
-               valid = r.template get<std::int64_t>("replay valid"), added = r.template get<std::int64_t>("replay transitions");
+    const auto head = r.template get<std::int64_t>("replay head"),
+               ep = r.template get<std::int64_t>("replay episode id"),
+               valid = r.template get<std::int64_t>("replay valid"),
+               added = r.template get<std::int64_t>("replay transitions");
     const auto open = r.template get<std::uint8_t>("replay open");
-    if (head < 0 || valid < 0 || valid > head || added < 0 || ep < -1 || open > 1) r.fail("inconsistent replay counters");
+    if (head < 0 || valid < 0 || valid > head || added < 0 || ep < -1 || open > 1)
+      r.fail("inconsistent replay counters");
     const Index used = static_cast<Index>(head < cap_ ? head : cap_);
     MatrixXT<S> o(obs_dims_, used);
     Eigen::Matrix<S, Dc, Eigen::Dynamic> c(Dc, used);
@@ -237,8 +242,7 @@ class SequenceReplay {
 class RateLimiter {
  public:
   RateLimiter() = default;
-  RateLimiter(double samples_per_insert, std::int64_t min_inserts)
-      : spi_(samples_per_insert), min_(min_inserts) {
+  RateLimiter(double samples_per_insert, std::int64_t min_inserts) : spi_(samples_per_insert), min_(min_inserts) {
     if (!(samples_per_insert >= 0))
       throw ConfigError("ReplayConfig::max_transition_use = " + std::to_string(samples_per_insert) +
                         " is invalid; allowed >= 0 (0: no limit)");
@@ -258,7 +262,8 @@ class RateLimiter {
   }
   template <class R>
   void load_state(R& r) {
-    const auto ins = r.template get<std::int64_t>("limiter inserts"), smp = r.template get<std::int64_t>("limiter samples");
+    const auto ins = r.template get<std::int64_t>("limiter inserts"),
+               smp = r.template get<std::int64_t>("limiter samples");
     if (ins < 0 || smp < 0) r.fail("negative rate-limiter counts");
     inserts_ = ins;
     samples_ = smp;

@@ -21,8 +21,7 @@ struct Action {
   static constexpr int continuous_dims = Space::continuous_dims;
   static constexpr int discrete_dims = Space::discrete_dims;
 
-  Eigen::Matrix<S, Space::continuous_dims, 1> continuous =
-      Eigen::Matrix<S, Space::continuous_dims, 1>::Zero();
+  Eigen::Matrix<S, Space::continuous_dims, 1> continuous = Eigen::Matrix<S, Space::continuous_dims, 1>::Zero();
   std::array<int, static_cast<std::size_t>(Space::discrete_dims)> discrete{};
 
   friend bool operator==(const Action& a, const Action& b) {

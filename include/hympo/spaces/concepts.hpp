@@ -20,6 +20,7 @@ concept ActionSpace = requires {
   { T::logits_dims } -> std::convertible_to<int>;
   { T::onehot_dims } -> std::convertible_to<int>;
   { T::choices } -> std::convertible_to<std::array<int, static_cast<std::size_t>(T::discrete_dims)>>;
-} && (T::continuous_dims >= 0) && (T::discrete_dims >= 0) && (T::continuous_dims + T::discrete_dims > 0);
+}
+&&(T::continuous_dims >= 0) && (T::discrete_dims >= 0) && (T::continuous_dims + T::discrete_dims > 0);
 
 }  // namespace hympo

@@ -63,9 +63,10 @@ void load_observation(const SpaceSpec& spec, const char* who, const Obs& observa
     const auto v = observation(i);
     const T t = static_cast<T>(v);
     if (!std::isfinite(static_cast<double>(v)) || !std::isfinite(static_cast<double>(t)))
-      throw EnvironmentError(spec.name + ": " + who + ": observation[" + std::to_string(i) + "] is " +
-                             std::to_string(static_cast<double>(v)) +
-                             (std::isfinite(static_cast<double>(v)) ? " (not finite in the network's scalar type)" : ""));
+      throw EnvironmentError(
+          spec.name + ": " + who + ": observation[" + std::to_string(i) + "] is " +
+          std::to_string(static_cast<double>(v)) +
+          (std::isfinite(static_cast<double>(v)) ? " (not finite in the network's scalar type)" : ""));
     dst(i, 0) = t;
   }
 }
@@ -79,8 +80,8 @@ void clip_to_bounds(const SpaceSpec& spec, Action<Space, S>& a, const char* who 
     if (std::isnan(a.continuous(i)))
       throw NumericalError(spec.name + ": " + who + ": continuous action[" + std::to_string(i) +
                            "] is NaN (the policy's parameters or its input are not finite)");
-    a.continuous(i) = std::min(std::max(a.continuous(i), static_cast<S>(spec.action_low(i))),
-                               static_cast<S>(spec.action_high(i)));
+    a.continuous(i) =
+        std::min(std::max(a.continuous(i), static_cast<S>(spec.action_low(i))), static_cast<S>(spec.action_high(i)));
   }
 }
 

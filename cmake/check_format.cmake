@@ -1,0 +1,21 @@
+# cmake -DROOT=<source dir> -DCLANG_FORMAT=<clang-format> -P check_format.cmake
+# Every C++ source follows .clang-format: a check (clang-format --dry-run -Werror), never a
+# reformat. Fails naming each file that differs; `clang-format -i <file>` fixes it.
+cmake_minimum_required(VERSION 3.20)
+file(GLOB_RECURSE sources ${ROOT}/include/*.hpp ${ROOT}/examples/*.hpp ${ROOT}/examples/*.cpp
+     ${ROOT}/tests/*.hpp ${ROOT}/tests/*.cpp ${ROOT}/benchmarks/*.hpp ${ROOT}/benchmarks/*.cpp)
+set(bad "")
+foreach(f IN LISTS sources)
+  execute_process(COMMAND ${CLANG_FORMAT} --style=file --dry-run -Werror ${f}
+                  WORKING_DIRECTORY ${ROOT} RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
+  if(NOT rc EQUAL 0)
+    file(RELATIVE_PATH rel ${ROOT} ${f})
+    list(APPEND bad ${rel})
+  endif()
+endforeach()
+list(LENGTH sources n)
+if(bad)
+  list(JOIN bad "\n  " listed)
+  message(FATAL_ERROR "these files differ from .clang-format (run clang-format -i on them):\n  ${listed}")
+endif()
+message(STATUS "${n} sources follow .clang-format")
