@@ -22,10 +22,19 @@ add_library(hympo_examples_common STATIC common/cli.cpp common/report.cpp common
 target_link_libraries(hympo_examples_common PUBLIC hympo::hympo CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
 hympo_target_defaults(hympo_examples_common NATIVE)
 
+# The programs share one precompiled header (Eigen and hympo: about 3 s of every program
+# translation unit), built with their flags.
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/pch_anchor.cpp CONTENT "// the example programs' precompiled header\n")
+add_library(hympo_examples_pch OBJECT ${CMAKE_CURRENT_BINARY_DIR}/pch_anchor.cpp)
+target_link_libraries(hympo_examples_pch PUBLIC hympo::hympo)
+hympo_target_defaults(hympo_examples_pch NATIVE)
+target_precompile_headers(hympo_examples_pch PRIVATE <hympo/hympo.hpp> <Eigen/Core> <vector> <string>)
+
 function(hympo_example name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE hympo_examples_common)
   hympo_target_defaults(${name} NATIVE)
+  target_precompile_headers(${name} REUSE_FROM hympo_examples_pch)
 endfunction()
 
 # hympo_example_test(<name> <source> [LIBS ...]): a Catch2 test of an example model.

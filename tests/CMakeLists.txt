@@ -6,13 +6,27 @@ add_library(hympo_test_main OBJECT support/main.cpp)
 target_link_libraries(hympo_test_main PUBLIC Catch2::Catch2 hympo::hympo)
 hympo_target_defaults(hympo_test_main)
 
+# One precompiled header for the unit tests (Catch2, Eigen, the whole of hympo): parsing them
+# is about 3 s of every test's compile, paid once here. Built with the unit tests' flags.
+option(HYMPO_TEST_PCH "Precompile Catch2, Eigen and hympo for the unit tests" ON)
+if(HYMPO_TEST_PCH)
+  file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/pch_anchor.cpp CONTENT "// the unit tests' precompiled header\n")
+  add_library(hympo_test_pch OBJECT ${CMAKE_CURRENT_BINARY_DIR}/pch_anchor.cpp)
+  target_link_libraries(hympo_test_pch PUBLIC Catch2::Catch2 hympo::hympo)
+  hympo_target_defaults(hympo_test_pch)
+  target_compile_options(hympo_test_pch PRIVATE -O1)
+  target_compile_definitions(hympo_test_pch PRIVATE HYMPO_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  target_include_directories(hympo_test_pch PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_precompile_headers(hympo_test_pch PRIVATE <catch2/catch.hpp> <hympo/hympo.hpp> <Eigen/Core> <vector> <string>)
+endif()
+
 # One executable per concept keeps each translation unit small (Eigen templates compile slowly)
 # and lets both cores build in parallel.
 set(HYMPO_UNIT_TESTS
   rng spaces action gaussian categorical hybrid_distribution
   gemm linear layer_norm activations mlp adam parameters
   policy_network q_network no_alloc meta
-  retrace estep replay learner env agent loops checkpoint policy hw)
+  retrace estep replay learner env agent loops checkpoint hostile policy hw)
 # Unit tests build at -O1 (about a third less compile time than -O3; no unit test measures
 # speed: the benchmarks and experiment programs do, at the build type's level).
 foreach(name IN LISTS HYMPO_UNIT_TESTS)
@@ -22,6 +36,9 @@ foreach(name IN LISTS HYMPO_UNIT_TESTS)
   target_compile_definitions(test_${name} PRIVATE HYMPO_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
   hympo_target_defaults(test_${name})
   target_compile_options(test_${name} PRIVATE -O1)
+  if(HYMPO_TEST_PCH AND NOT name STREQUAL "no_alloc")  # no_alloc configures Eigen before including it
+    target_precompile_headers(test_${name} REUSE_FROM hympo_test_pch)
+  endif()
   catch_discover_tests(test_${name} TEST_PREFIX "${name}: ")
 endforeach()
 # Learning checks are hidden Catch2 tests tagged [.slow]: one ctest each, labelled "slow"
@@ -46,6 +63,7 @@ if(HYMPO_SURROGATE_TUS)
   add_library(hympo_surrogates STATIC ${surrogate_sources})
   target_link_libraries(hympo_surrogates PRIVATE hympo::hympo)
   hympo_target_defaults(hympo_surrogates)
+  target_compile_options(hympo_surrogates PRIVATE -O0)  # a header must compile alone: parsing is the test
 endif()
 
 # Compile-fail tests (Eigen's failtest habit): each file must compile as-is and must fail with
@@ -123,6 +141,7 @@ foreach(page IN LISTS doc_pages)
     add_executable(${target} ${CMAKE_CURRENT_BINARY_DIR}/docs/${target}.cpp)
     target_link_libraries(${target} PRIVATE hympo::hympo)
     hympo_target_defaults(${target})
+    target_compile_options(${target} PRIVATE -O1)  # a snippet is a test: it runs in a moment
     add_test(NAME "docs: ${page_name}.md snippet ${i}" COMMAND ${target})
     math(EXPR i "${i} + 1")
   endwhile()

@@ -14,7 +14,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     hympo::io::Reader r(hympo::io::unseal(file, hympo::io::Kind::checkpoint, "fuzz"), "fuzz");
     r.str("signature", 4096);
     r.get<std::uint32_t>("scalar");
-    const hympo::EnvSpec spec = hympo::io::get_spec(r);
+    const hympo::EnvSpec spec = hympo::io::get_env_spec(r);
     const hympo::AgentConfig cfg = hympo::io::get_config(r);
     if (static_cast<double>(cfg.replay.capacity) * static_cast<double>(spec.observation_dims + 8) > 2e6) return 0;
   } catch (const hympo::Error&) {

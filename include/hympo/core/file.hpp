@@ -16,8 +16,10 @@
 #pragma once
 
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdint>
 #include <cstring>
@@ -102,6 +104,21 @@ inline std::string_view unseal(std::string_view file, Kind kind, const std::stri
   return payload;
 }
 
+/// Removes the temporary files `<dir>/<prefix><pid>` of earlier saves whose process no longer
+/// exists (a save killed mid-way leaves its temporary file behind; the target is intact).
+inline void remove_stale_temporaries(const std::filesystem::path& dir, const std::string& prefix) {
+  std::error_code ec;
+  for (std::filesystem::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.rfind(prefix, 0) != 0) continue;
+    const std::string pid = name.substr(prefix.size());
+    if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos || pid.size() > 9) continue;
+    const long p = std::stol(pid);
+    if (p == static_cast<long>(::getpid())) continue;
+    if (::kill(static_cast<pid_t>(p), 0) != 0 && errno == ESRCH) std::filesystem::remove(it->path(), ec);
+  }
+}
+
 /// Writes `bytes` to `path` atomically: a temporary file in the same directory, fsync, rename
 /// over `path`, fsync of the directory. On any failure the temporary file is removed, `path`
 /// is untouched and IoError names the step that failed.
@@ -109,7 +126,9 @@ inline void atomic_write(const std::string& path, const std::string& bytes) {
   namespace fs = std::filesystem;
   const fs::path target(path);
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  const std::string tmp = (dir / ("." + target.filename().string() + ".tmp." + std::to_string(::getpid()))).string();
+  const std::string prefix = "." + target.filename().string() + ".tmp.";
+  const std::string tmp = (dir / (prefix + std::to_string(::getpid()))).string();
+  remove_stale_temporaries(dir, prefix);
   auto fail = [&](const std::string& what, int err) {
     ::unlink(tmp.c_str());
     throw IoError("saving " + path + ": " + what + ": " + std::strerror(err));
@@ -141,14 +160,37 @@ inline void atomic_write(const std::string& path, const std::string& bytes) {
   }
 }
 
-/// The whole file; IoError when it cannot be read.
+/// The file's bytes; IoError when it cannot be read. A directory is refused by name, and a
+/// hympo file is read up to the size its header states (plus one byte, so that unseal() sees
+/// a file that was appended to): a path such as /dev/zero cannot make it read for ever.
 inline std::string read_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw IoError("cannot read " + path + ": it is a directory, not a file");
   std::ifstream f(path, std::ios::binary);
   if (!f) throw IoError("cannot open " + path + ": " + std::strerror(errno));
-  std::ostringstream ss;
-  ss << f.rdbuf();
+  std::string bytes(kHeaderBytes, '\0');
+  f.read(bytes.data(), static_cast<std::streamsize>(kHeaderBytes));
+  bytes.resize(static_cast<std::size_t>(f.gcount()));
   if (f.bad()) throw IoError("cannot read " + path);
-  return std::move(ss).str();
+  if (bytes.size() < kHeaderBytes || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) return bytes;
+  std::uint64_t size = 0;
+  std::memcpy(&size, bytes.data() + 24, sizeof size);
+  constexpr std::uint64_t max_payload = std::uint64_t{1} << 40;  // 1 TiB: a replay of 2^40 slots is refused anyway
+  if (size > max_payload)
+    throw CheckpointError("hympo file " + path + ": the header states a payload of " + std::to_string(size) +
+                          " bytes (corrupt)");
+  std::size_t want = static_cast<std::size_t>(size) + 1, done = kHeaderBytes;
+  bytes.resize(kHeaderBytes + want);
+  while (want > 0 && f) {
+    f.read(bytes.data() + done, static_cast<std::streamsize>(std::min<std::size_t>(want, std::size_t{1} << 26)));
+    const auto n = static_cast<std::size_t>(f.gcount());
+    done += n;
+    want -= n;
+    if (n == 0) break;
+  }
+  if (f.bad()) throw IoError("cannot read " + path);
+  bytes.resize(done);
+  return bytes;
 }
 
 }  // namespace hympo::io

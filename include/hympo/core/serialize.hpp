@@ -244,7 +244,7 @@ void put_adam(W& w, const A& a) {
 template <class R, class A>
 void get_adam(R& r, A& a, const char* field) {
   const auto t = r.template get<std::int64_t>(field);
-  if (t < 0) r.fail(std::string(field) + ": negative step count");
+  if (t < 0 || t > (std::int64_t{1} << 62)) r.fail(std::string(field) + ": impossible step count");
   auto m = a.first_moment();
   auto v = a.second_moment();
   r.matrix(m, field);

@@ -177,7 +177,7 @@ class Learner {
   template <class R>
   void load_state(R& r) {
     const auto steps = r.template get<std::int64_t>("learner steps");
-    if (steps < 0) r.fail("negative learner step count");
+    if (steps < 0 || steps > (std::int64_t{1} << 62)) r.fail("impossible learner step count");
     io::get_rng(r, rng_);
     r.matrix(duals_raw_, "duals");
     r.matrix(policy_.params().value, "policy parameters");

@@ -155,7 +155,8 @@ class SequenceReplay {
                valid = r.template get<std::int64_t>("replay valid"),
                added = r.template get<std::int64_t>("replay transitions");
     const auto open = r.template get<std::uint8_t>("replay open");
-    if (head < 0 || valid < 0 || valid > head || added < 0 || ep < -1 || open > 1)
+    if (head < 0 || head > (std::int64_t{1} << 62) || valid < 0 || valid > head || added < 0 || added > head || ep < -1 ||
+        ep > head || open > 1)
       r.fail("inconsistent replay counters");
     const Index used = static_cast<Index>(head < cap_ ? head : cap_);
     MatrixXT<S> o(obs_dims_, used);
@@ -170,6 +171,32 @@ class SequenceReplay {
     r.matrix(lp, "replay behaviour log-probs");
     std::vector<std::int64_t> e(static_cast<std::size_t>(used));
     r.bytes(e.data(), sizeof(std::int64_t) * e.size(), "replay episode ids");
+    // Every stored value against what the rest of the file declares: a file with a valid
+    // checksum can still hold anything.
+    if (!o.allFinite()) r.fail("the replay holds a non-finite observation");
+    if constexpr (Dc > 0)
+      if (!c.allFinite()) r.fail("the replay holds a non-finite continuous action");
+    for (int j = 0; j < Dd; ++j)
+      for (Index k = 0; k < used; ++k)
+        if (d(j, k) < 0 || d(j, k) >= Space::choices[static_cast<std::size_t>(j)])
+          r.fail("the replay holds discrete action " + std::to_string(d(j, k)) + " in dimension " + std::to_string(j) +
+                 ", which has " + std::to_string(Space::choices[static_cast<std::size_t>(j)]) + " choices");
+    if (!rw.allFinite() || !lp.allFinite()) r.fail("the replay holds a non-finite reward or log-prob");
+    if ((dc.array() < S(0)).any() || (dc.array() > S(1)).any()) r.fail("the replay holds a discount outside [0, 1]");
+    // Episode ids rise along the stored slots (oldest first) up to the latest episode.
+    const std::int64_t lo = head - static_cast<std::int64_t>(used);
+    for (std::int64_t g = lo; g < head; ++g) {
+      const std::int64_t id = e[static_cast<std::size_t>(g % cap_)];
+      if (id < 0 || id > ep || (g > lo && id < e[static_cast<std::size_t>((g - 1) % cap_)]))
+        r.fail("the replay's episode ids are inconsistent with its slots");
+    }
+    if (used > 0 && e[static_cast<std::size_t>((head - 1) % cap_)] != ep) r.fail("the replay's latest slot is not of its latest episode");
+    // The count of sampleable sequences must be what the slots give (sampling relies on it).
+    std::int64_t count = 0;
+    for (std::int64_t g = lo; g + len_ < head; ++g)
+      count += e[static_cast<std::size_t>(g % cap_)] == e[static_cast<std::size_t>((g + len_) % cap_)] ? 1 : 0;
+    if (count != valid)
+      r.fail("the replay declares " + std::to_string(valid) + " sampleable sequences, its slots hold " + std::to_string(count));
     head_ = head;
     episode_id_ = ep;
     valid_ = valid;
@@ -264,7 +291,8 @@ class RateLimiter {
   void load_state(R& r) {
     const auto ins = r.template get<std::int64_t>("limiter inserts"),
                smp = r.template get<std::int64_t>("limiter samples");
-    if (ins < 0 || smp < 0) r.fail("negative rate-limiter counts");
+    if (ins < 0 || smp < 0 || ins > (std::int64_t{1} << 62) || smp > (std::int64_t{1} << 62))
+      r.fail("impossible rate-limiter counts");
     inserts_ = ins;
     samples_ = smp;
   }
