@@ -183,12 +183,9 @@ extern \"C\" int LLVMFuzzerTestOneInput(const std::uint8_t*, std::size_t) { retu
 endif()
 option(HYMPO_FUZZ "Build the libFuzzer targets and run them for HYMPO_FUZZ_SECONDS each (clang)" ${hympo_fuzz_default})
 set(HYMPO_FUZZ_SECONDS 30 CACHE STRING "Seconds each fuzz target runs in ctest")
-# hympo_add_fuzz_target(<name> <source> <seed program>): fuzz_<name> runs for
-# HYMPO_FUZZ_SECONDS on the corpus that <seed program> writes (its only argument: the folder).
-function(hympo_add_fuzz_target name source seeds)
-  set(corpus ${CMAKE_CURRENT_BINARY_DIR}/fuzz_corpus/${name})
-  add_test(NAME "fuzz: write the ${name} seed corpus" COMMAND ${seeds} ${corpus})
-  set_tests_properties("fuzz: write the ${name} seed corpus" PROPERTIES FIXTURES_SETUP fuzz_seeds_${name})
+# hympo_add_fuzz_target(<name> <source> <corpus> <fixture>): fuzz_<name> runs for
+# HYMPO_FUZZ_SECONDS on <corpus>, written by the test that sets up <fixture>.
+function(hympo_add_fuzz_target name source corpus fixture)
   add_executable(fuzz_${name} ${source})
   target_link_libraries(fuzz_${name} PRIVATE hympo::hympo)
   hympo_target_defaults(fuzz_${name})
@@ -198,31 +195,26 @@ function(hympo_add_fuzz_target name source seeds)
            COMMAND fuzz_${name} -max_total_time=${HYMPO_FUZZ_SECONDS} -rss_limit_mb=2048 -timeout=10
                    -print_final_stats=1 ${corpus})
   set_tests_properties("fuzz: ${name} for ${HYMPO_FUZZ_SECONDS} s, no crash, no sanitizer report" PROPERTIES
-                       FIXTURES_REQUIRED fuzz_seeds_${name} TIMEOUT 600)
+                       FIXTURES_REQUIRED ${fixture} TIMEOUT 600)
 endfunction()
 if(HYMPO_FUZZ)
+  set(corpus ${CMAKE_CURRENT_BINARY_DIR}/fuzz_corpus)
+  # make_seeds writes the checkpoint and policy corpora (a real agent's files).
   add_executable(hympo_fuzz_seeds fuzz/make_seeds.cpp)
   target_link_libraries(hympo_fuzz_seeds PRIVATE hympo::hympo)
   target_include_directories(hympo_fuzz_seeds PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   hympo_target_defaults(hympo_fuzz_seeds)
-  # make_seeds writes both corpora (checkpoint/, policy/) under the folder it is given.
-  add_test(NAME "fuzz: write the checkpoint and policy seed corpora" COMMAND hympo_fuzz_seeds ${CMAKE_CURRENT_BINARY_DIR}/fuzz_corpus)
+  add_test(NAME "fuzz: write the checkpoint and policy seed corpora" COMMAND hympo_fuzz_seeds ${corpus})
   set_tests_properties("fuzz: write the checkpoint and policy seed corpora" PROPERTIES FIXTURES_SETUP fuzz_seeds)
   foreach(target checkpoint policy)
-    add_executable(fuzz_${target} fuzz/${target}.fuzz.cpp)
-    target_link_libraries(fuzz_${target} PRIVATE hympo::hympo)
-    hympo_target_defaults(fuzz_${target})
-    target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -O1 -g)
-    target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer,address,undefined)
-    add_test(NAME "fuzz: ${target} for ${HYMPO_FUZZ_SECONDS} s, no crash, no sanitizer report"
-             COMMAND fuzz_${target} -max_total_time=${HYMPO_FUZZ_SECONDS} -rss_limit_mb=2048 -timeout=10
-                     -print_final_stats=1 ${CMAKE_CURRENT_BINARY_DIR}/fuzz_corpus/${target})
-    set_tests_properties("fuzz: ${target} for ${HYMPO_FUZZ_SECONDS} s, no crash, no sanitizer report" PROPERTIES
-                         FIXTURES_REQUIRED fuzz_seeds TIMEOUT 600)
+    hympo_add_fuzz_target(${target} fuzz/${target}.fuzz.cpp ${corpus}/${target} fuzz_seeds)
   endforeach()
   # The robot bridge's packet parser: its fuzz target and seed writer live with the example
   # (examples/hardware), registered here so that a suite without the examples still runs it.
   add_executable(hympo_udp_fuzz_seeds ${PROJECT_SOURCE_DIR}/examples/hardware/udp_fuzz_seeds.cpp)
   hympo_target_defaults(hympo_udp_fuzz_seeds)
-  hympo_add_fuzz_target(udp_packet ${PROJECT_SOURCE_DIR}/examples/hardware/udp_packet.fuzz.cpp hympo_udp_fuzz_seeds)
+  add_test(NAME "fuzz: write the udp_packet seed corpus" COMMAND hympo_udp_fuzz_seeds ${corpus}/udp_packet)
+  set_tests_properties("fuzz: write the udp_packet seed corpus" PROPERTIES FIXTURES_SETUP fuzz_seeds_udp)
+  hympo_add_fuzz_target(udp_packet ${PROJECT_SOURCE_DIR}/examples/hardware/udp_packet.fuzz.cpp ${corpus}/udp_packet
+                        fuzz_seeds_udp)
 endif()

@@ -164,16 +164,14 @@ class Agent {
     if (!o.csv_path.empty()) csv.emplace(o.csv_path, /*append=*/c_.run.env_steps > 0);
     TrainResult r;
     LoopContext<Env> loop(c_, eval_env, env_steps, r);
-    auto run = [&](auto&... all) {
-      if (o.threaded)
-        train_threaded(c_, env, loop, env_steps, r, all...);
-      else
-        train_single(c_, env, loop, r, all...);
-      loop.finish(all...);
-    };
     OptionalCallback<ProgressLine> pl{progress ? &*progress : nullptr};
     OptionalCallback<CsvCurve> cc{csv ? &*csv : nullptr};
-    run(pl, cc, cbs...);
+    HookSet<OptionalCallback<ProgressLine>, OptionalCallback<CsvCurve>, C...> hooks(pl, cc, cbs...);
+    if (o.threaded)
+      train_threaded(c_, env, loop, env_steps, r, hooks);
+    else
+      train_single(c_, env, loop, r, hooks);
+    loop.finish(hooks);
     return r;
   }
 

@@ -20,6 +20,8 @@
 #include <cstdio>
 #include <fstream>
 #include <string>
+#include <tuple>
+#include <type_traits>
 
 #include "hympo/agent/train_result.hpp"
 #include "hympo/core/error.hpp"
@@ -29,65 +31,85 @@
 namespace hympo {
 
 namespace agent_detail {
-template <class C, class A>
-bool dispatch_result(C&& call, const A&) {
-  if constexpr (std::is_convertible_v<decltype(call()), bool>)
-    return static_cast<bool>(call());
-  else {
-    call();
-    return false;
-  }
+// Calls `hook` on each callback that has the member it names (its trailing return type makes
+// the lambda SFINAE-friendly); a result convertible to bool and true means "stop".
+template <class Hook, class... C>
+bool call_each(Hook&& hook, C&... cbs) {
+  bool stop = false;
+  auto one = [&](auto& c) {
+    if constexpr (std::is_invocable_v<Hook&, decltype(c)>) {
+      if constexpr (std::is_convertible_v<std::invoke_result_t<Hook&, decltype(c)>, bool>)
+        stop = bool(hook(c)) || stop;
+      else
+        hook(c);
+    }
+  };
+  (one(cbs), ...);
+  return stop;
 }
 }  // namespace agent_detail
 
 /// Calls one hook on every callback that has it; true when any asked to stop.
 template <class... C>
 bool notify_episode(const EpisodeInfo& e, C&... cbs) {
-  bool stop = false;
-  auto one = [&](auto& c) {
-    if constexpr (requires { c.on_episode(e); })
-      stop = agent_detail::dispatch_result([&] { return c.on_episode(e); }, e) || stop;
-  };
-  (one(cbs), ...);
-  return stop;
+  return agent_detail::call_each([&](auto& c) -> decltype(c.on_episode(e)) { return c.on_episode(e); }, cbs...);
 }
 template <class... C>
 bool notify_update(const mpo::UpdateStats& s, C&... cbs) {
-  bool stop = false;
-  auto one = [&](auto& c) {
-    if constexpr (requires { c.on_update(s); })
-      stop = agent_detail::dispatch_result([&] { return c.on_update(s); }, s) || stop;
-  };
-  (one(cbs), ...);
-  return stop;
+  return agent_detail::call_each([&](auto& c) -> decltype(c.on_update(s)) { return c.on_update(s); }, cbs...);
 }
 template <class... C>
 bool notify_eval(const EvalInfo& e, C&... cbs) {
-  bool stop = false;
-  auto one = [&](auto& c) {
-    if constexpr (requires { c.on_eval(e); })
-      stop = agent_detail::dispatch_result([&] { return c.on_eval(e); }, e) || stop;
-  };
-  (one(cbs), ...);
-  return stop;
+  return agent_detail::call_each([&](auto& c) -> decltype(c.on_eval(e)) { return c.on_eval(e); }, cbs...);
 }
 template <class... C>
 bool notify_status(const RunStatus& s, C&... cbs) {
-  bool stop = false;
-  auto one = [&](auto& c) {
-    if constexpr (requires { c.on_status(s); })
-      stop = agent_detail::dispatch_result([&] { return c.on_status(s); }, s) || stop;
-  };
-  (one(cbs), ...);
-  return stop;
+  return agent_detail::call_each([&](auto& c) -> decltype(c.on_status(s)) { return c.on_status(s); }, cbs...);
 }
+/// on_end's result is ignored.
 template <class... C>
 void notify_end(const RunStatus& s, C&... cbs) {
-  auto one = [&](auto& c) {
-    if constexpr (requires { c.on_end(s); }) c.on_end(s);
-  };
-  (one(cbs), ...);
+  agent_detail::call_each([&](auto& c) -> decltype(c.on_end(s)) { return c.on_end(s); }, cbs...);
 }
+
+/// The hooks as the training loops see them: one interface, so that the loops compile once
+/// per environment type whatever callbacks a train() call is given (HookSet<C...> forwards to
+/// the callbacks' hooks).
+class Hooks {
+ public:
+  virtual bool episode(const EpisodeInfo& e) = 0;
+  virtual bool update(const mpo::UpdateStats& s) = 0;
+  virtual bool eval(const EvalInfo& e) = 0;
+  virtual bool status(const RunStatus& s) = 0;
+  virtual void end(const RunStatus& s) = 0;
+
+ protected:
+  ~Hooks() = default;
+};
+
+template <class... C>
+class HookSet final : public Hooks {
+ public:
+  explicit HookSet(C&... cbs) : cbs_(cbs...) {}
+  bool episode(const EpisodeInfo& e) override {
+    return std::apply([&](auto&... c) { return notify_episode(e, c...); }, cbs_);
+  }
+  bool update(const mpo::UpdateStats& s) override {
+    return std::apply([&](auto&... c) { return notify_update(s, c...); }, cbs_);
+  }
+  bool eval(const EvalInfo& e) override {
+    return std::apply([&](auto&... c) { return notify_eval(e, c...); }, cbs_);
+  }
+  bool status(const RunStatus& s) override {
+    return std::apply([&](auto&... c) { return notify_status(s, c...); }, cbs_);
+  }
+  void end(const RunStatus& s) override {
+    std::apply([&](auto&... c) { notify_end(s, c...); }, cbs_);
+  }
+
+ private:
+  std::tuple<C&...> cbs_;
+};
 
 /// A callback that may be absent: forwards on_status, on_eval and on_end to `*p` when set.
 template <class T>

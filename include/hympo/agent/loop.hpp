@@ -51,29 +51,26 @@ class LoopContext {
     return s;
   }
 
-  template <class... C>
-  bool episode_ended(EpisodeInfo e, C&... cbs) {
+  bool episode_ended(EpisodeInfo e, Hooks& hooks) {
     a_.run.add_episode(e.episode_return);
     e.episode = a_.run.episodes;
     ++r_.episodes;
-    return notify_episode(e, cbs...);
+    return hooks.episode(e);
   }
 
   /// One learner step on a batch already sampled into a.batch.
-  template <class... C>
-  bool learn(C&... cbs) {
+  bool learn(Hooks& hooks) {
     r_.last_stats = a_.learner.step(a_.batch);
-    return notify_update(r_.last_stats, cbs...);
+    return hooks.update(r_.last_stats);
   }
 
   /// Evaluates when `env_steps` reached the next multiple of eval_every (at most once per
   /// call of this function: a threaded actor that ran past two multiples is evaluated once).
-  template <class... C>
-  bool maybe_evaluate(std::int64_t env_steps, C&... cbs) {
+  bool maybe_evaluate(std::int64_t env_steps, Hooks& hooks) {
     if (next_eval_ == 0 || env_steps < next_eval_ || !eval_env_) return false;
     const auto every = a_.options.eval_every;
     next_eval_ = (env_steps / every + 1) * every;
-    notify_status(status(env_steps), cbs...);
+    hooks.status(status(env_steps));
     EvalInfo e;
     e.env_steps = env_steps;
     e.learner_steps = a_.learner.steps();
@@ -81,7 +78,7 @@ class LoopContext {
     e.wall_s = wall();
     a_.run.eval_return = e.mean_return;
     r_.evals.push_back(e);
-    return notify_eval(e, cbs...);
+    return hooks.eval(e);
   }
 
   /// True when a checkpoint is due at this episode boundary (`env_steps`: the actor's count).
@@ -93,8 +90,7 @@ class LoopContext {
   }
 
   /// Fills the result at the end of the call.
-  template <class... C>
-  void finish(C&... cbs) {
+  void finish(Hooks& hooks) {
     r_.env_steps = call_steps();
     r_.learner_steps = a_.learner.steps();
     r_.total_env_steps = a_.run.env_steps;
@@ -102,7 +98,7 @@ class LoopContext {
     r_.train_return = a_.run.train_return();
     r_.eval_return = a_.run.eval_return;
     r_.wall_s = wall();
-    notify_end(status(a_.run.env_steps), cbs...);
+    hooks.end(status(a_.run.env_steps));
     a_.act_policy.params().copy_values_from(a_.learner.policy().params());
   }
 

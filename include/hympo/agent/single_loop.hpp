@@ -35,8 +35,8 @@ struct DirectSink {
 };
 }  // namespace agent_detail
 
-template <class Env, class... C>
-void train_single(AgentCore<Env>& a, Env& env, LoopContext<Env>& loop, TrainResult& r, C&... cbs) {
+template <class Env>
+void train_single(AgentCore<Env>& a, Env& env, LoopContext<Env>& loop, TrainResult& r, Hooks& hooks) {
   agent_detail::DirectSink<Env> sink{a};
   a.actor.abandon_episode(sink);
   const bool verbose = a.options.progress_seconds > 0;
@@ -47,21 +47,21 @@ void train_single(AgentCore<Env>& a, Env& env, LoopContext<Env>& loop, TrainResu
     r.aborted_episodes = a.actor.aborts().total;
     r.last_abort = a.actor.aborts().last;
     if (!out.stepped) continue;
-    if (out.episode_ended) stop = loop.episode_ended(out.episode, cbs...) || stop;
+    if (out.episode_ended) stop = loop.episode_ended(out.episode, hooks) || stop;
     if (a.run.env_steps >= a.cfg.warmup_steps) {
       a.run.budget = std::min(a.run.budget + ups, ups + 1.0);
       while (a.run.budget >= 1.0 && !stop && a.replay.sequences() > 0 && a.limiter.can_sample(a.per_step())) {
         a.replay.sample(a.sample_rng, a.cfg.batch_size, a.batch);
         a.limiter.sampled(a.per_step());
-        stop = loop.learn(cbs...) || stop;
+        stop = loop.learn(hooks) || stop;
         a.run.budget -= 1.0;
         if (a.learner.steps() % a.cfg.actor_update_period == 0)
           a.actor.policy().params().copy_values_from(a.learner.policy().params());
       }
     }
-    stop = loop.maybe_evaluate(a.run.env_steps, cbs...) || stop;
+    stop = loop.maybe_evaluate(a.run.env_steps, hooks) || stop;
     if (a.actor.between_episodes() && loop.checkpoint_due(a.run.env_steps)) loop.checkpoint(a.run.env_steps);
-    stop = notify_status(loop.status(a.run.env_steps), cbs...) || stop;
+    stop = hooks.status(loop.status(a.run.env_steps)) || stop;
   }
   r.stopped_by_callback = stop;
 }

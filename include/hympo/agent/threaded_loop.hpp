@@ -75,9 +75,9 @@ struct LockedSink {
 };
 }  // namespace agent_detail
 
-template <class Env, class... C>
+template <class Env>
 void train_threaded(AgentCore<Env>& a, Env& env, LoopContext<Env>& loop, std::int64_t target, TrainResult& r,
-                    C&... cbs) {
+                    Hooks& hooks) {
   agent_detail::Shared sh;
   const std::int64_t env0 = a.run.env_steps, learner0 = a.learner.steps();
   const std::int64_t e0 = std::max<std::int64_t>(env0, a.cfg.warmup_steps - 1);
@@ -162,7 +162,7 @@ void train_threaded(AgentCore<Env>& a, Env& env, LoopContext<Env>& loop, std::in
           can_learn = true;
         }
       }
-      for (const auto& e : eps) stop = loop.episode_ended(e, cbs...) || stop;
+      for (const auto& e : eps) stop = loop.episode_ended(e, hooks) || stop;
       if (save) {  // the actor waits at an episode end; every finished episode is counted
         std::lock_guard<std::mutex> lk(sh.m);
         loop.checkpoint(a.run.env_steps);
@@ -170,7 +170,7 @@ void train_threaded(AgentCore<Env>& a, Env& env, LoopContext<Env>& loop, std::in
       }
       if (save) sh.cv.notify_all();
       if (can_learn) {
-        stop = loop.learn(cbs...) || stop;
+        stop = loop.learn(hooks) || stop;
         {
           std::lock_guard<std::mutex> lk(sh.m);
           sh.learner_steps = a.learner.steps();
@@ -181,8 +181,8 @@ void train_threaded(AgentCore<Env>& a, Env& env, LoopContext<Env>& loop, std::in
         }
         sh.cv.notify_all();
       }
-      stop = loop.maybe_evaluate(a.run.env_steps, cbs...) || stop;
-      stop = notify_status(loop.status(a.run.env_steps), cbs...) || stop;
+      stop = loop.maybe_evaluate(a.run.env_steps, hooks) || stop;
+      stop = hooks.status(loop.status(a.run.env_steps)) || stop;
       if (done && !can_learn) break;
     }
   } catch (...) {
@@ -192,7 +192,7 @@ void train_threaded(AgentCore<Env>& a, Env& env, LoopContext<Env>& loop, std::in
   }
   stop_actor();
   a.run.env_steps = sh.steps;
-  for (const auto& e : sh.finished) stop = loop.episode_ended(e, cbs...) || stop;
+  for (const auto& e : sh.finished) stop = loop.episode_ended(e, hooks) || stop;
   sh.finished.clear();
   r.stopped_by_callback = stop;
   r.aborted_episodes = a.actor.aborts().total;

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -155,8 +156,8 @@ class SequenceReplay {
                valid = r.template get<std::int64_t>("replay valid"),
                added = r.template get<std::int64_t>("replay transitions");
     const auto open = r.template get<std::uint8_t>("replay open");
-    if (head < 0 || head > (std::int64_t{1} << 62) || valid < 0 || valid > head || added < 0 || added > head || ep < -1 ||
-        ep > head || open > 1)
+    if (head < 0 || head > (std::int64_t{1} << 62) || valid < 0 || valid > head || added < 0 || added > head ||
+        ep < -1 || ep > head || open > 1)
       r.fail("inconsistent replay counters");
     const Index used = static_cast<Index>(head < cap_ ? head : cap_);
     MatrixXT<S> o(obs_dims_, used);
@@ -174,15 +175,21 @@ class SequenceReplay {
     // Every stored value against what the rest of the file declares: a file with a valid
     // checksum can still hold anything.
     if (!o.allFinite()) r.fail("the replay holds a non-finite observation");
-    if constexpr (Dc > 0)
-      if (!c.allFinite()) r.fail("the replay holds a non-finite continuous action");
-    for (int j = 0; j < Dd; ++j)
-      for (Index k = 0; k < used; ++k)
+    // A slot holds a transition when the next slot is of the same episode (an episode's last
+    // observation has none, and its storage is never written): those are checked.
+    const std::int64_t first = head - static_cast<std::int64_t>(used);
+    for (std::int64_t g = first; g + 1 < head; ++g) {
+      const Index k = static_cast<Index>(g % cap_);
+      if (e[static_cast<std::size_t>(k)] != e[static_cast<std::size_t>((g + 1) % cap_)]) continue;
+      if constexpr (Dc > 0)
+        if (!c.col(k).allFinite()) r.fail("the replay holds a non-finite continuous action");
+      for (int j = 0; j < Dd; ++j)
         if (d(j, k) < 0 || d(j, k) >= Space::choices[static_cast<std::size_t>(j)])
           r.fail("the replay holds discrete action " + std::to_string(d(j, k)) + " in dimension " + std::to_string(j) +
                  ", which has " + std::to_string(Space::choices[static_cast<std::size_t>(j)]) + " choices");
-    if (!rw.allFinite() || !lp.allFinite()) r.fail("the replay holds a non-finite reward or log-prob");
-    if ((dc.array() < S(0)).any() || (dc.array() > S(1)).any()) r.fail("the replay holds a discount outside [0, 1]");
+      if (!std::isfinite(rw(k)) || !std::isfinite(lp(k))) r.fail("the replay holds a non-finite reward or log-prob");
+      if (!(dc(k) >= S(0) && dc(k) <= S(1))) r.fail("the replay holds a discount outside [0, 1]");
+    }
     // Episode ids rise along the stored slots (oldest first) up to the latest episode.
     const std::int64_t lo = head - static_cast<std::int64_t>(used);
     for (std::int64_t g = lo; g < head; ++g) {
@@ -190,13 +197,15 @@ class SequenceReplay {
       if (id < 0 || id > ep || (g > lo && id < e[static_cast<std::size_t>((g - 1) % cap_)]))
         r.fail("the replay's episode ids are inconsistent with its slots");
     }
-    if (used > 0 && e[static_cast<std::size_t>((head - 1) % cap_)] != ep) r.fail("the replay's latest slot is not of its latest episode");
+    if (used > 0 && e[static_cast<std::size_t>((head - 1) % cap_)] != ep)
+      r.fail("the replay's latest slot is not of its latest episode");
     // The count of sampleable sequences must be what the slots give (sampling relies on it).
     std::int64_t count = 0;
     for (std::int64_t g = lo; g + len_ < head; ++g)
       count += e[static_cast<std::size_t>(g % cap_)] == e[static_cast<std::size_t>((g + len_) % cap_)] ? 1 : 0;
     if (count != valid)
-      r.fail("the replay declares " + std::to_string(valid) + " sampleable sequences, its slots hold " + std::to_string(count));
+      r.fail("the replay declares " + std::to_string(valid) + " sampleable sequences, its slots hold " +
+             std::to_string(count));
     head_ = head;
     episode_id_ = ep;
     valid_ = valid;
