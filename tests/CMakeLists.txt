@@ -212,6 +212,7 @@ if(HYMPO_FUZZ)
   # The robot bridge's packet parser: its fuzz target and seed writer live with the example
   # (examples/hardware), registered here so that a suite without the examples still runs it.
   add_executable(hympo_udp_fuzz_seeds ${PROJECT_SOURCE_DIR}/examples/hardware/udp_fuzz_seeds.cpp)
+  target_link_libraries(hympo_udp_fuzz_seeds PRIVATE hympo::hympo)
   hympo_target_defaults(hympo_udp_fuzz_seeds)
   add_test(NAME "fuzz: write the udp_packet seed corpus" COMMAND hympo_udp_fuzz_seeds ${corpus}/udp_packet)
   set_tests_properties("fuzz: write the udp_packet seed corpus" PROPERTIES FIXTURES_SETUP fuzz_seeds_udp)
