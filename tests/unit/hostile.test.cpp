@@ -59,7 +59,7 @@ TEST_CASE("A forged replay is refused, naming what is inconsistent", "[hostile][
   ForgedReplay bad_action;
   bad_action.action = 5;  // >= K = 2: an out-of-bounds read in the learner's categorical
   CHECK_THROWS_WITH(load(bad_action), Catch::Contains("discrete action 5 in dimension 0, which has 2 choices"));
-  ForgedReplay all_different;  // every slot its own episode, yet 2 sequences declared:
+  ForgedReplay all_different;              // every slot its own episode, yet 2 sequences declared:
   all_different.ids = {0, 1, 2, 3, 4, 5};  // sampling would search for ever
   all_different.episode = 5;
   CHECK_THROWS_WITH(load(all_different), Catch::Contains("declares 2 sampleable sequences, its slots hold 0"));
@@ -122,7 +122,8 @@ TEST_CASE("Clipping refuses a NaN action", "[hostile]") {
   Action<PMSpace> a;
   a.continuous(0) = std::numeric_limits<float>::quiet_NaN();
   a.discrete[0] = 0;
-  CHECK_THROWS_WITH(clip_to_bounds(env.spec(), a, "test"), Catch::Contains("point-mass: test: continuous action[0] is NaN"));
+  CHECK_THROWS_WITH(clip_to_bounds(env.spec(), a, "test"),
+                    Catch::Contains("point-mass: test: continuous action[0] is NaN"));
 }
 
 TEST_CASE("Reading a directory or an endless device fails at once with a clear error", "[hostile][io]") {
