@@ -179,9 +179,6 @@ TEST_CASE("A learner whose parameters became non-finite is reported, not sent to
   c.mpo.policy_optimizer.learning_rate = 1e30;
   c.mpo.critic_optimizer.learning_rate = 1e30;
   Agent<toy::PointMass> agent(env.spec(), c, 1, toy::quiet());
-  struct Count {
-    int steps = 0;
-  };
   try {
     agent.train(env, 3000);
     FAIL("training with a learning rate of 1e30 finished");

@@ -168,7 +168,7 @@ class Agent {
     OptionalCallback<CsvCurve> cc{csv ? &*csv : nullptr};
     HookSet<OptionalCallback<ProgressLine>, OptionalCallback<CsvCurve>, C...> hooks(pl, cc, cbs...);
     if (o.threaded)
-      train_threaded(c_, env, loop, env_steps, r, hooks);
+      train_threaded(c_, env, loop, r, hooks);
     else
       train_single(c_, env, loop, r, hooks);
     loop.finish(hooks);

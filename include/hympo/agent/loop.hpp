@@ -32,6 +32,10 @@ class LoopContext {
 
   double wall() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
   std::int64_t call_steps() const { return a_.run.env_steps - env0_; }
+  std::int64_t target() const { return target_; }
+  /// The agent's env and learner steps when this train() call started.
+  std::int64_t start_env_steps() const { return env0_; }
+  std::int64_t start_learner_steps() const { return learner0_; }
   bool done() const { return call_steps() >= target_; }
 
   /// The status at `env_steps` (the actor's count, which in threaded mode runs ahead of the

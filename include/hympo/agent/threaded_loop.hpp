@@ -76,10 +76,9 @@ struct LockedSink {
 }  // namespace agent_detail
 
 template <class Env>
-void train_threaded(AgentCore<Env>& a, Env& env, LoopContext<Env>& loop, std::int64_t target, TrainResult& r,
-                    Hooks& hooks) {
+void train_threaded(AgentCore<Env>& a, Env& env, LoopContext<Env>& loop, TrainResult& r, Hooks& hooks) {
   agent_detail::Shared sh;
-  const std::int64_t env0 = a.run.env_steps, learner0 = a.learner.steps();
+  const std::int64_t env0 = loop.start_env_steps(), learner0 = loop.start_learner_steps(), target = loop.target();
   const std::int64_t e0 = std::max<std::int64_t>(env0, a.cfg.warmup_steps - 1);
   sh.steps = env0;
   sh.learner_steps = learner0;
