@@ -15,26 +15,43 @@ if(NOT CLI11_FOUND OR NOT nlohmann_json_FOUND)
 endif()
 find_package(Threads REQUIRED)
 
-# What the programs share and is not a template (the flags, the sweep driver, the reporting:
-# CSV, gnuplot, markdown, JSON), compiled once: the programs' own files parse neither CLI11
-# nor nlohmann-json.
-add_library(hympo_examples_common STATIC common/cli.cpp common/report.cpp common/sweep.cpp)
+# What the programs share and is not a template (the flags and the reporting: CSV, gnuplot,
+# markdown, JSON; the sweep driver apart, for the experiment programs), compiled once at -O1
+# (none of it is on a hot path): the programs' own files parse neither CLI11 nor nlohmann-json.
+add_library(hympo_examples_common STATIC common/cli.cpp common/report.cpp)
 target_link_libraries(hympo_examples_common PUBLIC hympo::hympo CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
 hympo_target_defaults(hympo_examples_common NATIVE)
+target_compile_options(hympo_examples_common PRIVATE -O1)
+add_library(hympo_examples_sweep STATIC common/sweep.cpp)
+target_link_libraries(hympo_examples_sweep PUBLIC hympo_examples_common)
+hympo_target_defaults(hympo_examples_sweep NATIVE)
+target_compile_options(hympo_examples_sweep PRIVATE -O1)
 
 # The programs share one precompiled header (Eigen and hympo: about 3 s of every program
-# translation unit), built with their flags.
-file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/pch_anchor.cpp CONTENT "// the example programs' precompiled header\n")
-add_library(hympo_examples_pch OBJECT ${CMAKE_CURRENT_BINARY_DIR}/pch_anchor.cpp)
-target_link_libraries(hympo_examples_pch PUBLIC hympo::hympo)
-hympo_target_defaults(hympo_examples_pch NATIVE)
-target_precompile_headers(hympo_examples_pch PRIVATE <hympo/hympo.hpp> <Eigen/Core> <vector> <string>)
+# translation unit), built with their flags. It pays off over many programs; scripts/demo,
+# which builds one, turns it off (building it would be on that build's critical path).
+option(HYMPO_EXAMPLES_PCH "Precompile Eigen and hympo for the example programs" ON)
+if(HYMPO_EXAMPLES_PCH)
+  file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/pch_anchor.cpp CONTENT "// the example programs' precompiled header\n")
+  add_library(hympo_examples_pch OBJECT ${CMAKE_CURRENT_BINARY_DIR}/pch_anchor.cpp)
+  target_link_libraries(hympo_examples_pch PUBLIC hympo::hympo)
+  hympo_target_defaults(hympo_examples_pch NATIVE)
+  target_precompile_headers(hympo_examples_pch PRIVATE <hympo/hympo.hpp> <Eigen/Core> <vector> <string>)
+endif()
 
+# hympo_example(<name> [SWEEP] <sources>...): a program; SWEEP links the sweep driver.
 function(hympo_example name)
-  add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE hympo_examples_common)
+  cmake_parse_arguments(ARG "SWEEP" "" "" ${ARGN})
+  add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
+  if(ARG_SWEEP)
+    target_link_libraries(${name} PRIVATE hympo_examples_sweep)
+  else()
+    target_link_libraries(${name} PRIVATE hympo_examples_common)
+  endif()
   hympo_target_defaults(${name} NATIVE)
-  target_precompile_headers(${name} REUSE_FROM hympo_examples_pch)
+  if(HYMPO_EXAMPLES_PCH)
+    target_precompile_headers(${name} REUSE_FROM hympo_examples_pch)
+  endif()
 endfunction()
 
 # hympo_example_test(<name> <source> [LIBS ...]): a Catch2 test of an example model.
@@ -57,8 +74,7 @@ set(data ${PROJECT_SOURCE_DIR}/tests/data)
 set(check ${CMAKE_CURRENT_SOURCE_DIR}/check_example.cmake)
 set(check_resume ${CMAKE_CURRENT_SOURCE_DIR}/check_resume.cmake)
 
-hympo_example(hympo_pendulum pendulum/main.cpp pendulum/train_gears.cpp pendulum/train_bins_small.cpp
-              pendulum/train_bins_large.cpp)
+hympo_example(hympo_pendulum pendulum/main.cpp pendulum/train_gears.cpp pendulum/train_bins.cpp)
 
 # Box2D tasks (Debian: libbox2d-dev) and the validation experiments.
 find_package(box2d CONFIG QUIET)
@@ -66,7 +82,7 @@ find_package(box2d CONFIG QUIET)
 option(HYMPO_BUILD_VALIDATE "Build hympo_validate (the paper's validation experiments)" ON)
 if(box2d_FOUND)
   if(HYMPO_BUILD_VALIDATE)
-    hympo_example(hympo_validate experiments/validate.cpp experiments/validate_cartpole.cpp
+    hympo_example(hympo_validate SWEEP experiments/validate.cpp experiments/validate_cartpole.cpp
                   experiments/validate_cartpole_bins.cpp experiments/validate_cartpole_argmax.cpp
                   experiments/validate_lander.cpp experiments/validate_reacher.cpp
                   experiments/validate_acrobot.cpp experiments/validate_swimmer.cpp)
@@ -111,7 +127,7 @@ if(PKG_CONFIG_FOUND)
 endif()
 if(ODE_FOUND)
   foreach(p furuta arm_lift peg_in_hole)
-    hympo_example(hympo_${p} experiments/${p}.cpp)
+    hympo_example(hympo_${p} SWEEP experiments/${p}.cpp)
     target_link_libraries(hympo_${p} PRIVATE PkgConfig::ODE)
   endforeach()
   if(hympo_example_tests)

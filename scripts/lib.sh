@@ -9,7 +9,7 @@ JOBS="${JOBS:-$(nproc 2>/dev/null || echo 2)}"
 # Everything the library, tests, examples and benchmarks use, all from Debian 12.
 HYMPO_PACKAGES=(g++ clang cmake make pkg-config libeigen3-dev catch2 libbenchmark-dev
                 libcli11-dev nlohmann-json3-dev libbox2d-dev libode-dev gnuplot-nox libclang-rt-14-dev
-                clang-format-14 ccache)
+                clang-format-14 ccache ninja-build)
 
 log() { printf '\n==> %s\n' "$*" >&2; }
 
@@ -42,11 +42,22 @@ ensure_packages() {
 configure_build() {
   local dir="$1"
   shift
-  local launcher=()
+  local extra=()
   if command -v ccache >/dev/null 2>&1; then
-    launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+    extra+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
   fi
-  cmake -S "$HYMPO_ROOT" -B "$dir" "${launcher[@]}" "$@" >"$dir.configure.log" 2>&1 || {
+  # Ninja schedules object files across targets (make waits for a whole library before the
+  # program that links it starts compiling). A directory configured with another generator
+  # earlier is configured afresh.
+  local generator="Unix Makefiles"
+  if command -v ninja >/dev/null 2>&1; then
+    generator="Ninja"
+  fi
+  if [ -f "$dir/CMakeCache.txt" ] && ! grep -qx "CMAKE_GENERATOR:INTERNAL=$generator" "$dir/CMakeCache.txt"; then
+    rm -rf "$dir/CMakeCache.txt" "$dir/CMakeFiles"
+  fi
+  extra+=(-G "$generator")
+  cmake -S "$HYMPO_ROOT" -B "$dir" "${extra[@]}" "$@" >"$dir.configure.log" 2>&1 || {
     cat "$dir.configure.log" >&2
     echo "cmake configure failed for $dir (log above)" >&2
     exit 1

@@ -5,6 +5,7 @@ include(Catch)
 add_library(hympo_test_main OBJECT support/main.cpp)
 target_link_libraries(hympo_test_main PUBLIC Catch2::Catch2 hympo::hympo)
 hympo_target_defaults(hympo_test_main)
+target_compile_options(hympo_test_main PRIVATE -O0)  # the runner's speed does not matter; its compile time does
 
 # One precompiled header for the unit tests (Catch2, Eigen, the whole of hympo): parsing them
 # is about 3 s of every test's compile, paid once here. Built with the unit tests' flags.
@@ -45,7 +46,8 @@ endforeach()
 # (ctest -LE slow leaves them out, as the sanitizer suite does).
 foreach(name agent)
   add_test(NAME "${name}: the [.slow] learning checks" COMMAND test_${name} "[.slow]")
-  set_tests_properties("${name}: the [.slow] learning checks" PROPERTIES LABELS slow)
+  # COST: ctest starts the longest tests first (a fresh build has no timing history).
+  set_tests_properties("${name}: the [.slow] learning checks" PROPERTIES LABELS slow COST 1000)
 endforeach()
 
 # Surrogate translation units: every public header compiles on its own (Catch2's habit).
@@ -195,7 +197,7 @@ function(hympo_add_fuzz_target name source corpus fixture)
            COMMAND fuzz_${name} -max_total_time=${HYMPO_FUZZ_SECONDS} -rss_limit_mb=2048 -timeout=10
                    -print_final_stats=1 ${corpus})
   set_tests_properties("fuzz: ${name} for ${HYMPO_FUZZ_SECONDS} s, no crash, no sanitizer report" PROPERTIES
-                       FIXTURES_REQUIRED ${fixture} TIMEOUT 600)
+                       FIXTURES_REQUIRED ${fixture} TIMEOUT 600 COST 500)
 endfunction()
 if(HYMPO_FUZZ)
   set(corpus ${CMAKE_CURRENT_BINARY_DIR}/fuzz_corpus)

@@ -27,8 +27,7 @@ int main(int argc, char** argv) {
     hympo_examples::JsonFields extra;
     extra.add("mode", bins ? "discretize" : mode).add("act_or_repeat", act_or_repeat);
     if (bins) extra.add("bins", bins);
-    if (bins == 21 || bins == 61) return pendulum::train_bins_large(bins, act_or_repeat, args, o, extra);
-    if (bins) return pendulum::train_bins_small(bins, act_or_repeat, args, o, extra);
+    if (bins) return pendulum::train_bins(bins, act_or_repeat, args, o, extra);
     if (mode == "continuous") return pendulum::train_continuous(act_or_repeat, args, o, extra);
     return pendulum::train_gears(act_or_repeat, args, o, extra);
   });

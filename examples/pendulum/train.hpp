@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // hympo_pendulum's runs, one function per group of action spaces, each group in its own
-// translation unit (train_*.cpp) so that the 14 agent stacks compile in parallel.
+// translation unit (train_*.cpp): the 14 agent stacks compile on two cores. More files would
+// cost more than they save: each pays about 15 s for what all stacks share (the networks,
+// Eigen's kernels), while an extra stack in a file costs 1-2 s.
 #pragma once
 
 #include <string>
@@ -25,9 +27,10 @@ int train(Env env, bool act_or_repeat, const hympo_examples::RunArgs& args, cons
 using Args = hympo_examples::RunArgs;
 using Opts = hympo_examples::Options;
 using Extra = hympo_examples::JsonFields;
-int train_gears(bool act_or_repeat, const Args&, const Opts&, const Extra&);                 // train_gears.cpp
-int train_continuous(bool act_or_repeat, const Args&, const Opts&, const Extra&);            // train_gears.cpp
-int train_bins_small(int bins, bool act_or_repeat, const Args&, const Opts&, const Extra&);  // 3, 5, 11
-int train_bins_large(int bins, bool act_or_repeat, const Args&, const Opts&, const Extra&);  // 21, 61
+int train_gears(bool act_or_repeat, const Args&, const Opts&, const Extra&);           // train_gears.cpp
+int train_continuous(bool act_or_repeat, const Args&, const Opts&, const Extra&);      // train_gears.cpp
+int train_bins(int bins, bool act_or_repeat, const Args&, const Opts&, const Extra&);  // train_gears.cpp: 3, 5
+int train_bins_large(int bins, bool act_or_repeat, const Args&, const Opts&,
+                     const Extra&);  // train_bins.cpp: 11, 21, 61
 
 }  // namespace pendulum
