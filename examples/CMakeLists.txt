@@ -87,6 +87,17 @@ if(box2d_FOUND)
                   experiments/validate_lander.cpp experiments/validate_reacher.cpp
                   experiments/validate_acrobot.cpp experiments/validate_swimmer.cpp)
     target_link_libraries(hympo_validate PRIVATE box2d::box2d)
+    # The seven task files compile as three unity groups: every file pays about 10-15 s for
+    # what all agent stacks share (networks, Eigen's kernels), an extra stack costs 1-3 s.
+    set_target_properties(hympo_validate PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
+    foreach(group_files IN ITEMS "cartpole:cartpole;cartpole_bins;cartpole_argmax" "lander:lander;acrobot"
+                                 "arms:reacher;swimmer")
+      string(REPLACE ":" ";" parts "${group_files}")
+      list(POP_FRONT parts group)
+      foreach(f IN LISTS parts)
+        set_source_files_properties(experiments/validate_${f}.cpp PROPERTIES UNITY_GROUP ${group})
+      endforeach()
+    endforeach()
   endif()
   if(hympo_example_tests)
     hympo_example_test(test_box2d box2d/box2d.test.cpp PREFIX box2d LIBS box2d::box2d)
@@ -103,6 +114,18 @@ if(box2d_FOUND)
                        -DSTEPS=2000 -DHALF=1000 -DSWEEP=1
                        "-DARGS=--task cartpole-swingup --experiments continuous --seeds 5 --jobs 1 --eval-every 500 --periodic-eval-episodes 1 --eval-episodes 1 --config ${data}/pendulum_tiny.json"
                        -P ${check_resume})
+      # A full disk (RLIMIT_FSIZE) is an error naming the file; a failed checkpoint save keeps
+      # the last good checkpoint. A hostile --out path is only a directory name (no shell).
+      add_test(NAME "example: hympo_validate on a full disk fails naming the file, keeps the last checkpoint"
+               COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_validate> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/validate_disk_full
+                       -DSTEPS=2000 -DHALF=1000 -DSWEEP=1
+                       "-DARGS=--task cartpole-swingup --experiments continuous --seeds 5 --jobs 1 --eval-every 500 --periodic-eval-episodes 1 --eval-episodes 1 --config ${data}/pendulum_tiny.json"
+                       -P ${CMAKE_CURRENT_SOURCE_DIR}/check_disk_full.cmake)
+      add_test(NAME "example: hympo_validate takes an --out path with quotes and shell code as a plain name"
+               COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_validate> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/validate_out_path
+                       -DSUBDIR=cartpole-swingup "-DFILES=curves.csv;config.json;result.json;results.md"
+                       "-DARGS=--task cartpole-swingup --experiments continuous --seeds 1 --jobs 1 --steps 600 --eval-every 300 --periodic-eval-episodes 1 --eval-episodes 1 --config ${data}/pendulum_tiny.json"
+                       -P ${CMAKE_CURRENT_SOURCE_DIR}/check_out_path.cmake)
       add_test(NAME "example: hympo_validate --resume of a bad file says why"
                COMMAND hympo_validate --task cartpole-swingup --experiments continuous --seeds 1 --steps 900
                        --resume ${data}/bad_key.json --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_bad)
@@ -175,6 +198,11 @@ if(hympo_example_tests)
                    -DSTEPS=800 -DHALF=400
                    "-DARGS=--seed 7 --eval-every 200 --periodic-eval-episodes 1 --eval-episodes 2 --config ${data}/pendulum_tiny.json"
                    -P ${check_resume})
+  add_test(NAME "example: hympo_pendulum on a full disk fails naming the file, keeps the last checkpoint"
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_pendulum> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/pendulum_disk_full
+                   -DSTEPS=800 -DHALF=400
+                   "-DARGS=--seed 7 --eval-every 200 --periodic-eval-episodes 1 --eval-episodes 2 --config ${data}/pendulum_tiny.json"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_disk_full.cmake)
   add_test(NAME "example: hympo_pendulum --resume of a bad file says why"
            COMMAND hympo_pendulum --resume ${data}/bad_key.json --steps 10)
   set_tests_properties("example: hympo_pendulum --resume of a bad file says why" PROPERTIES

@@ -26,8 +26,12 @@ endif()
 set(HYMPO_UNIT_TESTS
   rng spaces action gaussian categorical hybrid_distribution
   gemm linear layer_norm activations mlp adam parameters
-  policy_network q_network no_alloc meta
-  retrace estep replay learner env agent loops checkpoint hostile policy hw)
+  policy_network q_network no_alloc
+  retrace estep replay env)
+# The tests that train or load whole agents share one executable, compiled as two unity
+# translation units of four files: each file alone paid about 10 s for the same learner and
+# networks.
+set(HYMPO_AGENT_TESTS agent loops checkpoint hostile policy meta hw learner)
 # Unit tests build at -O1 (about a third less compile time than -O3; no unit test measures
 # speed: the benchmarks and experiment programs do, at the build type's level).
 foreach(name IN LISTS HYMPO_UNIT_TESTS)
@@ -42,13 +46,24 @@ foreach(name IN LISTS HYMPO_UNIT_TESTS)
   endif()
   catch_discover_tests(test_${name} TEST_PREFIX "${name}: ")
 endforeach()
+list(TRANSFORM HYMPO_AGENT_TESTS PREPEND unit/ OUTPUT_VARIABLE agent_test_sources)
+list(TRANSFORM agent_test_sources APPEND .test.cpp)
+add_executable(test_agents ${agent_test_sources} $<TARGET_OBJECTS:hympo_test_main>)
+target_link_libraries(test_agents PRIVATE hympo::hympo Catch2::Catch2)
+target_include_directories(test_agents PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(test_agents PRIVATE HYMPO_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+hympo_target_defaults(test_agents)
+target_compile_options(test_agents PRIVATE -O1)
+set_target_properties(test_agents PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 4)  # two translation units
+if(HYMPO_TEST_PCH)
+  target_precompile_headers(test_agents REUSE_FROM hympo_test_pch)
+endif()
+catch_discover_tests(test_agents TEST_PREFIX "agents: ")
 # Learning checks are hidden Catch2 tests tagged [.slow]: one ctest each, labelled "slow"
 # (ctest -LE slow leaves them out, as the sanitizer suite does).
-foreach(name agent)
-  add_test(NAME "${name}: the [.slow] learning checks" COMMAND test_${name} "[.slow]")
-  # COST: ctest starts the longest tests first (a fresh build has no timing history).
-  set_tests_properties("${name}: the [.slow] learning checks" PROPERTIES LABELS slow COST 1000)
-endforeach()
+add_test(NAME "agents: the [.slow] learning checks" COMMAND test_agents "[.slow]")
+# COST: ctest starts the longest tests first (a fresh build has no timing history).
+set_tests_properties("agents: the [.slow] learning checks" PROPERTIES LABELS slow COST 1000)
 
 # Surrogate translation units: every public header compiles on its own (Catch2's habit).
 option(HYMPO_SURROGATE_TUS "Compile every public header on its own" ON)

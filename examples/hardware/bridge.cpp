@@ -10,6 +10,11 @@
 // command it receives that is unsafe (not finite or outside +-2 N m) and prints its counters
 // as one JSON line on exit (SIGTERM, SIGINT, --max-seconds, or --idle-exit seconds without a
 // packet). The first stdout line is {"port": N}.
+//
+// Session: the first sender of a reset becomes the client; while it is active (a packet
+// within --session-timeout seconds), packets from any other address or port are dropped and
+// counted (foreign_in), resets included, so no other host or process can take the robot
+// over. Every pending datagram is read each tick; empty or damaged ones are counted (bad_in).
 #include <CLI/CLI.hpp>
 #include <hympo/hympo.hpp>
 #include <nlohmann/json.hpp>
@@ -37,7 +42,7 @@ struct Faults {
 };
 
 struct Counters {
-  std::int64_t ticks = 0, packets_in = 0, bad_in = 0, dropped_in = 0, commands = 0, unsafe_commands = 0;
+  std::int64_t ticks = 0, packets_in = 0, bad_in = 0, foreign_in = 0, dropped_in = 0, commands = 0, unsafe_commands = 0;
   std::int64_t resets = 0, stops = 0, states_out = 0, dropped_out = 0, duplicated = 0, reordered = 0, delayed = 0;
   std::int64_t corrupted = 0, nan_states = 0, stalled_ticks = 0, held_ticks = 0, command_timeouts = 0;
   std::int64_t running_ticks = 0;
@@ -50,12 +55,18 @@ int main(int argc, char** argv) {
   CLI::App app{"hympo_robot_bridge: the pendulum as a robot process on loopback UDP, with fault injection"};
   std::string model = "pendulum";
   int port = 0;
-  double speed = 1.0, max_seconds = 3600, idle_exit = 60;
+  double speed = 1.0, max_seconds = 3600, idle_exit = 60, session_timeout = 2;
   int command_timeout = 5;
   std::uint64_t seed = 1;
   Faults f;
   app.add_option("--model", model, "robot model")->check(CLI::IsMember({"pendulum"}))->capture_default_str();
-  app.add_option("--port", port, "UDP port on 127.0.0.1 (0: any free port, printed first)")->capture_default_str();
+  app.add_option("--port", port, "UDP port on 127.0.0.1 (0: any free port, printed first)")
+      ->check(CLI::Range(0, 65535))
+      ->capture_default_str();
+  app.add_option("--session-timeout", session_timeout,
+                 "seconds without a packet from the client before another sender's reset may take over")
+      ->check(CLI::Range(0.0, 3600.0))
+      ->capture_default_str();
   app.add_option("--speed", speed, "real-time factor: the control period is 50 ms / speed")
       ->check(CLI::Range(0.01, 1000.0))
       ->capture_default_str();
@@ -105,7 +116,8 @@ int main(int argc, char** argv) {
     int ticks_without = 0;
     using Clock = std::chrono::steady_clock;
     const auto t0 = Clock::now();
-    auto last_packet = t0;
+    auto last_packet = t0;  // the client's last packet (for --idle-exit)
+    auto client_seen = t0;
     Clock::time_point stall_start{};
     bool stalled = false;
 
@@ -183,7 +195,7 @@ int main(int argc, char** argv) {
             now - stall_start > std::chrono::microseconds(static_cast<std::int64_t>(f.stall_ms * 1000))) {
           stalled = false;
           std::uint8_t junk[bridge::kMaxPacket + 16];
-          while (sock.receive(junk, sizeof junk, std::chrono::microseconds(0)) > 0) {
+          while (sock.receive(junk, sizeof junk, std::chrono::microseconds(0)) >= 0) {
           }  // what came during the stall is gone
         } else {
           ++c.stalled_ticks;
@@ -194,9 +206,8 @@ int main(int argc, char** argv) {
       std::uint8_t buf[bridge::kMaxPacket + 16];
       sockaddr_in from{};
       bool reset_now = false;
-      for (long n; (n = sock.receive(buf, sizeof buf, std::chrono::microseconds(0), &from)) > 0;) {
+      for (long n; (n = sock.receive(buf, sizeof buf, std::chrono::microseconds(0), &from)) >= 0;) {
         ++c.packets_in;
-        last_packet = now;
         if (chance(f.drop)) {
           ++c.dropped_in;
           continue;
@@ -208,9 +219,18 @@ int main(int argc, char** argv) {
         }
         const bool new_client =
             !have_client || from.sin_port != client.sin_port || from.sin_addr.s_addr != client.sin_addr.s_addr;
-        if (new_client && p.type != bridge::Type::reset) continue;  // a new agent starts with a reset
+        if (new_client) {
+          // A new agent starts with a reset, and only when the current client has gone quiet.
+          const bool client_active = have_client && now - client_seen < std::chrono::duration<double>(session_timeout);
+          if (p.type != bridge::Type::reset || client_active) {
+            ++c.foreign_in;
+            continue;
+          }
+        }
         client = from;
         have_client = true;
+        client_seen = now;
+        last_packet = now;
         if (!new_client && static_cast<std::int32_t>(p.seq - last_seq) <= 0) continue;  // old or repeated
         last_seq = p.seq;
         switch (p.type) {
@@ -275,6 +295,7 @@ int main(int argc, char** argv) {
                      {"running_ticks", c.running_ticks},
                      {"packets_in", c.packets_in},
                      {"bad_in", c.bad_in},
+                     {"foreign_in", c.foreign_in},
                      {"dropped_in", c.dropped_in},
                      {"commands", c.commands},
                      {"unsafe_commands", c.unsafe_commands},

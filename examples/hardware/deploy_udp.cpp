@@ -40,8 +40,14 @@ int main(int argc, char** argv) {
       throw hympo::ConfigError("hympo_udp_deploy: the policy takes " + std::to_string(runner.observation_dims()) +
                                " observations, the robot task gives " + std::to_string(env.spec().observation_dims));
     std::filesystem::create_directories(out);
-    std::ofstream csv(std::filesystem::path(out) / "episodes.csv");
+    const std::string csv_path = (std::filesystem::path(out) / "episodes.csv").string();
+    std::ofstream csv(csv_path);
     csv << "episode,return,steps\n";
+    auto check_csv = [&] {
+      csv.flush();
+      if (!csv) throw hympo::IoError("writing " + csv_path + " failed (disk full?)");
+    };
+    check_csv();
     hympo::Rng rng(seed, 0xde), act_rng(seed, 0xa5);
     std::vector<double> latency_us;
     latency_us.reserve(static_cast<std::size_t>(episodes) * 200);
@@ -65,6 +71,7 @@ int main(int argc, char** argv) {
         ++done;
         total += ret;
         csv << done << ',' << ret << ',' << steps << '\n';
+        check_csv();
         std::fprintf(stderr, "[udp_deploy] episode %d/%d  return %.1f\n", done, episodes, ret);
       } catch (const hympo::EpisodeAborted& e) {
         ++aborted;
@@ -91,10 +98,7 @@ int main(int argc, char** argv) {
         {"p50", pct(0.5)}, {"p99", pct(0.99)}, {"max", latency_us.empty() ? 0.0 : latency_us.back()}};
     j["robot_env"] = bridge::env_report(env);
     j["bridge"] = robot.stop();
-    {
-      std::ofstream f(std::filesystem::path(out) / "result.json");
-      f << j.dump(2) << "\n";
-    }
+    hympo_examples::write_file(std::filesystem::path(out) / "result.json", j.dump(2) + "\n");
     std::cout << j.dump() << std::endl;
     return 0;
   });

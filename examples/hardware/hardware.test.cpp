@@ -6,8 +6,11 @@
 // Each test starts its own bridge process (HYMPO_BRIDGE_EXE) at 10x real time.
 #include <catch2/catch.hpp>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "pendulum_robot.hpp"
@@ -258,4 +261,57 @@ TEST_CASE("bridge: a command outside the limits is refused before it is sent", "
   const nlohmann::json b = rig.process.stop();
   check_bridge_saw_only_safe_commands(b);
   CHECK(b["commands"].get<long>() == 1 + rig.env.stats().resends);  // only the good one (and its re-sends)
+}
+
+TEST_CASE("bridge: a flood of empty datagrams, forged resets and forged states leaves the session alone",
+          "[hardware][bridge][security]") {
+  Rig rig({});
+  // Another sender on the host (its own socket and port): 1000 empty datagrams a second to
+  // the bridge, and every 10 ms a well-formed reset to the bridge and a well-formed state with
+  // a far-future tick counter to the adapter.
+  std::atomic<bool> stop{false};
+  std::atomic<long> sent{0};
+  std::thread flooder([&] {
+    UdpSocket s(0);
+    const sockaddr_in robot = UdpSocket::address("127.0.0.1", static_cast<std::uint16_t>(rig.process.port()));
+    const sockaddr_in agent = UdpSocket::address("127.0.0.1", rig.env.adapter().local_port());
+    std::uint8_t buf[kMaxPacket];
+    for (std::uint32_t i = 0; !stop; ++i) {
+      s.send_to(buf, 0, robot);
+      if (i % 10 == 0) {
+        Packet p;
+        p.type = Type::reset;
+        p.seq = 1000000 + i;
+        p.aux = 99;
+        s.send_to(buf, encode(p, buf), robot);
+        Packet st;
+        st.type = Type::state;
+        st.count = 3;
+        st.seq = i;
+        st.ack = 0xfffffff0u;
+        st.aux = 1ull << 40;
+        st.values = {0.5, 0.5, 0.0};
+        s.send_to(buf, encode(st, buf), agent);
+      }
+      sent += 1;
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  });
+  const Outcome o = run(rig.env, 3);
+  stop = true;
+  flooder.join();
+  CHECK(o.completed == 3);
+  CHECK(o.aborted == 0);
+  CHECK(o.observations_finite);
+  CHECK(rig.env.stats().steps == 600);
+  const AdapterStats& a = rig.env.adapter().stats();
+  CHECK(a.foreign_packets > 0);  // the forged states, counted and dropped
+  const nlohmann::json b = rig.process.stop();
+  INFO("flooder datagrams " << sent << "; bridge " << b.dump() << "; adapter foreign " << a.foreign_packets);
+  check_bridge_saw_only_safe_commands(b);
+  CHECK(b["foreign_in"].get<long>() > 0);  // the forged resets
+  CHECK(b["bad_in"].get<long>() > 0);      // the empty datagrams
+  // Only the agent's own resets reached the robot (a few re-sent ones at most), none of the
+  // forged ones (about one every 10 ms).
+  CHECK(b["resets"].get<long>() <= 3 + rig.env.stats().resends);
 }

@@ -100,6 +100,7 @@ inline nlohmann::json env_report(const PendulumRobotEnv& env) {
           {"resends", s.resends},
           {"watchdog_fires", s.watchdog_fires},
           {"bad_packets", a.bad_packets},
+          {"foreign_packets", a.foreign_packets},
           {"old_states", a.old_states},
           {"repeated_states", a.repeated_states},
           {"first_faults", faults}};

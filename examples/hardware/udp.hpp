@@ -68,7 +68,11 @@ class UdpSocket {
     return ::sendto(fd_, data, n, 0, reinterpret_cast<const sockaddr*>(&to), sizeof to) == static_cast<ssize_t>(n);
   }
 
-  /// Receives one datagram, waiting up to `timeout` (0: do not wait). Returns its size, 0 on
+  /// What receive() returns when no datagram came within the timeout (an empty datagram is 0).
+  static constexpr long kNothing = -2;
+
+  /// Receives one datagram, waiting up to `timeout` (0: do not wait). Returns its size (0 for
+  /// an empty datagram, which is a datagram: a drain loop must go on after it), kNothing on
   /// timeout, -1 on error. `from` receives the sender's address.
   long receive(void* buf, std::size_t cap, std::chrono::microseconds timeout, sockaddr_in* from = nullptr) const {
     for (;;) {
@@ -81,14 +85,14 @@ class UdpSocket {
       }
       if (errno == EINTR) continue;
       if (errno != EAGAIN && errno != EWOULDBLOCK) return -1;
-      if (timeout.count() <= 0) return 0;
+      if (timeout.count() <= 0) return kNothing;
       pollfd p{fd_, POLLIN, 0};
       const timespec ts{static_cast<time_t>(timeout.count() / 1000000),
                         static_cast<long>(timeout.count() % 1000000) * 1000};
       const auto t0 = std::chrono::steady_clock::now();
       const int r = ::ppoll(&p, 1, &ts, nullptr);
       if (r < 0 && errno != EINTR) return -1;
-      if (r == 0) return 0;
+      if (r == 0) return kNothing;
       timeout -= std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - t0);
       if (timeout.count() <= 0) timeout = std::chrono::microseconds(1);  // one more non-blocking try
     }

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // UdpAdapter: the agent's side of the robot bridge, a hympo::hw::HardwareAdapter.
 //
-// read() returns the first state that (a) passes the checksum, (b) follows the newest command
+// read() returns the first state that comes from the robot's address and port, (a) passes
+// the checksum, (b) follows the newest command
 // (ack >= its seq) and (c) is newer than the last state returned (its tick counter is
 // larger). So a lost state or command shows up as a timeout (RobotEnv re-sends), and
 // duplicated, reordered or late packets are dropped here; none reaches the task. Counters in
@@ -22,7 +23,8 @@ namespace bridge {
 
 struct AdapterStats {
   std::int64_t states = 0;           ///< states returned by read()
-  std::int64_t bad_packets = 0;      ///< failed parse (checksum, length, ...)
+  std::int64_t bad_packets = 0;      ///< failed parse (checksum, length, empty, ...)
+  std::int64_t foreign_packets = 0;  ///< from another address or port than the robot's
   std::int64_t old_states = 0;       ///< states that followed an older command (late or reordered)
   std::int64_t repeated_states = 0;  ///< states not newer than the last returned (duplicates)
   std::int64_t reset_resends = 0;
@@ -51,6 +53,8 @@ class UdpAdapter {
         stats_(o.stats_) {}
 
   hympo::Index sensor_dims() const { return sensor_dims_; }
+  /// The adapter's own UDP port (where the robot's states arrive).
+  std::uint16_t local_port() const { return sock_.port(); }
   hympo::Index command_dims() const { return command_dims_; }
 
   hympo::hw::ReadStatus reset(std::uint64_t seed, hympo::hw::Sensors& s, std::chrono::microseconds timeout) {
@@ -114,10 +118,13 @@ class UdpAdapter {
       const auto left =
           std::chrono::duration_cast<std::chrono::microseconds>(deadline - std::chrono::steady_clock::now());
       if (left.count() <= 0) return false;
-      const long n = sock_.receive(buf, sizeof buf, left);
-      if (n <= 0) {
-        if (n < 0) return false;
-        continue;  // timeout: the loop re-checks the deadline
+      sockaddr_in from{};
+      const long n = sock_.receive(buf, sizeof buf, left, &from);
+      if (n == UdpSocket::kNothing) continue;  // timeout: the loop re-checks the deadline
+      if (n < 0) return false;
+      if (from.sin_port != robot_.sin_port || from.sin_addr.s_addr != robot_.sin_addr.s_addr) {
+        ++stats_.foreign_packets;
+        continue;
       }
       if (parse(buf, static_cast<std::size_t>(n), p) != ParseError::ok || p.type != Type::state ||
           p.count != sensor_dims_) {

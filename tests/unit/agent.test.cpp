@@ -15,7 +15,7 @@
 using namespace hympo;
 
 namespace {
-AgentConfig tiny() {
+AgentConfig agent_tiny() {
   AgentConfig c = AgentConfig::small();
   c.policy.hidden = {32, 32};
   c.critic.hidden = {32, 32};
@@ -24,7 +24,7 @@ AgentConfig tiny() {
   c.mpo.target_update_period = 50;
   return c;
 }
-struct Recorder {
+struct AgentRecorder {
   std::vector<UpdateStats> stats;
   void on_update(const UpdateStats& s) { stats.push_back(s); }
 };
@@ -32,7 +32,7 @@ struct Recorder {
 
 TEST_CASE("Smoke: the agent learns the hybrid point mass", "[agent][learning][.slow]") {
   toy::PointMass env;
-  Agent<toy::PointMass> agent(env.spec(), tiny(), 7, toy::quiet());
+  Agent<toy::PointMass> agent(env.spec(), agent_tiny(), 7, toy::quiet());
   const double before = agent.evaluate(env, 20);
   const TrainResult r = agent.train(env, 4000);
   const double after = agent.evaluate(env, 20);
@@ -48,8 +48,8 @@ TEST_CASE("Smoke: the agent learns the hybrid point mass", "[agent][learning][.s
 
 TEST_CASE("Same seed, same binary: bit-identical learner statistics", "[agent][determinism]") {
   toy::PointMass e1, e2;
-  Agent<toy::PointMass> a1(e1.spec(), tiny(), 3, toy::quiet()), a2(e2.spec(), tiny(), 3, toy::quiet());
-  Recorder r1, r2;
+  Agent<toy::PointMass> a1(e1.spec(), agent_tiny(), 3, toy::quiet()), a2(e2.spec(), agent_tiny(), 3, toy::quiet());
+  AgentRecorder r1, r2;
   a1.train(e1, 600, r1);
   a2.train(e2, 600, r2);
   REQUIRE(r1.stats.size() == 401);
@@ -59,11 +59,11 @@ TEST_CASE("Same seed, same binary: bit-identical learner statistics", "[agent][d
 
 TEST_CASE("Evaluation uses its own random stream and does not change training", "[agent][determinism]") {
   toy::PointMass e1, e2, eval_env;
-  Agent<toy::PointMass> a1(e1.spec(), tiny(), 5, toy::quiet()), a2(e2.spec(), tiny(), 5, toy::quiet());
+  Agent<toy::PointMass> a1(e1.spec(), agent_tiny(), 5, toy::quiet()), a2(e2.spec(), agent_tiny(), 5, toy::quiet());
   a1.train(e1, 300);
   a2.train(e2, 300);
   a2.evaluate(eval_env, 3);
-  Recorder r1, r2;
+  AgentRecorder r1, r2;
   a1.train(e1, 300, r1);
   a2.train(e2, 300, r2);
   CHECK(r1.stats == r2.stats);
@@ -71,7 +71,7 @@ TEST_CASE("Evaluation uses its own random stream and does not change training", 
 
 TEST_CASE("Two train() calls give the run of one call of their sum", "[agent][determinism]") {
   toy::PointMass e1, e2;
-  Agent<toy::PointMass> a1(e1.spec(), tiny(), 9, toy::quiet()), a2(e2.spec(), tiny(), 9, toy::quiet());
+  Agent<toy::PointMass> a1(e1.spec(), agent_tiny(), 9, toy::quiet()), a2(e2.spec(), agent_tiny(), 9, toy::quiet());
   const TrainResult whole = a1.train(e1, 800);  // 20 episodes of 40
   a2.train(e2, 400);
   const TrainResult second = a2.train(e2, 400);
@@ -85,7 +85,7 @@ TEST_CASE("Two train() calls give the run of one call of their sum", "[agent][de
 
 TEST_CASE("A callback returning true stops training - hooks are optional", "[agent][callbacks]") {
   toy::PointMass env;
-  Agent<toy::PointMass> agent(env.spec(), tiny(), 1, toy::quiet());
+  Agent<toy::PointMass> agent(env.spec(), agent_tiny(), 1, toy::quiet());
   struct StopAfter {
     int n = 0;
     bool on_update(const UpdateStats&) { return ++n >= 10; }
@@ -121,20 +121,20 @@ TEST_CASE("A callback returning true stops training - hooks are optional", "[age
 
 TEST_CASE("A NaN observation stops training with an error naming the environment and step", "[agent][env]") {
   toy::Faulty env;
-  Agent<toy::Faulty> agent(env.spec(), tiny(), 1, toy::quiet());
+  Agent<toy::Faulty> agent(env.spec(), agent_tiny(), 1, toy::quiet());
   CHECK_THROWS_WITH(agent.train(env, 100), Catch::Contains("faulty-env at step 3") && Catch::Contains("nan"));
   CHECK(agent.replay().transitions_added() == 2);  // the bad step never reached replay
   toy::Faulty wrong{2, true};
-  Agent<toy::Faulty> agent2(wrong.spec(), tiny(), 1, toy::quiet());
+  Agent<toy::Faulty> agent2(wrong.spec(), agent_tiny(), 1, toy::quiet());
   CHECK_THROWS_AS(agent2.train(wrong, 100), EnvironmentError);
 }
 
 TEST_CASE("An environment of another spec is refused by train()", "[agent][env]") {
   toy::PointMass env;
-  Agent<toy::PointMass> agent(env.spec(), tiny(), 1, toy::quiet());
+  Agent<toy::PointMass> agent(env.spec(), agent_tiny(), 1, toy::quiet());
   EnvSpec other = env.spec();
   other.observation_dims = 3;
-  Agent<toy::PointMass> wrong(other, tiny(), 1, toy::quiet());
+  Agent<toy::PointMass> wrong(other, agent_tiny(), 1, toy::quiet());
   CHECK_THROWS_WITH(wrong.train(env, 10), Catch::Contains("does not match") && Catch::Contains("observation size 2"));
   CHECK_NOTHROW(agent.train(env, 10));
 }
@@ -144,7 +144,7 @@ TEST_CASE("Threaded mode: an actor thread and the learner run together and finis
   TrainOptions o = toy::quiet(true);
   o.eval_every = 500;
   o.eval_episodes = 2;
-  Agent<toy::PointMass> agent(env.spec(), tiny(), 2, o);
+  Agent<toy::PointMass> agent(env.spec(), agent_tiny(), 2, o);
   const TrainResult r = agent.train(env, eval_env, 1500);
   CHECK(r.env_steps == 1500);
   CHECK(r.learner_steps >= 1);
@@ -155,7 +155,7 @@ TEST_CASE("Threaded mode: an actor thread and the learner run together and finis
 
 TEST_CASE("act() returns the clipped policy mode", "[agent]") {
   toy::PointMass env;
-  Agent<toy::PointMass> agent(env.spec(), tiny(), 1, toy::quiet());
+  Agent<toy::PointMass> agent(env.spec(), agent_tiny(), 1, toy::quiet());
   VectorX obs(2);
   obs << 0.5f, 0.0f;
   const auto a = agent.act(obs);
@@ -167,7 +167,7 @@ TEST_CASE("act() returns the clipped policy mode", "[agent]") {
 
 TEST_CASE("act() refuses an observation that is finite as a double but not as the network's float", "[agent]") {
   toy::PointMass env;
-  Agent<toy::PointMass> agent(env.spec(), tiny(), 1, toy::quiet());
+  Agent<toy::PointMass> agent(env.spec(), agent_tiny(), 1, toy::quiet());
   Eigen::VectorXd obs(2);
   obs << 1e300, 0.0;
   CHECK_THROWS_WITH(agent.act(obs), Catch::Contains("observation[0]") && Catch::Contains("scalar type"));
@@ -175,7 +175,7 @@ TEST_CASE("act() refuses an observation that is finite as a double but not as th
 
 TEST_CASE("A learner whose parameters became non-finite is reported, not sent to the environment", "[agent][numeric]") {
   toy::PointMass env;
-  AgentConfig c = tiny();
+  AgentConfig c = agent_tiny();
   c.mpo.policy_optimizer.learning_rate = 1e30;
   c.mpo.critic_optimizer.learning_rate = 1e30;
   Agent<toy::PointMass> agent(env.spec(), c, 1, toy::quiet());
@@ -234,8 +234,8 @@ TEST_CASE("TrainOptions::validate names every invalid field", "[agent][config]")
     mutate(o);
     INFO(field);
     CHECK_THROWS_WITH(o.validate(), Catch::Contains(field));
-    CHECK_THROWS_AS(Agent<toy::PointMass>(env.spec(), tiny(), 1, o), ConfigError);
-    Agent<toy::PointMass> a(env.spec(), tiny(), 1);
+    CHECK_THROWS_AS(Agent<toy::PointMass>(env.spec(), agent_tiny(), 1, o), ConfigError);
+    Agent<toy::PointMass> a(env.spec(), agent_tiny(), 1);
     CHECK_THROWS_AS(a.set_options(o), ConfigError);
   }
 }

@@ -25,7 +25,7 @@ using namespace hympo;
 namespace fs = std::filesystem;
 
 namespace {
-AgentConfig tiny() {
+AgentConfig ckpt_tiny() {
   AgentConfig c = AgentConfig::small();
   c.policy.hidden = {16, 16};
   c.critic.hidden = {16, 16};
@@ -35,13 +35,13 @@ AgentConfig tiny() {
   c.replay.capacity = 5000;
   return c;
 }
-struct Recorder {
+struct CkptRecorder {
   std::vector<UpdateStats> stats;
   std::vector<double> returns;
   void on_update(const UpdateStats& s) { stats.push_back(s); }
   void on_episode(const EpisodeInfo& e) { returns.push_back(e.episode_return); }
 };
-fs::path temp_dir() { return testfiles::temp_dir("ckpt"); }
+fs::path ckpt_dir() { return testfiles::temp_dir("ckpt"); }
 using testfiles::slurp;
 using testfiles::spit;
 /// The same task with a continuous-only action space: another space signature.
@@ -60,14 +60,14 @@ struct PointMassContinuous {
 }  // namespace
 
 TEST_CASE("Resume is exact: train(N), save, load, train(M) equals train(N + M)", "[checkpoint]") {
-  const fs::path dir = temp_dir(), file = dir / "a.hympo";
+  const fs::path dir = ckpt_dir(), file = dir / "a.hympo";
   toy::PointMass env_a, env_b, eval_a, eval_b;
-  const AgentConfig cfg = tiny();
+  const AgentConfig cfg = ckpt_tiny();
   TrainOptions o = toy::quiet();
   o.eval_every = 80;
   o.eval_episodes = 2;
   Agent<toy::PointMass> uninterrupted(env_a.spec(), cfg, 9, o);
-  Recorder ra;
+  CkptRecorder ra;
   const TrainResult full = uninterrupted.train(env_a, eval_a, 640, ra);
 
   Agent<toy::PointMass> first(env_b.spec(), cfg, 9, o);
@@ -78,7 +78,7 @@ TEST_CASE("Resume is exact: train(N), save, load, train(M) equals train(N + M)",
   CHECK(resumed.total_env_steps() == 320);
   CHECK(resumed.total_episodes() == 8);
   CHECK(resumed.train_return() == half.train_return);
-  Recorder rb;
+  CkptRecorder rb;
   const TrainResult rest = resumed.train(env_b, eval_b, 320, rb);
 
   // 640 - 100 + 1 updates in all; the resumed run made the last 320 of them.
@@ -106,12 +106,12 @@ TEST_CASE("Resume is exact: train(N), save, load, train(M) equals train(N + M)",
 
 TEST_CASE("checkpoint_every writes at episode ends - resuming the last one finishes the run identically",
           "[checkpoint]") {
-  const fs::path dir = temp_dir(), file = dir / "periodic.hympo";
+  const fs::path dir = ckpt_dir(), file = dir / "periodic.hympo";
   TrainOptions o = toy::quiet();
   o.checkpoint_every = 150;
   o.checkpoint_path = file.string();
   toy::PointMass env_a, env_b;
-  Agent<toy::PointMass> a(env_a.spec(), tiny(), 4, o);
+  Agent<toy::PointMass> a(env_a.spec(), ckpt_tiny(), 4, o);
   a.train(env_a, 500);
   // Checkpoints at the first episode end at or after 150, 300, 450: steps 160, 320, 480.
   Agent<toy::PointMass> b = Agent<toy::PointMass>::load(file.string());
@@ -123,9 +123,9 @@ TEST_CASE("checkpoint_every writes at episode ends - resuming the last one finis
 }
 
 TEST_CASE("Bad checkpoint files fail with an error that says what is wrong", "[checkpoint]") {
-  const fs::path dir = temp_dir(), good = dir / "good.hympo", bad = dir / "bad.hympo";
+  const fs::path dir = ckpt_dir(), good = dir / "good.hympo", bad = dir / "bad.hympo";
   toy::PointMass env;
-  Agent<toy::PointMass> a(env.spec(), tiny(), 2, toy::quiet());
+  Agent<toy::PointMass> a(env.spec(), ckpt_tiny(), 2, toy::quiet());
   a.train(env, 200);
   a.save(good.string());
   const std::string bytes = slurp(good);
@@ -156,7 +156,7 @@ TEST_CASE("Bad checkpoint files fail with an error that says what is wrong", "[c
   run.eval_every = 1000;
   const A b = A::load(good.string(), run);
   CHECK(b.options().eval_every == 1000);
-  CHECK(b.config().batch_size == tiny().batch_size);
+  CHECK(b.config().batch_size == ckpt_tiny().batch_size);
   CHECK(first_difference(b.config(), a.config()).empty());
   fs::remove_all(dir);
 }
@@ -179,9 +179,9 @@ TEST_CASE("A checkpoint of the previous format (version 1, hympo 0.1) fails with
 }
 
 TEST_CASE("A failed save leaves the previous checkpoint intact and no temporary file", "[checkpoint]") {
-  const fs::path dir = temp_dir(), file = dir / "keep.hympo";
+  const fs::path dir = ckpt_dir(), file = dir / "keep.hympo";
   toy::PointMass env;
-  Agent<toy::PointMass> a(env.spec(), tiny(), 2, toy::quiet());
+  Agent<toy::PointMass> a(env.spec(), ckpt_tiny(), 2, toy::quiet());
   a.save(file.string());
   const std::string before = slurp(file);
   // The target is a non-empty directory: the rename fails after the data were written.
@@ -198,9 +198,9 @@ TEST_CASE("A failed save leaves the previous checkpoint intact and no temporary 
 }
 
 TEST_CASE("A process killed (SIGKILL) while saving always leaves a checkpoint that loads", "[checkpoint][kill]") {
-  const fs::path dir = temp_dir(), file = dir / "killed.hympo";
+  const fs::path dir = ckpt_dir(), file = dir / "killed.hympo";
   toy::PointMass env;
-  Agent<toy::PointMass> a(env.spec(), tiny(), 6, toy::quiet());
+  Agent<toy::PointMass> a(env.spec(), ckpt_tiny(), 6, toy::quiet());
   a.train(env, 300);  // a replay with content: a file of some size
   a.save(file.string());
   for (int round = 0; round < 8; ++round) {

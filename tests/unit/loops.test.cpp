@@ -7,9 +7,14 @@
 
 #include <hympo/agent/agent.hpp>
 
+#include <algorithm>
+#include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <stdexcept>
 #include <string>
+#include <thread>
+#include <utility>
 #include <vector>
 
 #include "files.hpp"
@@ -115,6 +120,63 @@ TEST_CASE("Threaded mode: the learner keeps up with the actor (no offline learni
   // learner's steps, so the lag seen is at most the lead plus the steps taken since.
   CHECK(lag.worst <= 20 + 2);
   CHECK(lag.learner == 1500 - 100 + 1);
+}
+
+namespace {
+/// The point mass, 300 microseconds a step: an actor slower than the learner.
+struct SlowPointMass : toy::PointMass {
+  hympo::TimeStep step(const hympo::Action<action_space>& a) {
+    std::this_thread::sleep_for(std::chrono::microseconds(300));
+    return PointMass::step(a);
+  }
+};
+/// The rows of a CsvCurve file as (env_steps, learner_steps).
+std::vector<std::pair<std::int64_t, std::int64_t>> csv_steps(const std::filesystem::path& file) {
+  std::ifstream f(file);
+  std::string line;
+  std::getline(f, line);
+  REQUIRE(line.rfind("env_steps,learner_steps,", 0) == 0);
+  std::vector<std::pair<std::int64_t, std::int64_t>> rows;
+  while (std::getline(f, line)) {
+    const auto comma = line.find(',');
+    rows.emplace_back(std::stoll(line.substr(0, comma)), std::stoll(line.substr(comma + 1)));
+  }
+  return rows;
+}
+/// Trains `env` threaded with evaluations every 100 steps and checks every CSV row after the
+/// warm-up: the learner never runs ahead of updates_per_step (1) x the env steps past the
+/// warm-up, and lags by at most actor_lead (+2: the steps taken while the row is written).
+template <class Env>
+void check_rows_advance_together(Env env, const AgentConfig& c, std::int64_t steps, const std::string& tag) {
+  const auto dir = testfiles::temp_dir("loops_csv");
+  const auto file = dir / (tag + ".csv");
+  std::filesystem::remove(file);
+  TrainOptions o = toy::quiet(true);
+  o.actor_lead = 20;
+  o.eval_every = 100;
+  o.eval_episodes = 1;
+  o.csv_path = file.string();
+  Agent<Env> agent(env.spec(), c, 8, o);
+  Env eval_env = env;
+  agent.train(env, eval_env, steps);
+  const auto rows = csv_steps(file);
+  REQUIRE(rows.size() >= static_cast<std::size_t>(steps / 100));
+  for (const auto& [env_steps, learner_steps] : rows) {
+    INFO(tag << ": row env_steps " << env_steps << ", learner_steps " << learner_steps);
+    const std::int64_t owed = std::max<std::int64_t>(0, env_steps - c.warmup_steps + 1);
+    CHECK(learner_steps <= owed);
+    if (env_steps > c.warmup_steps) CHECK(owed - learner_steps <= 20 + 2);
+  }
+}
+}  // namespace
+
+TEST_CASE("Threaded mode: the CSV rows show env and learner steps advancing together", "[loops][threads]") {
+  SECTION("a slow environment (the learner waits for data)") {
+    check_rows_advance_together(SlowPointMass{}, cfg(), 800, "slow_env");
+  }
+  SECTION("a slow learner (the actor waits for updates)") {
+    check_rows_advance_together(toy::PointMass{}, toy::tiny_config(128, 128, 100), 800, "slow_learner");
+  }
 }
 
 TEST_CASE("Threaded mode: an exception on the calling thread reaches the caller, the agent stays usable",

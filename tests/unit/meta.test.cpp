@@ -14,16 +14,16 @@ namespace {
 
 /// Records the last action it received; observation = [t, 0]; bounds given per dim.
 template <class Space>
-struct Recorder {
+struct MetaRecorder {
   using action_space = Space;
   VectorX low, high;
   Action<Space> last{};
   int t = 0, resets = 0;
-  Recorder() {
+  MetaRecorder() {
     low = VectorX::Constant(Space::continuous_dims, -2);
     high = VectorX::Constant(Space::continuous_dims, 2);
   }
-  Recorder(VectorX lo, VectorX hi) : low(std::move(lo)), high(std::move(hi)) {}
+  MetaRecorder(VectorX lo, VectorX hi) : low(std::move(lo)), high(std::move(hi)) {}
   EnvSpec spec() const {
     EnvSpec s;
     s.name = "recorder";
@@ -66,10 +66,10 @@ constexpr bool space_is() {
 }  // namespace
 
 TEST_CASE("Discretize: every continuous dim becomes K evenly spaced bins between the bounds", "[meta]") {
-  using Env = Discretize<Recorder<Continuous<2>>, 5>;
+  using Env = Discretize<MetaRecorder<Continuous<2>>, 5>;
   static_assert(Environment<Env>);
   static_assert(space_is<Env::action_space, 0, 5, 5>());
-  Env env{Recorder<Continuous<2>>(vec({-2, 0}), vec({2, 1}))};
+  Env env{MetaRecorder<Continuous<2>>(vec({-2, 0}), vec({2, 1}))};
   CHECK(env.spec().action_low.size() == 0);
   Rng rng(1);
   env.reset(rng);
@@ -89,7 +89,7 @@ TEST_CASE("Discretize: every continuous dim becomes K evenly spaced bins between
 }
 
 TEST_CASE("Discretize<E, K, dims...> keeps the other dims continuous and E's discrete dims first", "[meta]") {
-  using Inner = Recorder<HybridSpace<Continuous<3>, Categorical<4>>>;
+  using Inner = MetaRecorder<HybridSpace<Continuous<3>, Categorical<4>>>;
   using Env = Discretize<Inner, 3, 2, 0>;  // dims 0 and 2 (in E's order), dim 1 stays continuous
   static_assert(space_is<Env::action_space, 1, 4, 3, 3>());
   Env env{Inner(vec({-1, -5, 0}), vec({1, 5, 10}))};
@@ -108,7 +108,7 @@ TEST_CASE("Discretize<E, K, dims...> keeps the other dims continuous and E's dis
 }
 
 TEST_CASE("ActOrRepeat: repeat resends the applied action, which is appended to the observation", "[meta]") {
-  using Inner = Recorder<HybridSpace<Continuous<2>, Categorical<3>>>;
+  using Inner = MetaRecorder<HybridSpace<Continuous<2>, Categorical<3>>>;
   using Env = ActOrRepeat<Inner>;
   static_assert(space_is<Env::action_space, 2, 3, 2>());
   Env env{Inner(vec({-1, 0.5}), vec({1, 2}))};
@@ -181,9 +181,9 @@ TEST_CASE("ActOrRepeat's prior reaches the agent's policy: P(repeat) starts at 0
 }
 
 TEST_CASE("ActOrRepeat over Discretize repeats the bin and starts from the bin nearest zero", "[meta]") {
-  using Env = ActOrRepeat<Discretize<Recorder<Continuous<1>>, 3>>;
+  using Env = ActOrRepeat<Discretize<MetaRecorder<Continuous<1>>, 3>>;
   static_assert(space_is<Env::action_space, 0, 3, 2>());
-  Env env{Discretize<Recorder<Continuous<1>>, 3>{Recorder<Continuous<1>>{}}};
+  Env env{Discretize<MetaRecorder<Continuous<1>>, 3>{MetaRecorder<Continuous<1>>{}}};
   CHECK(env.spec().observation_dims == 2 + 3);
   Rng rng(1);
   TimeStep ts = env.reset(rng);
@@ -199,7 +199,7 @@ TEST_CASE("ActOrRepeat over Discretize repeats the bin and starts from the bin n
 }
 
 TEST_CASE("ActionAttention drives one actuator over its range and holds the rest at zero", "[meta]") {
-  using Inner = Recorder<Continuous<3>>;
+  using Inner = MetaRecorder<Continuous<3>>;
   using Env = ActionAttention<Inner>;
   static_assert(space_is<Env::action_space, 1, 3>());
   Env env{Inner(vec({-1, 0.5, -4}), vec({1, 2, 0}))};
@@ -234,7 +234,7 @@ TEST_CASE("ActionAttention drives one actuator over its range and holds the rest
 }
 
 TEST_CASE("ModeSelect scales the continuous command by the chosen mode", "[meta]") {
-  using Inner = Recorder<HybridSpace<Continuous<2>, Categorical<2>>>;
+  using Inner = MetaRecorder<HybridSpace<Continuous<2>, Categorical<2>>>;
   using Env = ModeSelect<Inner, 2>;
   static_assert(space_is<Env::action_space, 2, 2, 2>());
   Env env{Inner(vec({-0.07, -0.07}), vec({0.07, 0.07})), {1.0, 1.0 / 7.0}};
@@ -256,7 +256,7 @@ TEST_CASE("ModeSelect scales the continuous command by the chosen mode", "[meta]
 }
 
 TEST_CASE("ArgmaxRelax: K continuous weights per categorical dim, E gets their argmax", "[meta]") {
-  using Inner = Recorder<HybridSpace<Continuous<1>, Categorical<3>, Categorical<2>>>;
+  using Inner = MetaRecorder<HybridSpace<Continuous<1>, Categorical<3>, Categorical<2>>>;
   using Env = ArgmaxRelax<Inner>;
   static_assert(space_is<Env::action_space, 1 + 3 + 2>());
   Env env{Inner(vec({-3}), vec({3}))};

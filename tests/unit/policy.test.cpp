@@ -22,16 +22,16 @@ namespace fs = std::filesystem;
 
 namespace {
 using PMSpace = toy::PointMass::action_space;
-AgentConfig tiny() { return toy::tiny_config(); }
-fs::path temp_dir() { return testfiles::temp_dir("policy"); }
+AgentConfig policy_tiny() { return toy::tiny_config(); }
+fs::path policy_dir() { return testfiles::temp_dir("policy"); }
 using testfiles::slurp;
 using testfiles::spit;
 }  // namespace
 
 TEST_CASE("A runner loaded from an exported policy acts exactly as the agent", "[policy]") {
-  const fs::path file = temp_dir() / "pm.policy";
+  const fs::path file = policy_dir() / "pm.policy";
   toy::PointMass env;
-  Agent<toy::PointMass> agent(env.spec(), tiny(), 5);
+  Agent<toy::PointMass> agent(env.spec(), policy_tiny(), 5);
   agent.train(env, 400);  // some learner updates, so the policy is not the initial one
   REQUIRE(agent.learner().steps() > 0);
   agent.export_policy(file.string());
@@ -86,9 +86,9 @@ TEST_CASE("PolicyRunner::sample draws from the policy: frequencies and moments",
 }
 
 TEST_CASE("Bad policy files and bad observations fail clearly", "[policy]") {
-  const fs::path dir = temp_dir(), file = dir / "good.policy", bad = dir / "bad.policy";
+  const fs::path dir = policy_dir(), file = dir / "good.policy", bad = dir / "bad.policy";
   toy::PointMass env;
-  Agent<toy::PointMass> agent(env.spec(), tiny(), 5);
+  Agent<toy::PointMass> agent(env.spec(), policy_tiny(), 5);
   agent.export_policy(file.string());
   const std::string good = slurp(file);
   auto message = [&](const std::string& bytes) -> std::string {
