@@ -3,8 +3,9 @@
 # exits non-zero naming the file, and a checkpoint save that fails leaves the last good
 # checkpoint intact. EXE with ARGS (a short run), WORK: a scratch directory, SWEEP=1 for a
 # sweep program (checkpoints in --out, --resume DIR).
-#   1. --out under a limit of 200 bytes: config.json (about 1.5 kB) cannot be written.
-#   2. --out under 3 kB: config.json is written, curve.csv or the results are not.
+#   1. --out under a limit of 200 bytes: config.json (about 1.4 kB) cannot be written.
+#   2. a sweep (SWEEP=1, gnuplot installed) under 2 kB: the small files are written, the plot
+#      (about 30 kB) is not; gnuplot itself exits 0 then, the sweep must not.
 #   3. trained to HALF with checkpoints (no limit), then resumed to STEPS under a limit the
 #      checkpoint does not fit in: the save fails, and the HALF checkpoint still resumes.
 find_program(PRLIMIT prlimit REQUIRED)
@@ -34,7 +35,10 @@ function(expect_failure name limit)
   message(STATUS "${name} (limit ${limit} B): exit ${rc}: ${err}")
 endfunction()
 expect_failure(tiny 200)
-expect_failure(small 3000)
+find_program(GNUPLOT gnuplot)
+if(SWEEP AND GNUPLOT)
+  expect_failure(small 2000)
+endif()
 
 # 3. A failed checkpoint save keeps the last good checkpoint.
 execute_process(COMMAND ${EXE} ${args} --steps ${HALF} --checkpoint-every ${HALF} --out ${WORK}/first

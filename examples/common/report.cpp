@@ -162,7 +162,17 @@ bool plot(const fs::path& dir, const std::string& task, const std::string& group
   }
   f << "\n";
   write_file(dir / (group + ".gp"), f.str());
-  return run_program({"gnuplot"}, f.str()) == 0;
+  if (run_program({"gnuplot"}, f.str()) != 0) return false;
+  // gnuplot exits 0 even when it could not write the whole file (a full disk): a PNG is
+  // complete when it ends with its IEND chunk (type and CRC-32: 49 45 4E 44 AE 42 60 82).
+  const fs::path png = dir / (group + ".png");
+  std::ifstream in(png, std::ios::binary | std::ios::ate);
+  static constexpr unsigned char iend[8] = {0x49, 0x45, 0x4E, 0x44, 0xAE, 0x42, 0x60, 0x82};
+  unsigned char tail[8] = {};
+  const bool whole = in && in.tellg() >= 16 && in.seekg(-8, std::ios::end) &&
+                     in.read(reinterpret_cast<char*>(tail), 8) && std::memcmp(tail, iend, 8) == 0;
+  if (!whole) throw hympo::IoError("writing the plot " + png.string() + " failed (disk full?)");
+  return true;
 }
 
 }  // namespace
