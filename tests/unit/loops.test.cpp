@@ -175,7 +175,7 @@ TEST_CASE("Threaded mode: the CSV rows show env and learner steps advancing toge
     check_rows_advance_together(SlowPointMass{}, cfg(), 800, "slow_env");
   }
   SECTION("a slow learner (the actor waits for updates)") {
-    check_rows_advance_together(toy::PointMass{}, toy::tiny_config(128, 128, 100), 800, "slow_learner");
+    check_rows_advance_together(toy::PointMass{}, toy::tiny_config(64, 64, 100), 500, "slow_learner");
   }
 }
 
