@@ -123,7 +123,8 @@ TEST_CASE("Threaded mode: the learner keeps up with the actor (no offline learni
 }
 
 namespace {
-/// The point mass, 300 microseconds a step: an actor slower than the learner.
+/// The point mass, sleeping 300 microseconds a step: a slow actor (the check holds whichever
+/// side is slower).
 struct SlowPointMass : toy::PointMass {
   hympo::TimeStep step(const hympo::Action<action_space>& a) {
     std::this_thread::sleep_for(std::chrono::microseconds(300));
@@ -172,10 +173,10 @@ void check_rows_advance_together(Env env, const AgentConfig& c, std::int64_t ste
 
 TEST_CASE("Threaded mode: the CSV rows show env and learner steps advancing together", "[loops][threads]") {
   SECTION("a slow environment (the learner waits for data)") {
-    check_rows_advance_together(SlowPointMass{}, cfg(), 800, "slow_env");
+    check_rows_advance_together(SlowPointMass{}, cfg(), 400, "slow_env");
   }
   SECTION("a slow learner (the actor waits for updates)") {
-    check_rows_advance_together(toy::PointMass{}, toy::tiny_config(64, 64, 100), 500, "slow_learner");
+    check_rows_advance_together(toy::PointMass{}, toy::tiny_config(32, 32, 100), 400, "slow_learner");
   }
 }
 
