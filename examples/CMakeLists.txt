@@ -90,14 +90,12 @@ if(box2d_FOUND)
     # The seven task files compile as three unity groups: every file pays about 10-15 s for
     # what all agent stacks share (networks, Eigen's kernels), an extra stack costs 1-3 s.
     set_target_properties(hympo_validate PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
-    foreach(group_files IN ITEMS "cartpole:cartpole;cartpole_bins;cartpole_argmax" "lander:lander;acrobot"
-                                 "arms:reacher;swimmer")
-      string(REPLACE ":" ";" parts "${group_files}")
-      list(POP_FRONT parts group)
-      foreach(f IN LISTS parts)
-        set_source_files_properties(experiments/validate_${f}.cpp PROPERTIES UNITY_GROUP ${group})
-      endforeach()
-    endforeach()
+    set_source_files_properties(experiments/validate_cartpole.cpp experiments/validate_cartpole_bins.cpp
+                                experiments/validate_cartpole_argmax.cpp PROPERTIES UNITY_GROUP cartpole)
+    set_source_files_properties(experiments/validate_lander.cpp experiments/validate_acrobot.cpp
+                                PROPERTIES UNITY_GROUP lander)
+    set_source_files_properties(experiments/validate_reacher.cpp experiments/validate_swimmer.cpp
+                                PROPERTIES UNITY_GROUP arms)
   endif()
   if(hympo_example_tests)
     hympo_example_test(test_box2d box2d/box2d.test.cpp PREFIX box2d LIBS box2d::box2d)
@@ -107,19 +105,20 @@ if(box2d_FOUND)
                        -DOUT=${CMAKE_CURRENT_BINARY_DIR}/validate_out -DSUBDIR=cartpole-swingup
                        "-DFILES=curves.csv;config.json;result.json;results.md" "-DEXTRA=--experiments continuous --jobs 1"
                        -P ${check})
+      set(validate_sweep_args "--task cartpole-swingup --experiments continuous --seeds 5 --jobs 1 --eval-every 500 --periodic-eval-episodes 1 --eval-episodes 1 --config ${data}/pendulum_tiny.json")
       # A sweep split by --checkpoint-every and --resume DIR prints the uninterrupted sweep's
       # results (1000-step cartpole episodes: the checkpoint at 1000 is an episode end).
       add_test(NAME "example: hympo_validate resumed from its checkpoints prints the uninterrupted results"
                COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_validate> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/validate_resume
                        -DSTEPS=2000 -DHALF=1000 -DSWEEP=1
-                       "-DARGS=--task cartpole-swingup --experiments continuous --seeds 5 --jobs 1 --eval-every 500 --periodic-eval-episodes 1 --eval-episodes 1 --config ${data}/pendulum_tiny.json"
+                       "-DARGS=${validate_sweep_args}"
                        -P ${check_resume})
       # A full disk (RLIMIT_FSIZE) is an error naming the file; a failed checkpoint save keeps
       # the last good checkpoint. A hostile --out path is only a directory name (no shell).
       add_test(NAME "example: hympo_validate on a full disk fails naming the file, keeps the last checkpoint"
                COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_validate> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/validate_disk_full
                        -DSTEPS=2000 -DHALF=1000 -DSWEEP=1
-                       "-DARGS=--task cartpole-swingup --experiments continuous --seeds 5 --jobs 1 --eval-every 500 --periodic-eval-episodes 1 --eval-episodes 1 --config ${data}/pendulum_tiny.json"
+                       "-DARGS=${validate_sweep_args}"
                        -P ${CMAKE_CURRENT_SOURCE_DIR}/check_disk_full.cmake)
       add_test(NAME "example: hympo_validate takes an --out path with quotes and shell code as a plain name"
                COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_validate> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/validate_out_path
@@ -191,17 +190,18 @@ if(hympo_example_tests)
   add_test(NAME "example: hympo_pendulum runs, writes --out, ends with a JSON line"
            COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_pendulum> -DCONFIG=${data}/pendulum_tiny.json
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/pendulum_out -P ${check})
+  set(pendulum_split_args "--seed 7 --eval-every 200 --periodic-eval-episodes 1 --eval-episodes 2 --config ${data}/pendulum_tiny.json")
   # Exact resume of the run: --steps 800 against --steps 400 --checkpoint-every 400 followed
   # by --resume to 800 (200-step episodes): the same JSON result and curve rows.
   add_test(NAME "example: hympo_pendulum resumed from its checkpoint prints the uninterrupted result"
            COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_pendulum> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/pendulum_resume
                    -DSTEPS=800 -DHALF=400
-                   "-DARGS=--seed 7 --eval-every 200 --periodic-eval-episodes 1 --eval-episodes 2 --config ${data}/pendulum_tiny.json"
+                   "-DARGS=${pendulum_split_args}"
                    -P ${check_resume})
   add_test(NAME "example: hympo_pendulum on a full disk fails naming the file, keeps the last checkpoint"
            COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_pendulum> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/pendulum_disk_full
                    -DSTEPS=800 -DHALF=400
-                   "-DARGS=--seed 7 --eval-every 200 --periodic-eval-episodes 1 --eval-episodes 2 --config ${data}/pendulum_tiny.json"
+                   "-DARGS=${pendulum_split_args}"
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_disk_full.cmake)
   add_test(NAME "example: hympo_pendulum --resume of a bad file says why"
            COMMAND hympo_pendulum --resume ${data}/bad_key.json --steps 10)

@@ -34,33 +34,27 @@ set(HYMPO_UNIT_TESTS
 set(HYMPO_AGENT_TESTS agent loops checkpoint hostile policy meta hw learner)
 # Unit tests build at -O1 (about a third less compile time than -O3; no unit test measures
 # speed: the benchmarks and experiment programs do, at the build type's level).
-foreach(name IN LISTS HYMPO_UNIT_TESTS)
-  add_executable(test_${name} unit/${name}.test.cpp $<TARGET_OBJECTS:hympo_test_main>)
-  target_link_libraries(test_${name} PRIVATE hympo::hympo Catch2::Catch2)
-  target_include_directories(test_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
-  target_compile_definitions(test_${name} PRIVATE HYMPO_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-  hympo_target_defaults(test_${name})
-  target_compile_options(test_${name} PRIVATE -O1)
-  if(HYMPO_TEST_PCH AND NOT name STREQUAL "no_alloc")  # no_alloc configures Eigen before including it
-    target_precompile_headers(test_${name} REUSE_FROM hympo_test_pch)
+# hympo_unit_test(<target> <prefix> <sources>...)
+function(hympo_unit_test target prefix)
+  add_executable(${target} ${ARGN} $<TARGET_OBJECTS:hympo_test_main>)
+  target_link_libraries(${target} PRIVATE hympo::hympo Catch2::Catch2)
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_compile_definitions(${target} PRIVATE HYMPO_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  hympo_target_defaults(${target})
+  target_compile_options(${target} PRIVATE -O1)
+  if(HYMPO_TEST_PCH AND NOT target STREQUAL "test_no_alloc")  # no_alloc configures Eigen before including it
+    target_precompile_headers(${target} REUSE_FROM hympo_test_pch)
   endif()
-  catch_discover_tests(test_${name} TEST_PREFIX "${name}: ")
+  catch_discover_tests(${target} TEST_PREFIX "${prefix}: ")
+endfunction()
+foreach(name IN LISTS HYMPO_UNIT_TESTS)
+  hympo_unit_test(test_${name} ${name} unit/${name}.test.cpp)
 endforeach()
-list(TRANSFORM HYMPO_AGENT_TESTS PREPEND unit/ OUTPUT_VARIABLE agent_test_sources)
-list(TRANSFORM agent_test_sources APPEND .test.cpp)
-add_executable(test_agents ${agent_test_sources} $<TARGET_OBJECTS:hympo_test_main>)
-target_link_libraries(test_agents PRIVATE hympo::hympo Catch2::Catch2)
-target_include_directories(test_agents PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_compile_definitions(test_agents PRIVATE HYMPO_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-hympo_target_defaults(test_agents)
-target_compile_options(test_agents PRIVATE -O1)
+list(TRANSFORM HYMPO_AGENT_TESTS REPLACE "(.+)" "unit/\\1.test.cpp" OUTPUT_VARIABLE agent_test_sources)
+hympo_unit_test(test_agents agents ${agent_test_sources})
 set_target_properties(test_agents PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 4)  # two translation units
-if(HYMPO_TEST_PCH)
-  target_precompile_headers(test_agents REUSE_FROM hympo_test_pch)
-endif()
-catch_discover_tests(test_agents TEST_PREFIX "agents: ")
-# Learning checks are hidden Catch2 tests tagged [.slow]: one ctest each, labelled "slow"
-# (ctest -LE slow leaves them out, as the sanitizer suite does).
+# Learning checks are hidden Catch2 tests tagged [.slow]: one ctest, labelled "slow"
+# (`ctest -LE slow` leaves them out for a quick local run; both CI suites run them).
 add_test(NAME "agents: the [.slow] learning checks" COMMAND test_agents "[.slow]")
 # COST: ctest starts the longest tests first (a fresh build has no timing history).
 set_tests_properties("agents: the [.slow] learning checks" PROPERTIES LABELS slow COST 1000)

@@ -217,8 +217,7 @@ int main(int argc, char** argv) {
           ++c.bad_in;
           continue;
         }
-        const bool new_client =
-            !have_client || from.sin_port != client.sin_port || from.sin_addr.s_addr != client.sin_addr.s_addr;
+        const bool new_client = !have_client || !bridge::UdpSocket::same_peer(from, client);
         if (new_client) {
           // A new agent starts with a reset, and only when the current client has gone quiet.
           const bool client_active = have_client && now - client_seen < std::chrono::duration<double>(session_timeout);

@@ -68,6 +68,11 @@ class UdpSocket {
     return ::sendto(fd_, data, n, 0, reinterpret_cast<const sockaddr*>(&to), sizeof to) == static_cast<ssize_t>(n);
   }
 
+  /// True when `a` and `b` are the same IPv4 address and port (the same peer).
+  static bool same_peer(const sockaddr_in& a, const sockaddr_in& b) {
+    return a.sin_port == b.sin_port && a.sin_addr.s_addr == b.sin_addr.s_addr;
+  }
+
   /// What receive() returns when no datagram came within the timeout (an empty datagram is 0).
   static constexpr long kNothing = -2;
 

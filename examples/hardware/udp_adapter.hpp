@@ -1,12 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
 // UdpAdapter: the agent's side of the robot bridge, a hympo::hw::HardwareAdapter.
 //
-// read() returns the first state that comes from the robot's address and port, (a) passes
-// the checksum, (b) follows the newest command
-// (ack >= its seq) and (c) is newer than the last state returned (its tick counter is
-// larger). So a lost state or command shows up as a timeout (RobotEnv re-sends), and
-// duplicated, reordered or late packets are dropped here; none reaches the task. Counters in
-// stats() say what was dropped and why.
+// read() returns the first state that (a) comes from the robot's address and port, (b) passes
+// the checksum, (c) follows the newest command (ack >= its seq) and (d) is newer than the
+// last state returned (its tick counter is larger). So a lost state or command shows up as a timeout (RobotEnv
+// re-sends), and duplicated, reordered or late packets are dropped here; none reaches the task. Counters in stats() say
+// what was dropped and why.
 #pragma once
 
 #include <hympo/hympo.hpp>
@@ -122,7 +121,7 @@ class UdpAdapter {
       const long n = sock_.receive(buf, sizeof buf, left, &from);
       if (n == UdpSocket::kNothing) continue;  // timeout: the loop re-checks the deadline
       if (n < 0) return false;
-      if (from.sin_port != robot_.sin_port || from.sin_addr.s_addr != robot_.sin_addr.s_addr) {
+      if (!UdpSocket::same_peer(from, robot_)) {
         ++stats_.foreign_packets;
         continue;
       }
