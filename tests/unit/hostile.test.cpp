@@ -27,7 +27,7 @@ using PMSpace = toy::PointMass::action_space;  // Continuous<1> + Categorical<2>
 // A replay state in SequenceReplay::save_state's layout, with every value chosen by the test:
 // 2-d observations, capacity 10, sequences of 2, `ids` the episode id of each used slot.
 struct ForgedReplay {
-  std::int64_t head = 6, episode = 1, valid = 2, added = 4;
+  std::int64_t head = 6, episode = 1, valid = 4, added = 4;
   std::vector<std::int64_t> ids{0, 0, 0, 1, 1, 1};
   int action = 1;
   float obs = 0.5f;
@@ -55,14 +55,14 @@ void load(const ForgedReplay& f) {
 }  // namespace
 
 TEST_CASE("A forged replay is refused, naming what is inconsistent", "[hostile][checkpoint]") {
-  CHECK_NOTHROW(load(ForgedReplay{}));  // the honest file: episodes of 3 slots, 1 sequence each
+  CHECK_NOTHROW(load(ForgedReplay{}));  // the honest file: 2 closed episodes of 3 slots, 2 starts each
   ForgedReplay bad_action;
   bad_action.action = 5;  // >= K = 2: an out-of-bounds read in the learner's categorical
   CHECK_THROWS_WITH(load(bad_action), Catch::Contains("discrete action 5 in dimension 0, which has 2 choices"));
-  ForgedReplay all_different;              // every slot its own episode, yet 2 sequences declared:
+  ForgedReplay all_different;              // every slot its own episode, yet 4 sequences declared:
   all_different.ids = {0, 1, 2, 3, 4, 5};  // sampling would search for ever
   all_different.episode = 5;
-  CHECK_THROWS_WITH(load(all_different), Catch::Contains("declares 2 sampleable sequences, its slots hold 0"));
+  CHECK_THROWS_WITH(load(all_different), Catch::Contains("declares 4 sampleable sequences, its slots hold 0"));
   ForgedReplay huge;
   huge.head = std::numeric_limits<std::int64_t>::max();
   CHECK_THROWS_WITH(load(huge), Catch::Contains("inconsistent replay counters"));

@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 
 #include <hympo/mpo/learner.hpp>
+#include <hympo/mpo/synthetic.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -178,4 +179,99 @@ TEST_CASE("MpoConfig::validate names every invalid field", "[learner][config]") 
     INFO(field);
     CHECK_THROWS_WITH(c.validate(), Catch::Contains("MpoConfig." + field + " = "));
   }
+}
+
+TEST_CASE("Padded transitions contribute exactly nothing to a learner step", "[learner][padding]") {
+  // Two learners with the same seed step on batches that differ only in their padded columns
+  // (mask 0): garbage observations, actions, rewards and log-probs in one. Every statistic and
+  // every parameter must come out bit-identical. A third learner sees the garbage unmasked, to
+  // show the garbage would change the step.
+  using Space = HybridSpace<Continuous<2>, Categorical<3>>;
+  SpaceSpec spec = Bandit<Space>::spec();
+  spec.observation_dims = 3;
+  MpoConfig m;
+  PolicyConfig pc{.hidden = {16, 16}};
+  QConfig qc{.hidden = {16, 16}};
+  const Index B = 6, T = 4;
+  SequenceBatch<Space> clean;
+  mpo::fill_synthetic_batch(spec, B, T, 3, clean);
+  // Sequences 1 and 4 end early: 1 after one step (a terminal), 4 after three (a time limit).
+  auto pad = [&](SequenceBatch<Space>& b, Index seq, Index real) {
+    for (Index t = real; t < T; ++t) {
+      const Index c = t * B + seq;
+      b.mask(c) = 0.0f;
+      b.rewards(c) = 0.0f;
+      b.discounts(c) = 0.0f;
+      b.behaviour_log_probs(c) = 0.0f;
+      b.observations.col((t + 1) * B + seq) = b.observations.col(real * B + seq);
+    }
+  };
+  pad(clean, 1, 1);
+  clean.discounts(0 * B + 1) = 0.0f;
+  pad(clean, 4, 3);
+  SequenceBatch<Space> dirty = clean;
+  Rng g(77);
+  for (Index c = 0; c < B * T; ++c) {
+    if (dirty.mask(c) != 0.0f) continue;
+    dirty.rewards(c) = static_cast<float>(100 * g.normal());
+    dirty.discounts(c) = 1.0f;
+    dirty.behaviour_log_probs(c) = static_cast<float>(-5 * g.uniform());
+    dirty.actions.continuous.col(c) << static_cast<float>(g.normal()), static_cast<float>(g.normal());
+    dirty.actions.discrete(0, c) = static_cast<int>(g.uniform_int(3));
+    const Index t = c / B, seq = c % B;
+    for (Index i = 0; i < 3; ++i) dirty.observations(i, (t + 1) * B + seq) = static_cast<float>(10 * g.normal());
+  }
+  SequenceBatch<Space> unmasked = dirty;
+  unmasked.mask.setOnes();
+  Learner<Space> a(spec, m, pc, qc, 9), b(spec, m, pc, qc, 9), c(spec, m, pc, qc, 9);
+  bool same = true, differs = false;
+  for (int i = 0; i < 20; ++i) {
+    const UpdateStats sa = a.step(clean), sb = b.step(dirty), sc = c.step(unmasked);
+    same = same && sa == sb;
+    differs = differs || !(sa == sc);
+  }
+  CHECK(same);
+  CHECK(a.policy().params().value == b.policy().params().value);
+  CHECK(a.critic().params().value == b.critic().params().value);
+  CHECK(a.duals_raw() == b.duals_raw());
+  CHECK(differs);
+  CHECK_FALSE(a.critic().params().value == c.critic().params().value);
+  SequenceBatch<Space> none = clean;
+  none.mask.setZero();
+  CHECK_THROWS_AS(a.step(none), Error);
+}
+
+TEST_CASE("The action penalty holds a bandit's mean at the bounds; without it the mean drifts out",
+          "[learner][bandit][penalty][.slow]") {
+  // Reward rises with the action up to the bound 2; the critic sees the clipped action, so its
+  // Q is flat past the bound and only the penalty holds the mean back.
+  using Space = HybridSpace<Continuous<1>>;
+  auto reward = [](const Action<Space>& a) { return static_cast<double>(a.continuous(0)); };
+  const std::uint64_t seed = std::getenv("SEED") ? std::strtoull(std::getenv("SEED"), nullptr, 10) : 4;
+  double worst[2] = {0, 0}, last[2] = {0, 0};
+  for (int on = 0; on < 2; ++on) {
+    Bandit<Space> b(reward, seed);
+    MpoConfig m = Bandit<Space>::mpo();
+    m.action_penalty = on == 1;
+    b.learner = Learner<Space>(Bandit<Space>::spec(), m, PolicyConfig{.hidden = {32, 32}}, QConfig{.hidden = {64, 64}},
+                               seed);
+    for (int i = 0; i < 2000; ++i) {
+      const UpdateStats s = b.step();
+      REQUIRE(std::isfinite(s.critic_loss));
+      b.current(MatrixX::Ones(1, 1));
+      if (i >= 1000) worst[on] = std::max(worst[on], static_cast<double>(b.pi.mean(0, 0)));
+      if (std::getenv("HYMPO_TRACE") && i % 100 == 0)
+        std::printf("penalty %d step %d mean %.3f std %.3f eta_p %.3g violation %.3f\n", on, i, b.pi.mean(0, 0),
+                    b.pi.std(0, 0), s.penalty_temperature, s.penalty_violation);
+    }
+    last[on] = b.pi.mean(0, 0);
+  }
+  // Without the penalty the mean runs far out: its maximum over steps 1000-2000 was 5.0-5.4
+  // for seeds 4-8. With it the mean stays near the bound, just above it: the penalty's KL bound
+  // (1e-3 per step) against the sampling noise: at most 2.30-2.57 for those seeds, and falling
+  // (2.00-2.30 at step 3000 in traces). The thresholds sit between the two behaviours.
+  INFO("seed " << seed << ": worst mean without / with the penalty " << worst[0] << " / " << worst[1]);
+  CHECK(last[0] > 3.5);
+  CHECK(worst[1] < 3.0);
+  CHECK(last[1] > 1.8);  // the penalty does not push the mean off the best action
 }

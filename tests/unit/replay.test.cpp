@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
-// Sequence replay: sequences never cross an episode start, sampling is uniform over the valid
-// starts (chi-square), eviction keeps the count of valid sequences exact, storage is one slot
-// per observation; the samples-per-insert limiter holds its ratio.
+// Sequence replay: sequences never cross an episode start and are padded past an episode's end
+// (mask 0), every stored transition starts a sequence and sampling is uniform over them,
+// terminals and short episodes included (chi-square), eviction keeps the count of valid
+// sequences exact against an independent model of the ring, storage is one slot per
+// observation; the samples-per-insert limiter holds its ratio.
 #include <catch2/catch.hpp>
 
 #include <hympo/replay/replay.hpp>
@@ -34,65 +36,122 @@ void fill(SequenceReplay<Space>& r, const std::vector<int>& lengths) {
     ++ep;
   }
 }
-std::int64_t brute_valid(const SequenceReplay<Space>& r, std::int64_t head) {
-  std::int64_t n = 0;
-  for (std::int64_t g = head - r.size(); g < head; ++g) n += r.valid_start(g);
-  return n;
-}
 }  // namespace
 
-TEST_CASE("Sequences stay inside one episode and carry the right transitions", "[replay]") {
+TEST_CASE("Sequences stay inside one episode, padded past its end", "[replay]") {
   SequenceReplay<Space> r(2, 1000, 4);
-  fill(r, {3, 10, 4, 7});  // the 3-step episode holds no complete sequence of 4
-  CHECK(r.sequences() == (0 + 7 + 1 + 4));
+  fill(r, {3, 10, 4, 7, 1});  // every transition starts a sequence, the 3- and 1-step episodes too
+  CHECK(r.sequences() == 3 + 10 + 4 + 7 + 1);
+  const std::vector<int> lengths = {3, 10, 4, 7, 1};
   Rng rng(5);
   SequenceBatch<Space> b;
-  r.sample(rng, 500, b);
-  for (Index i = 0; i < 500; ++i) {
+  const Index B = 2000;
+  r.sample(rng, B, b);
+  int padded = 0, short_episode = 0, one_step = 0;
+  for (Index i = 0; i < B; ++i) {
     const float ep = b.observations(0, i), t0 = b.observations(1, i);
+    const int len = lengths[static_cast<std::size_t>(ep)];
+    REQUIRE(t0 < static_cast<float>(len));  // a start holds a transition
+    const int real = std::min(4, len - static_cast<int>(t0));
+    short_episode += ep == 0.0f;
+    one_step += ep == 4.0f;
     for (Index t = 0; t <= 4; ++t) {
-      CHECK(b.observations(0, t * 500 + i) == ep);  // same episode throughout
-      CHECK(b.observations(1, t * 500 + i) == t0 + static_cast<float>(t));
+      CHECK(b.observations(0, t * B + i) == ep);  // same episode throughout
+      // The real observations advance; padding repeats the episode's last one.
+      CHECK(b.observations(1, t * B + i) == t0 + static_cast<float>(std::min<Index>(t, real)));
     }
     for (Index t = 0; t < 4; ++t) {
-      CHECK(b.actions.continuous(0, t * 500 + i) == t0 + static_cast<float>(t));
-      CHECK(b.rewards(t * 500 + i) == t0 + static_cast<float>(t));
-      CHECK_THAT(b.behaviour_log_probs(t * 500 + i), tol::near(-0.5 * (t0 + t)));
+      const Index c = t * B + i;
+      if (t < real) {
+        CHECK(b.mask(c) == 1.0f);
+        CHECK(b.actions.continuous(0, c) == t0 + static_cast<float>(t));
+        CHECK(b.rewards(c) == t0 + static_cast<float>(t));
+        CHECK(b.discounts(c) == (t0 + static_cast<float>(t) + 1 == static_cast<float>(len) ? 0.0f : 1.0f));
+        CHECK_THAT(b.behaviour_log_probs(c), tol::near(-0.5 * (t0 + t)));
+      } else {
+        ++padded;
+        CHECK(b.mask(c) == 0.0f);
+        CHECK(b.rewards(c) == 0.0f);
+        CHECK(b.discounts(c) == 0.0f);
+        CHECK(b.actions.continuous(0, c) == t0 + static_cast<float>(real - 1));  // the last real action
+      }
     }
-    CHECK(ep != 0.0f);  // the short episode is never sampled
   }
+  CHECK(padded > 0);
+  CHECK(short_episode > 0);  // shorter than T, sampled
+  CHECK(one_step > 0);
+  CHECK(b.real_transitions() == B * 4 - padded);
 }
 
-TEST_CASE("Sampling is uniform over the valid starts (chi-square)", "[replay]") {
+TEST_CASE("Sampling is uniform over every stored transition, terminals included (chi-square)", "[replay]") {
   SequenceReplay<Space> r(2, 1000, 3);
-  fill(r, {12, 8, 20});  // 10 + 6 + 18 = 34 valid starts
-  REQUIRE(r.sequences() == 34);
+  fill(r, {12, 8, 20, 2});  // 42 transitions, 4 of them terminal; one episode of length 2
+  REQUIRE(r.sequences() == 42);
   Rng rng(11);
   SequenceBatch<Space> b;
   std::map<std::pair<int, int>, int> counts;
-  const int draws = 34 * 400;
+  const int draws = 42 * 400;
   for (int k = 0; k < draws / 200; ++k) {
     r.sample(rng, 200, b);
     for (Index i = 0; i < 200; ++i)
       ++counts[{static_cast<int>(b.observations(0, i)), static_cast<int>(b.observations(1, i))}];
   }
-  REQUIRE(counts.size() == 34);
+  REQUIRE(counts.size() == 42);
+  CHECK(counts.count({0, 11}) == 1);  // the terminal transition of episode 0
+  CHECK(counts.count({3, 0}) == 1);   // the length-2 episode
+  CHECK(counts.count({3, 1}) == 1);
   double chi2 = 0;
   for (const auto& [k, c] : counts) chi2 += (c - 400.0) * (c - 400.0) / 400.0;
-  // 33 degrees of freedom: the 99.9% quantile is 63.9; a biased sampler lands far above.
-  CHECK(chi2 < 63.9);
+  // 41 degrees of freedom: the 99.9% quantile is 74.7; a sampler that favours interior
+  // transitions (T times less often at terminals) lands far above.
+  CHECK(chi2 < 74.7);
+}
+
+TEST_CASE("A start in the open episode waits for its T transitions or the episode's end", "[replay]") {
+  SequenceReplay<Space> r(2, 100, 4);
+  VectorX o = VectorX::Zero(2);
+  r.begin_episode(o);
+  Action<Space> a;
+  for (int t = 0; t < 6; ++t) r.add(a, 0.0, 1.0, 0.0, o);
+  CHECK(r.sequences() == 3);  // starts 0..2 have their 4 transitions stored; 3..5 wait
+  r.end_episode();
+  CHECK(r.sequences() == 6);
+  r.end_episode();  // a second call changes nothing
+  CHECK(r.sequences() == 6);
 }
 
 TEST_CASE("Eviction in the ring keeps the valid-sequence count exact", "[replay]") {
-  SequenceReplay<Space> r(2, 37, 3);
+  // An independent model of the ring: the episode of every stored slot, oldest first.
+  const Index cap = 37, T = 3;
+  SequenceReplay<Space> r(2, cap, T);
   Rng rng(3);
-  std::vector<int> lengths;
-  std::int64_t head = 0;
+  std::vector<int> slots;  // episode ids
+  auto model_count = [&](bool open) {
+    std::int64_t n = 0;
+    const auto size = static_cast<std::int64_t>(slots.size());
+    for (std::int64_t g = 0; g + 1 < size; ++g) {
+      if (slots[static_cast<std::size_t>(g)] != slots[static_cast<std::size_t>(g + 1)]) continue;
+      const bool in_open = open && slots[static_cast<std::size_t>(g)] == slots.back();
+      n += (!in_open || g + T < size) ? 1 : 0;
+    }
+    return n;
+  };
+  auto push = [&](int ep) {
+    slots.push_back(ep);
+    if (static_cast<Index>(slots.size()) > cap) slots.erase(slots.begin());
+  };
   for (int e = 0; e < 30; ++e) {
     const int len = 1 + static_cast<int>(rng.uniform_int(9));
-    fill(r, {len});
-    head += len + 1;
-    CHECK(r.sequences() == brute_valid(r, head));
+    VectorX o = VectorX::Zero(2);
+    r.begin_episode(o);
+    push(e);
+    for (int t = 0; t < len; ++t) {
+      r.add(Action<Space>{}, 0.0, 1.0, 0.0, o);
+      push(e);
+      CHECK(r.sequences() == model_count(true));
+    }
+    r.end_episode();
+    CHECK(r.sequences() == model_count(false));
   }
   CHECK(r.size() == 37);
 }

@@ -78,3 +78,37 @@ TEST_CASE("Retrace rejects mismatched sizes", "[retrace]") {
   Row a = Row::Zero(6), bad = Row::Zero(5), out;
   CHECK_THROWS_AS(retrace_targets(2, 3, bad, a, a, a, a, a, 0.9, 1.0, out), DimensionError);
 }
+
+TEST_CASE("Retrace with padding equals the brute-force sum over the real steps only", "[retrace]") {
+  // A sequence that ends after `real` steps, padded to T: its targets must be those of the
+  // shorter sequence, whatever the padded columns hold.
+  Rng rng(GENERATE(4, 5));
+  const Index B = 5, T = 6;
+  Row q(B * T), v(B * T), r(B * T), d(B * T), lp(B * T), lb(B * T), mask(B * T);
+  for (Index c = 0; c < B * T; ++c) {
+    q(c) = rng.normal() * 3;
+    v(c) = rng.normal() * 3;
+    r(c) = rng.normal();
+    d(c) = 1.0;
+    lp(c) = rng.normal();
+    lb(c) = lp(c) + rng.normal();
+    mask(c) = 1.0;
+  }
+  const Index real[B] = {6, 1, 3, 5, 2};
+  for (Index b = 0; b < B; ++b)
+    for (Index t = real[b]; t < T; ++t) {
+      mask(t * B + b) = 0.0;
+      q(t * B + b) = 1e6 * rng.normal();  // garbage
+      r(t * B + b) = 1e6 * rng.normal();
+      v(t * B + b) = 1e6 * rng.normal();
+      lp(t * B + b) = 50.0;  // a large ratio: an uncut trace would carry the garbage
+    }
+  d((real[2] - 1) * B + 2) = 0.0;  // sequence 2 ends in a terminal, the others in a time limit
+  Row out;
+  retrace_targets(B, T, q, v, r, d, lp, lb, mask, 0.99, 1.0, out);
+  for (Index b = 0; b < B; ++b)
+    for (Index t = 0; t < T; ++t) {
+      const double ref = t < real[b] ? brute_force(B, real[b], b, t, q, v, r, d, lp, lb, 0.99, 1.0) : 0.0;
+      CHECK_THAT(out(t * B + b), tol::near(ref, 1e-12, 1e-12));
+    }
+}

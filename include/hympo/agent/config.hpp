@@ -119,6 +119,8 @@ void visit_fields(C& c, V&& v) {
   v(std::string("mpo.init_alpha_discrete"), m.init_alpha_discrete);
   v(std::string("mpo.dual_raw_min"), m.dual_raw_min);
   v(std::string("mpo.grad_clip"), m.grad_clip);
+  v(std::string("mpo.action_penalty"), m.action_penalty);
+  v(std::string("mpo.epsilon_penalty"), m.epsilon_penalty);
   adam("mpo.policy_optimizer", m.policy_optimizer);
   adam("mpo.critic_optimizer", m.critic_optimizer);
   adam("mpo.dual_optimizer", m.dual_optimizer);

@@ -28,6 +28,12 @@ struct MpoConfig {
   double init_alpha_discrete = 1.0;
   double dual_raw_min = -18.0;          ///< raw dual values are clamped here after each step (softplus(-18) ~ 1.5e-8)
   double grad_clip = 0.0;               ///< global gradient-norm clip for policy and critic (0: off, as in the paper)
+  /// Out-of-bounds action penalty (acme MPO's action_penalization, beyond the paper): a second
+  /// E-step on the cost -||a - clip(a)|| of every continuous sample, with its own temperature
+  /// and KL bound; its weights add to the task's. The critic sees clipped actions, so without
+  /// it nothing keeps the Gaussian means inside the bounds.
+  bool action_penalty = true;
+  double epsilon_penalty = 1e-3;  ///< its E-step bound (acme's default)
   nn::AdamConfig policy_optimizer{};    ///< Adam 3e-4 (paper)
   nn::AdamConfig critic_optimizer{};    ///< Adam 3e-4 (paper)
   nn::AdamConfig dual_optimizer{1e-2};  ///< duals: Adam 1e-2 (acme, tonic)
@@ -54,6 +60,7 @@ struct MpoConfig {
     positive("init_alpha_discrete", init_alpha_discrete);
     if (!(dual_raw_min < 0 && std::isfinite(dual_raw_min))) fail("dual_raw_min", dual_raw_min, "(-inf, 0)");
     if (!(grad_clip >= 0 && std::isfinite(grad_clip))) fail("grad_clip", grad_clip, "[0, inf) (0: off)");
+    positive("epsilon_penalty", epsilon_penalty);
     policy_optimizer.validate(prefix + ".policy_optimizer");
     critic_optimizer.validate(prefix + ".critic_optimizer");
     dual_optimizer.validate(prefix + ".dual_optimizer");

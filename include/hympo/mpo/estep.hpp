@@ -21,8 +21,10 @@ struct EStepResult {
 
 /// q holds S*n values, state-major (column s*n + k); writes the weights (same layout) and
 /// returns the dual, its derivative and the realised KL. Accumulates in double for accuracy.
+/// `mask` (S values or nullptr for all): a state with mask 0 gets weights 0 and is left out
+/// of the means.
 template <class S, class Q, class W>
-EStepResult<S> estep(const Q& q, Index states, int n, S eta, S epsilon, W& weights) {
+EStepResult<S> estep(const Q& q, Index states, int n, S eta, S epsilon, W& weights, const S* mask = nullptr) {
   hympo::detail::check_dim("mpo::estep", "Q values (size)", q.size(), states * n);
   weights.resize(states * n);
   // Per state: one vectorised exp over its n samples (in S), shifted by the max; the sums over
@@ -30,9 +32,15 @@ EStepResult<S> estep(const Q& q, Index states, int n, S eta, S epsilon, W& weigh
   double lse_sum = 0, wq_sum = 0, kl_sum = 0;
   const double log_n = std::log(static_cast<double>(n));
   const S inv_eta = S(1) / eta;
+  Index real = 0;
   for (Index s = 0; s < states; ++s) {
     const auto qs = q.segment(s * n, n).array();
     auto w = weights.segment(s * n, n).array();
+    if (mask && mask[s] == S(0)) {
+      w.setZero();
+      continue;
+    }
+    ++real;
     const S mx = qs.maxCoeff();
     w = ((qs - mx) * inv_eta).exp();
     const S z = w.sum();
@@ -44,7 +52,7 @@ EStepResult<S> estep(const Q& q, Index states, int n, S eta, S epsilon, W& weigh
     kl_sum += wq * static_cast<double>(inv_eta) - lse + log_n;  // sum_k w_k (Q_k/eta - lse + log N)
   }
   const double e = static_cast<double>(eta);
-  const double inv = 1.0 / static_cast<double>(states);
+  const double inv = 1.0 / static_cast<double>(std::max<Index>(real, 1));
   EStepResult<S> r;
   r.dual = static_cast<S>(e * static_cast<double>(epsilon) + e * (lse_sum * inv - log_n));
   r.dual_grad = static_cast<S>(static_cast<double>(epsilon) + (lse_sum * inv - log_n) - wq_sum * inv / e);

@@ -11,6 +11,8 @@
 ///   states 0..T-1: E-step weights and M-step;  states 1..T: V(s') = mean_k Q'(s', a_k)
 ///   target critic at the replayed actions + log pi'(a_t|s_t) -> Retrace targets G_t
 ///   online critic: loss 1/2 mean (Q(s_t, clip(a_t)) - G_t)^2, one Adam step.
+/// Padded transitions (SequenceBatch::mask 0, past an episode's end) are left out of the
+/// Retrace recursion, the critic loss, the E-step and the M-step: they contribute exactly 0.
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
@@ -65,9 +67,12 @@ class Learner {
     sync_targets();
     policy_opt_ = nn::Adam<S>(policy_.params().size(), mpo.policy_optimizer);
     critic_opt_ = nn::Adam<S>(critic_.params().size(), mpo.critic_optimizer);
-    // Dual layout: [eta, alpha_mean (k), alpha_std (k), alpha_discrete (0/1)], k = Dc per-dim, else 1.
+    // Dual layout: [eta, alpha_mean (k), alpha_std (k), alpha_discrete (0/1), eta_penalty (0/1)],
+    // k = Dc per-dim, else 1.
     k_ = Dc == 0 ? 0 : (mpo.per_dim_constraints ? Dc : 1);
-    duals_raw_.resize(1 + 2 * k_ + (Dd > 0 ? 1 : 0));
+    penalty_ = Dc > 0 && mpo.action_penalty;
+    duals_raw_.resize(1 + 2 * k_ + (Dd > 0 ? 1 : 0) + (penalty_ ? 1 : 0));
+    if (penalty_) duals_raw_(duals_raw_.size() - 1) = static_cast<S>(dual_raw(mpo.init_temperature));
     duals_raw_(0) = static_cast<S>(dual_raw(mpo.init_temperature));
     for (Index i = 0; i < k_; ++i) {
       duals_raw_(1 + i) = static_cast<S>(dual_raw(mpo.init_alpha_mean));
@@ -113,21 +118,31 @@ class Learner {
     for (Index c = 0; c < BT; ++c) v_next_(c) = qs.middleCols((c + B) * N, N).mean();
     clip_into(batch.actions, replay_clip_);
     q_replay_target_ = target_critic_replay_.forward(obs_now, replay_clip_, 1);
+    hympo::detail::check_dim("Learner::step", "mask (size)", batch.mask.size(), BT);
     retrace_targets(B, T, q_replay_target_, v_next_, batch.rewards, batch.discounts, log_pi_, batch.behaviour_log_probs,
-                    gamma, lambda, targets_);
+                    batch.mask, gamma, lambda, targets_);
 
-    // ---- Critic: 1/2 mean (Q - G)^2.
+    // ---- Critic: 1/2 mean (Q - G)^2 over the real transitions (padding has mask 0).
+    const Index real = batch.real_transitions();
+    if (real == 0) throw Error("Learner::step: the batch holds no real transition (every mask is 0)");
+    const bool padded = real < BT;
     const MatrixXT<S>& q = critic_.forward(obs_now, replay_clip_, 1);
     dq_.resize(1, BT);
-    double loss = 0;
+    double loss = 0, q_sum = 0, target_sum = 0;
     for (Index c = 0; c < BT; ++c) {
+      if (padded && batch.mask(c) == S(0)) {
+        dq_(0, c) = S(0);
+        continue;
+      }
       const S e = q(0, c) - targets_(c);
       loss += 0.5 * static_cast<double>(e) * static_cast<double>(e);
-      dq_(0, c) = e / static_cast<S>(BT);
+      dq_(0, c) = e / static_cast<S>(real);
+      q_sum += static_cast<double>(q(0, c));
+      target_sum += static_cast<double>(targets_(c));
     }
-    st.critic_loss = loss / static_cast<double>(BT);
-    st.q_mean = static_cast<double>(q.mean());
-    st.target_mean = static_cast<double>(targets_.mean());
+    st.critic_loss = loss / static_cast<double>(real);
+    st.q_mean = padded ? q_sum / static_cast<double>(real) : static_cast<double>(q.mean());
+    st.target_mean = padded ? target_sum / static_cast<double>(real) : static_cast<double>(targets_.mean());
     critic_.params().zero_grad();
     critic_.backward(obs_now, replay_clip_, 1, dq_);
     clip_grad(critic_.params().grad);
@@ -135,18 +150,22 @@ class Learner {
 
     // ---- E-step on states 0..T-1 (the first BT*N sampled Q-values).
     const S eta = dual_value(duals_raw_(0));
-    const auto e = estep(qs.row(0).head(BT * N), BT, N, eta, static_cast<S>(cfg_.epsilon), weights_);
+    const auto e = estep(qs.row(0).head(BT * N), BT, N, eta, static_cast<S>(cfg_.epsilon), weights_,
+                         padded ? batch.mask.data() : nullptr);
     dual_grad_.setZero();
     dual_grad_(0) = e.dual_grad * dual_slope(duals_raw_(0));
     st.temperature = static_cast<double>(eta);
     st.kl_q_rel = static_cast<double>(e.kl_q) / cfg_.epsilon;
+    if constexpr (Dc > 0)
+      if (penalty_) penalty_estep(BT, N, padded ? batch.mask.data() : nullptr, st);
 
     // ---- M-step (decoupled), on the online policy at states 0..T-1.
     samples_now_.resize(BT * N);
     if constexpr (Dc > 0) samples_now_.continuous = samples_.continuous.leftCols(BT * N);
     if constexpr (Dd > 0) samples_now_.discrete = samples_.discrete.leftCols(BT * N);
     policy_.forward(obs_now, cur_);
-    mstep_.compute(old_, cur_, samples_now_, N, weights_, duals_raw_, k_, cfg_, dual_grad_, st);
+    mstep_.compute(old_, cur_, samples_now_, N, weights_, duals_raw_, k_, cfg_, dual_grad_, st,
+                   padded ? &batch.mask : nullptr);
     policy_.params().zero_grad();
     policy_.backward(obs_now, mstep_.grad());
     clip_grad(policy_.params().grad);
@@ -216,6 +235,27 @@ class Learner {
     }
     if constexpr (Dd > 0) out.discrete = in.discrete;
   }
+  // The action penalty's E-step: cost -||a - clip(a)|| per sample, weights added to the task's.
+  void penalty_estep(Index BT, int N, const S* mask, UpdateStats& st) {
+    const Index n = BT * N, ip = duals_raw_.size() - 1;
+    penalty_q_.resize(n);
+    double total = 0;
+    for (Index c = 0; c < n; ++c) {
+      S sq = 0;
+      for (Index i = 0; i < Dc; ++i) {
+        const S v = samples_.continuous(i, c) - samples_clip_.continuous(i, c);
+        sq += v * v;
+      }
+      penalty_q_(c) = -std::sqrt(sq);
+      total -= static_cast<double>(penalty_q_(c));
+    }
+    const S eta = dual_value(duals_raw_(ip));
+    const auto e = estep(penalty_q_, BT, N, eta, static_cast<S>(cfg_.epsilon_penalty), penalty_weights_, mask);
+    weights_ += penalty_weights_;
+    dual_grad_(ip) = e.dual_grad * dual_slope(duals_raw_(ip));
+    st.penalty_temperature = static_cast<double>(eta);
+    st.penalty_violation = total / static_cast<double>(n);
+  }
   void clip_grad(VectorXT<S>& g) const {
     if (cfg_.grad_clip <= 0) return;
     const double norm = static_cast<double>(g.norm());
@@ -229,13 +269,14 @@ class Learner {
   nn::Adam<S> policy_opt_, critic_opt_, dual_opt_;
   Rng rng_;
   Index k_ = 0;
+  bool penalty_ = false;
   VectorXT<S> duals_raw_, dual_grad_;
   Eigen::Matrix<S, Dc, 1> low_, high_;
   std::int64_t steps_ = 0;
   // Workspaces (sized on the first step).
   HybridDistribution<Space, S> old_all_, old_, cur_;
   ActionBatch<Space, S> samples_, samples_clip_, samples_now_, replay_clip_;
-  RowVectorXT<S> log_pi_, v_next_, targets_, weights_;
+  RowVectorXT<S> log_pi_, v_next_, targets_, weights_, penalty_q_, penalty_weights_;
   RowVectorXT<S> q_replay_target_;
   MatrixXT<S> dq_;
   MStep<Space, S> mstep_;

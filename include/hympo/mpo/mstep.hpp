@@ -13,6 +13,7 @@
 #pragma once
 
 #include <algorithm>
+#include <limits>
 
 #include "hympo/core/types.hpp"
 #include "hympo/distributions/hybrid.hpp"
@@ -31,21 +32,33 @@ class MStep {
 
   /// `old`/`cur`: target and online policy at the BT states; `samples`: BT*N actions drawn
   /// from `old` (state-major); `weights`: the E-step's. Writes the policy-output gradient
-  /// (grad()) and dual_grad(1..), and the KL and multiplier fields of `st`. Allocates nothing
-  /// once the batch shape is fixed.
+  /// (grad()) and dual_grad(1..), and the KL and multiplier fields of `st`. `mask` (BT values,
+  /// or nullptr: all real): states with mask 0 (padding) get no gradient and are left out of
+  /// every mean; their E-step weights are 0. Allocates nothing once the batch shape is fixed.
   void compute(const HybridDistribution<Space, S>& old, const HybridDistribution<Space, S>& cur,
                const ActionBatch<Space, S>& samples, int n, const RowVectorXT<S>& weights, const VectorXT<S>& duals_raw,
-               Index k, const MpoConfig& cfg, VectorXT<S>& dual_grad, UpdateStats& st) {
+               Index k, const MpoConfig& cfg, VectorXT<S>& dual_grad, UpdateStats& st,
+               const RowVectorXT<S>* mask = nullptr) {
     const Index BT = cur.states();
+    Index real = BT;
+    if (mask)
+      for (Index c = 0; c < BT; ++c) real -= (*mask)(c) == S(0) ? 1 : 0;
+    auto drop_padding = [&](MatrixXT<S>& m) {
+      if (mask && real < BT)
+        for (Index c = 0; c < BT; ++c)
+          if ((*mask)(c) == S(0)) m.col(c).setZero();
+    };
     grad_.resize(BT);
     grad_.set_zero();
-    const S inv_bt = S(1) / static_cast<S>(BT);
+    const S inv_bt = S(1) / static_cast<S>(real);
     weighted_log_likelihood(old, cur, samples, n, weights, -inv_bt, grad_);
     if constexpr (Dc > 0) {
       kl_mean(old, cur, kl_m_);
       kl_std(old, cur, kl_s_);
-      kl_m_dim_ = kl_m_.rowwise().mean();
-      kl_s_dim_ = kl_s_.rowwise().mean();
+      drop_padding(kl_m_);
+      drop_padding(kl_s_);
+      kl_m_dim_ = kl_m_.rowwise().sum() / static_cast<S>(real);
+      kl_s_dim_ = kl_s_.rowwise().sum() / static_cast<S>(real);
       coeff_m_.resize(Dc);
       coeff_s_.resize(Dc);
       double worst_m = 0, worst_s = 0, am = 0, as = 0;
@@ -75,12 +88,24 @@ class MStep {
       st.kl_std_rel = worst_s / cfg.epsilon_std;
       st.alpha_mean = am;
       st.alpha_std = as;
-      st.std_min = static_cast<double>(cur.std.minCoeff());
-      st.std_max = static_cast<double>(cur.std.maxCoeff());
+      if (real == BT) {
+        st.std_min = static_cast<double>(cur.std.minCoeff());
+        st.std_max = static_cast<double>(cur.std.maxCoeff());
+      } else {
+        st.std_min = std::numeric_limits<double>::infinity();
+        st.std_max = -st.std_min;
+        for (Index c = 0; c < BT; ++c)
+          if ((*mask)(c) != S(0)) {
+            st.std_min = std::min(st.std_min, static_cast<double>(cur.std.col(c).minCoeff()));
+            st.std_max = std::max(st.std_max, static_cast<double>(cur.std.col(c).maxCoeff()));
+          }
+      }
     }
     if constexpr (Dd > 0) {
       kl_categorical(old, cur, kl_d_);
-      const S kld = kl_d_.mean();  // mean over states and discrete dimensions: (1/Dd) sum_j, batch mean
+      drop_padding(kl_d_);
+      // mean over states and discrete dimensions: (1/Dd) sum_j, batch mean
+      const S kld = kl_d_.sum() / static_cast<S>(kl_d_.rows() * real);
       const Index r = 1 + 2 * k;
       const S a_d = dual_value(duals_raw(r));
       coeff_d_.setConstant(Dd, a_d * inv_bt / static_cast<S>(Dd));
@@ -90,6 +115,10 @@ class MStep {
       st.alpha_discrete = static_cast<double>(a_d);
     }
     if constexpr (Dc > 0) chain_std_raw(cur, grad_);
+    drop_padding(grad_.mean);
+    drop_padding(grad_.std);
+    drop_padding(grad_.std_raw);
+    drop_padding(grad_.logits);
   }
 
   /// The loss gradient with respect to the policy network's raw outputs.

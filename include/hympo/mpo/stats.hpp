@@ -20,6 +20,8 @@ struct UpdateStats {
   double std_min = 0, std_max = 0;  ///< online policy sigma over the batch
   double q_mean = 0;                ///< online critic at the replayed actions
   double target_mean = 0;           ///< Retrace targets G_t
+  double penalty_temperature = 0;   ///< the action penalty's eta (0 when off)
+  double penalty_violation = 0;     ///< mean ||a - clip(a)|| of the sampled actions
   friend bool operator==(const UpdateStats&, const UpdateStats&) = default;
 };
 

@@ -1,13 +1,20 @@
 /// @file replay.hpp
 /// `SequenceReplay<Space>`: a ring of transitions in flat, preallocated storage, sampled as
-/// sequences of T transitions (T+1 observations) that never cross an episode start, and a
-/// samples-per-insert `RateLimiter` (the paper's "max transition use").
+/// sequences of up to T transitions (T+1 observations) that never cross an episode start, and
+/// a samples-per-insert `RateLimiter` (the paper's "max transition use").
 ///
 /// Storage: one slot per observation. Slot g holds observation o_g and, when it is not the
 /// last observation of its episode, the transition leaving it: action (as sampled, before
 /// clipping), reward, discount and the behaviour log-prob log mu(a|o). An episode of L steps
 /// uses L+1 slots; every transition is stored exactly once and a sampled sequence is a start
 /// index (slots g..g+T), gathered into the learner's batch.
+///
+/// Every stored transition starts a sequence (as acme pads episode ends): a sequence that
+/// reaches its episode's end before T transitions is padded. The padded transitions have mask
+/// 0, reward 0, discount 0 and repeat the last real action and observation; the learner
+/// leaves them out of every loss. So each transition, a terminal one or one of an episode
+/// shorter than T included, is sampled as a start equally often. A start in the open episode
+/// becomes sampleable once its T transitions are stored, or when the episode ends.
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
@@ -27,7 +34,9 @@
 namespace hympo {
 
 /// B sequences of T transitions in time-major layout: observation column t*B + b for
-/// t = 0..T (T+1 observations), every other column t*B + b for t = 0..T-1.
+/// t = 0..T (T+1 observations), every other column t*B + b for t = 0..T-1. `mask` is 1 for a
+/// real transition and 0 for padding past an episode's end (resize() sets it to 1: a batch
+/// filled by hand is all real).
 template <ActionSpace Space, class S = Scalar>
 struct SequenceBatch {
   Index batch = 0, length = 0;
@@ -36,6 +45,7 @@ struct SequenceBatch {
   RowVectorXT<S> rewards;              ///< B*T
   RowVectorXT<S> discounts;            ///< B*T
   RowVectorXT<S> behaviour_log_probs;  ///< B*T
+  RowVectorXT<S> mask;                 ///< B*T: 1 real, 0 padding
 
   void resize(Index obs_dims, Index b, Index t) {
     batch = b;
@@ -45,6 +55,13 @@ struct SequenceBatch {
     rewards.resize(b * t);
     discounts.resize(b * t);
     behaviour_log_probs.resize(b * t);
+    mask.setOnes(b * t);
+  }
+  /// Real transitions in the batch (the sum of the mask).
+  Index real_transitions() const {
+    Index n = 0;
+    for (Index c = 0; c < mask.size(); ++c) n += mask(c) != S(0) ? 1 : 0;
+    return n;
   }
 };
 
@@ -98,8 +115,16 @@ class SequenceReplay {
     push_observation(next_observation);
   }
 
-  /// Marks the episode finished (the last observation has no transition).
-  void end_episode() { open_ = false; }
+  /// Marks the episode finished (the last observation has no transition). Its last T starts,
+  /// padded now, become sampleable.
+  void end_episode() {
+    if (!open_) return;
+    open_ = false;
+    if (head_ == 0) return;
+    const std::int64_t lo = head_ - static_cast<std::int64_t>(size());
+    for (std::int64_t g = std::max(lo, head_ - 1 - len_); g + 1 < head_; ++g)
+      if (g + len_ >= head_ && is_transition(g) && episode_[idx(g)] == episode_id_) ++valid_;
+  }
 
   /// Number of sequences that can be sampled now.
   std::int64_t sequences() const { return valid_; }
@@ -113,11 +138,12 @@ class SequenceReplay {
     return sizeof(S) * static_cast<std::size_t>(observation_dims + Dc + 3) + sizeof(int) * Dd + sizeof(std::int64_t);
   }
 
-  /// Is the sequence starting at absolute slot g (slots g..g+T) sampleable?
+  /// Is the sequence starting at absolute slot g sampleable? Slot g must hold a transition,
+  /// and its T transitions must be stored or its episode finished (then it is padded).
   bool valid_start(std::int64_t g) const {
     const std::int64_t lo = head_ - static_cast<std::int64_t>(size());
-    if (g < lo || g + len_ >= head_) return false;
-    return episode_[idx(g)] == episode_[idx(g + len_)];
+    if (g < lo || !is_transition(g)) return false;
+    return g + len_ < head_ || !open_ || episode_[idx(g)] != episode_id_;
   }
 
   /// Checkpoints: the whole storage and its counters (W / R: io::Writer / io::Reader). Loading
@@ -199,10 +225,14 @@ class SequenceReplay {
     }
     if (used > 0 && e[static_cast<std::size_t>((head - 1) % cap_)] != ep)
       r.fail("the replay's latest slot is not of its latest episode");
-    // The count of sampleable sequences must be what the slots give (sampling relies on it).
+    // The stored count of sampleable sequences is recomputed from the slots (sampling relies on
+    // it): a file whose count disagrees with its slots is refused.
     std::int64_t count = 0;
-    for (std::int64_t g = lo; g + len_ < head; ++g)
-      count += e[static_cast<std::size_t>(g % cap_)] == e[static_cast<std::size_t>((g + len_) % cap_)] ? 1 : 0;
+    for (std::int64_t g = lo; g + 1 < head; ++g) {
+      const std::int64_t id = e[static_cast<std::size_t>(g % cap_)];
+      if (id != e[static_cast<std::size_t>((g + 1) % cap_)]) continue;  // an episode's last slot
+      count += (g + len_ < head || open == 0 || id != ep) ? 1 : 0;
+    }
     if (count != valid)
       r.fail("the replay declares " + std::to_string(valid) + " sampleable sequences, its slots hold " +
              std::to_string(count));
@@ -220,33 +250,51 @@ class SequenceReplay {
     std::copy(e.begin(), e.end(), episode_.begin());
   }
 
-  /// Fills `out` with `batch` sequences sampled uniformly (with replacement) among the valid ones.
+  /// Fills `out` with `batch` sequences sampled uniformly (with replacement) among the valid
+  /// starts, padded past their episode's end (see the file comment).
   void sample(Rng& rng, Index batch, SequenceBatch<Space, S>& out) const {
     if (valid_ <= 0) throw Error("SequenceReplay::sample: no complete sequence stored yet");
     out.resize(obs_dims_, batch, len_);
     const std::int64_t lo = head_ - static_cast<std::int64_t>(size());
-    const std::uint64_t span = static_cast<std::uint64_t>(head_ - len_ - lo);
+    const std::uint64_t span = static_cast<std::uint64_t>(head_ - 1 - lo);
     for (Index b = 0; b < batch; ++b) {
       std::int64_t g;
       do {  // rejection sampling: uniform over valid starts; valid starts are the vast majority
         g = lo + static_cast<std::int64_t>(rng.uniform_int(span));
       } while (!valid_start(g));
+      // Real transitions: while the slot holds one of this episode (at least the first).
+      Index real = 1;
+      while (real < len_ && is_transition(g + real) && episode_[idx(g + real)] == episode_[idx(g)]) ++real;
       for (Index t = 0; t <= len_; ++t) {
-        const Index s = idx(g + t);
+        const Index s = idx(g + std::min(t, real));
         out.observations.col(t * batch + b) = obs_.col(s);
         if (t == len_) break;
         const Index c = t * batch + b;
-        if constexpr (Dc > 0) out.actions.continuous.col(c) = cont_.col(s);
-        if constexpr (Dd > 0) out.actions.discrete.col(c) = disc_.col(s);
-        out.rewards(c) = reward_(s);
-        out.discounts(c) = discount_(s);
-        out.behaviour_log_probs(c) = logp_(s);
+        if (t < real) {
+          if constexpr (Dc > 0) out.actions.continuous.col(c) = cont_.col(s);
+          if constexpr (Dd > 0) out.actions.discrete.col(c) = disc_.col(s);
+          out.rewards(c) = reward_(s);
+          out.discounts(c) = discount_(s);
+          out.behaviour_log_probs(c) = logp_(s);
+        } else {  // padding: the last real action, nothing else
+          const Index last = idx(g + real - 1);
+          if constexpr (Dc > 0) out.actions.continuous.col(c) = cont_.col(last);
+          if constexpr (Dd > 0) out.actions.discrete.col(c) = disc_.col(last);
+          out.rewards(c) = S(0);
+          out.discounts(c) = S(0);
+          out.behaviour_log_probs(c) = S(0);
+          out.mask(c) = S(0);
+        }
       }
     }
   }
 
  private:
   Index idx(std::int64_t g) const { return static_cast<Index>(g % cap_); }
+  /// Slot g (stored) holds a transition: the next slot is stored and of the same episode.
+  bool is_transition(std::int64_t g) const {
+    return g + 1 < head_ && episode_[idx(g)] == episode_[idx(g + 1)];
+  }
 
   template <class Obs>
   void push_observation(const Obs& o) {
@@ -258,8 +306,11 @@ class SequenceReplay {
     obs_.col(s) = o.template cast<S>();
     episode_[static_cast<std::size_t>(s)] = episode_id_;
     ++head_;
-    // The sequence ending at slot g (starting at g - T) becomes complete.
-    if (g - len_ >= 0 && valid_start(g - len_)) ++valid_;
+    // The sequence of T transitions ending at slot g (starting at g - T) becomes complete; in
+    // a finished episode's slots it was counted at the end of that episode.
+    if (g - len_ >= 0 && g - len_ >= head_ - static_cast<std::int64_t>(size()) && is_transition(g - len_) &&
+        episode_[idx(g - len_)] == episode_id_)
+      ++valid_;
   }
 
   Index obs_dims_ = 0, cap_ = 0, len_ = 0;
