@@ -241,7 +241,7 @@ TEST_CASE("Padded transitions contribute exactly nothing to a learner step", "[l
   CHECK_THROWS_AS(a.step(none), Error);
 }
 
-TEST_CASE("The action penalty holds a bandit's mean at the bounds; without it the mean drifts out",
+TEST_CASE("The action penalty holds a bandit's mean at the bounds, and without it the mean drifts out",
           "[learner][bandit][penalty][.slow]") {
   // Reward rises with the action up to the bound 2; the critic sees the clipped action, so its
   // Q is flat past the bound and only the penalty holds the mean back.
@@ -253,8 +253,8 @@ TEST_CASE("The action penalty holds a bandit's mean at the bounds; without it th
     Bandit<Space> b(reward, seed);
     MpoConfig m = Bandit<Space>::mpo();
     m.action_penalty = on == 1;
-    b.learner = Learner<Space>(Bandit<Space>::spec(), m, PolicyConfig{.hidden = {32, 32}}, QConfig{.hidden = {64, 64}},
-                               seed);
+    b.learner =
+        Learner<Space>(Bandit<Space>::spec(), m, PolicyConfig{.hidden = {32, 32}}, QConfig{.hidden = {64, 64}}, seed);
     for (int i = 0; i < 2000; ++i) {
       const UpdateStats s = b.step();
       REQUIRE(std::isfinite(s.critic_loss));

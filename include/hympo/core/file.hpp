@@ -44,8 +44,9 @@ enum class Kind : std::uint32_t { checkpoint = 1, policy = 2 };
 inline const char* kind_name(std::uint32_t k) { return k == 1 ? "checkpoint" : k == 2 ? "policy" : "unknown"; }
 /// Each kind has its own format version. Checkpoints: 1 = hympo 0.1 up to 12963dc; 2 = the run
 /// state (episode count, the last returns, the update budget) and the learned configuration
-/// only (the run options are not stored). Policy files: 1.
-inline constexpr std::uint32_t format_version(Kind k) { return k == Kind::checkpoint ? 2u : 1u; }
+/// only (the run options are not stored); 3 = padded replay sequences (every stored transition
+/// starts one) and the action penalty's temperature among the duals. Policy files: 1.
+inline constexpr std::uint32_t format_version(Kind k) { return k == Kind::checkpoint ? 3u : 1u; }
 
 /// Header + payload.
 inline std::string seal(Kind kind, const std::string& payload) {

@@ -26,14 +26,14 @@ struct MpoConfig {
   double init_alpha_mean = 1.0;      ///< Lagrange multipliers at the start
   double init_alpha_std = 10.0;
   double init_alpha_discrete = 1.0;
-  double dual_raw_min = -18.0;          ///< raw dual values are clamped here after each step (softplus(-18) ~ 1.5e-8)
-  double grad_clip = 0.0;               ///< global gradient-norm clip for policy and critic (0: off, as in the paper)
+  double dual_raw_min = -18.0;  ///< raw dual values are clamped here after each step (softplus(-18) ~ 1.5e-8)
+  double grad_clip = 0.0;       ///< global gradient-norm clip for policy and critic (0: off, as in the paper)
   /// Out-of-bounds action penalty (acme MPO's action_penalization, beyond the paper): a second
   /// E-step on the cost -||a - clip(a)|| of every continuous sample, with its own temperature
   /// and KL bound; its weights add to the task's. The critic sees clipped actions, so without
   /// it nothing keeps the Gaussian means inside the bounds.
   bool action_penalty = true;
-  double epsilon_penalty = 1e-3;  ///< its E-step bound (acme's default)
+  double epsilon_penalty = 1e-3;        ///< its E-step bound (acme's default)
   nn::AdamConfig policy_optimizer{};    ///< Adam 3e-4 (paper)
   nn::AdamConfig critic_optimizer{};    ///< Adam 3e-4 (paper)
   nn::AdamConfig dual_optimizer{1e-2};  ///< duals: Adam 1e-2 (acme, tonic)

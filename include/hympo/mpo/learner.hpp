@@ -240,6 +240,7 @@ class Learner {
     const Index n = BT * N, ip = duals_raw_.size() - 1;
     penalty_q_.resize(n);
     double total = 0;
+    Index counted = 0;
     for (Index c = 0; c < n; ++c) {
       S sq = 0;
       for (Index i = 0; i < Dc; ++i) {
@@ -247,14 +248,16 @@ class Learner {
         sq += v * v;
       }
       penalty_q_(c) = -std::sqrt(sq);
+      if (mask && mask[c / N] == S(0)) continue;
       total -= static_cast<double>(penalty_q_(c));
+      ++counted;
     }
     const S eta = dual_value(duals_raw_(ip));
     const auto e = estep(penalty_q_, BT, N, eta, static_cast<S>(cfg_.epsilon_penalty), penalty_weights_, mask);
     weights_ += penalty_weights_;
     dual_grad_(ip) = e.dual_grad * dual_slope(duals_raw_(ip));
     st.penalty_temperature = static_cast<double>(eta);
-    st.penalty_violation = total / static_cast<double>(n);
+    st.penalty_violation = total / static_cast<double>(counted);
   }
   void clip_grad(VectorXT<S>& g) const {
     if (cfg_.grad_clip <= 0) return;

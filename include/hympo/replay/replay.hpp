@@ -1,7 +1,7 @@
 /// @file replay.hpp
 /// `SequenceReplay<Space>`: a ring of transitions in flat, preallocated storage, sampled as
-/// sequences of up to T transitions (T+1 observations) that never cross an episode start, and
-/// a samples-per-insert `RateLimiter` (the paper's "max transition use").
+/// sequences of up to T transitions (T+1 observations) that never cross an episode start (the
+/// samples-per-insert `RateLimiter`, the paper's "max transition use", is in rate_limiter.hpp).
 ///
 /// Storage: one slot per observation. Slot g holds observation o_g and, when it is not the
 /// last observation of its episode, the transition leaving it: action (as sampled, before
@@ -27,6 +27,7 @@
 #include "hympo/core/error.hpp"
 #include "hympo/core/rng.hpp"
 #include "hympo/core/types.hpp"
+#include "hympo/replay/rate_limiter.hpp"
 #include "hympo/spaces/action.hpp"
 #include "hympo/spaces/concepts.hpp"
 #include "hympo/spaces/hybrid.hpp"
@@ -292,9 +293,7 @@ class SequenceReplay {
  private:
   Index idx(std::int64_t g) const { return static_cast<Index>(g % cap_); }
   /// Slot g (stored) holds a transition: the next slot is stored and of the same episode.
-  bool is_transition(std::int64_t g) const {
-    return g + 1 < head_ && episode_[idx(g)] == episode_[idx(g + 1)];
-  }
+  bool is_transition(std::int64_t g) const { return g + 1 < head_ && episode_[idx(g)] == episode_[idx(g + 1)]; }
 
   template <class Obs>
   void push_observation(const Obs& o) {
@@ -321,48 +320,6 @@ class SequenceReplay {
   std::vector<std::int64_t> episode_;
   std::int64_t head_ = 0, episode_id_ = -1, valid_ = 0, transitions_added_ = 0;
   bool open_ = false;
-};
-
-/// Samples-per-insert limiter: the learner may take a step consuming `per_step` sampled
-/// transitions only while (samples + per_step) <= samples_per_insert * inserts, and not before
-/// `min_inserts` transitions were stored. samples_per_insert = 0 disables the ratio cap.
-class RateLimiter {
- public:
-  RateLimiter() = default;
-  RateLimiter(double samples_per_insert, std::int64_t min_inserts) : spi_(samples_per_insert), min_(min_inserts) {
-    if (!(samples_per_insert >= 0))
-      throw ConfigError("ReplayConfig::max_transition_use = " + std::to_string(samples_per_insert) +
-                        " is invalid; allowed >= 0 (0: no limit)");
-  }
-  void inserted(std::int64_t n = 1) { inserts_ += n; }
-  bool can_sample(std::int64_t per_step) const {
-    if (inserts_ < min_ || inserts_ == 0) return false;
-    if (spi_ <= 0) return true;
-    return static_cast<double>(samples_ + per_step) <= spi_ * static_cast<double>(inserts_);
-  }
-  void sampled(std::int64_t n) { samples_ += n; }
-  /// Checkpoints (W / R: io::Writer / io::Reader).
-  template <class W>
-  void save_state(W& w) const {
-    w.template put<std::int64_t>(inserts_);
-    w.template put<std::int64_t>(samples_);
-  }
-  template <class R>
-  void load_state(R& r) {
-    const auto ins = r.template get<std::int64_t>("limiter inserts"),
-               smp = r.template get<std::int64_t>("limiter samples");
-    if (ins < 0 || smp < 0 || ins > (std::int64_t{1} << 62) || smp > (std::int64_t{1} << 62))
-      r.fail("impossible rate-limiter counts");
-    inserts_ = ins;
-    samples_ = smp;
-  }
-  std::int64_t inserts() const { return inserts_; }
-  std::int64_t samples() const { return samples_; }
-  double ratio() const { return inserts_ ? static_cast<double>(samples_) / static_cast<double>(inserts_) : 0.0; }
-
- private:
-  double spi_ = 0;
-  std::int64_t min_ = 0, inserts_ = 0, samples_ = 0;
 };
 
 }  // namespace hympo
