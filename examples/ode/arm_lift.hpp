@@ -72,6 +72,15 @@ class ArmLift {
     return s;
   }
 
+  /// What "do nothing" means for this task: hold still with the gripper open, as reset leaves
+  /// it. Meta actions start from it (ActOrRepeat's first repeat; Discretize maps the gripper's
+  /// +1 to its "open" bin), so an episode does not begin by closing the fingers.
+  hympo::Action<action_space> neutral_action() const {
+    hympo::Action<action_space> a;
+    a.continuous << 0, 0, 0, 0, 1;
+    return a;
+  }
+
   hympo::TimeStep reset(hympo::Rng& rng) {
     const robot::Vec3 cube{rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05), 0};
     const double cube_yaw = rng.uniform(0.0, std::numbers::pi / 2);

@@ -3,6 +3,8 @@
 // weight), pushing into the floor trips the force limit, the reward terms, determinism.
 #include <catch2/catch.hpp>
 
+#include <hympo/meta/meta.hpp>
+
 #include <cmath>
 
 #include "arm_lift.hpp"
@@ -80,4 +82,25 @@ TEST_CASE("ArmLift: episodes are reproducible, observations finite, bad actions 
   hympo::Rng rng(1);
   env.reset(rng);
   CHECK_THROWS_AS(env.step(cmd(std::nan(""), 0, 0, 0, 0)), hympo::EnvironmentError);
+}
+
+TEST_CASE("ArmLift: meta actions start from its neutral action, the gripper open", "[arm_lift][meta]") {
+  // ActOrRepeat's first "repeat" re-applies the neutral action. Over Discretize<ArmLift, 2, 4>
+  // (gripper bins -1 close, +1 open) that must be the open bin, as reset leaves the gripper.
+  using Gripper = hympo::Discretize<ArmLift, 2, 4>;
+  hympo::ActOrRepeat<Gripper> env{Gripper{ArmLift{}}};
+  const auto n = ArmLift{}.neutral_action();
+  CHECK(n.continuous(4) == 1.0f);
+  CHECK(n.continuous.head(4).isZero());
+  CHECK(Gripper{ArmLift{}}.neutral_action().discrete[0] == 1);  // the "open" bin
+  hympo::Rng rng(3);
+  const hympo::TimeStep ts = env.reset(rng);
+  CHECK(env.previous_action().discrete[0] == 1);
+  CHECK(env.previous_action().continuous.isZero());
+  // The observation's one-hot of the previous gripper bin says "open" too.
+  CHECK(ts.observation(ArmLift::observation_dims + 4 + 1) == 1.0);
+  hympo::Action<hympo::ActOrRepeat<Gripper>::action_space> repeat;
+  repeat.discrete = {0, hympo::ActOrRepeat<Gripper>::repeat};
+  env.step(repeat);
+  CHECK(env.previous_action().discrete[0] == 1);
 }

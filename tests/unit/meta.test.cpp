@@ -269,7 +269,32 @@ TEST_CASE("ArgmaxRelax: K continuous weights per categorical dim, E gets their a
   env.step(a);
   CHECK_THAT(env.inner().last.continuous(0), tol::near(2.5));
   CHECK(env.inner().last.discrete[0] == 1);
-  CHECK(env.inner().last.discrete[1] == 0);  // a tie takes the lowest index
+  // Ties are broken uniformly: weights 0 and 2 at the bound 1, each chosen about half the
+  // time (3000 draws: a binomial std of 27, so +-140 is 5 sigma), weight 1 never.
+  int counts[3] = {0, 0, 0}, second = 0;
+  for (int i = 0; i < 3000; ++i) {
+    a.continuous << 0.0f, 1.0f, 0.2f, 1.0f, 1.0f, 1.0f;
+    env.step(a);
+    ++counts[env.inner().last.discrete[0]];
+    second += env.inner().last.discrete[1];
+  }
+  CHECK(std::abs(counts[0] - 1500) < 140);
+  CHECK(counts[1] == 0);
+  CHECK(std::abs(counts[2] - 1500) < 140);
+  CHECK(std::abs(second - 1500) < 140);  // the second dim: two weights tied at 1
+  // Reproducible: the same reset seed gives the same tie-breaks.
+  auto draws = [&](std::uint64_t seed) {
+    Rng r(seed);
+    env.reset(r);
+    std::vector<int> d;
+    for (int i = 0; i < 50; ++i) {
+      env.step(a);
+      d.push_back(env.inner().last.discrete[0] * 2 + env.inner().last.discrete[1]);
+    }
+    return d;
+  };
+  CHECK(draws(5) == draws(5));
+  CHECK(draws(5) != draws(6));
 }
 
 TEST_CASE("Wrapped environments train: an Agent runs on ActOrRepeat<Discretize<...>>", "[meta]") {
