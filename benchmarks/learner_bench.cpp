@@ -11,6 +11,8 @@
 #include <chrono>
 #include <cstdio>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 using namespace hympo;
@@ -125,6 +127,12 @@ int run(const Flags& fl) {
   return 0;
 }
 
+// D categorical dims of K choices each (a humanoid's 21 joints, discretized).
+template <int K, std::size_t... I>
+auto repeated_categorical(std::index_sequence<I...>) -> HybridSpace<std::conditional_t<I == 0 || true, Categorical<K>, void>...>;
+template <int D, int K>
+using Categoricals = decltype(repeated_categorical<K>(std::make_index_sequence<D>{}));
+
 template <int DC, int DD, int K>
 struct Combo {
   static int go(const Flags& f) {
@@ -165,8 +173,17 @@ int main(int argc, char** argv) {
   if (key == "1,1,3") return Combo<1, 1, 3>::go(f);
   if (key == "2,2,3") return Combo<2, 2, 3>::go(f);
   if (key == "4,2,5") return Combo<4, 2, 5>::go(f);
+#ifdef HYMPO_BENCH_HUMANOID
+  // The paper's learner-time claim (section 5.1): a humanoid-sized space, 21 dims at 3 or 61
+  // bins, natively hybrid (Categorical) and as argmax-MPO weights (Continuous<21 K>).
+  if (key == "0,21,3") return run<Categoricals<21, 3>>(f);
+  if (key == "0,21,61") return run<Categoricals<21, 61>>(f);
+  if (key == "63,0,3") return run<HybridSpace<Continuous<63>>>(f);
+  if (key == "1281,0,3") return run<HybridSpace<Continuous<1281>>>(f);
+#endif
   std::fprintf(stderr,
-               "error: --dc %td --dd %td --k %td is not compiled in; supported (dc,dd,k): (1,1,3) (2,2,3) (4,2,5) "
+               "error: --dc %td --dd %td --k %td is not compiled in; supported (dc,dd,k): (1,1,3) (2,2,3) (4,2,5), "
+               "and in hympo_learner_bench_humanoid (0,21,3) (0,21,61) (63,0,3) (1281,0,3) "
                "(add a line above for another space)\n",
                f.dc, f.dd, f.k);
   return 2;
