@@ -104,6 +104,37 @@ TEST_CASE("Resume is exact: train(N), save, load, train(M) equals train(N + M)",
   fs::remove_all(dir);
 }
 
+TEST_CASE("Resume is exact with observation normalisation on", "[checkpoint][normalizer]") {
+  const fs::path dir = ckpt_dir(), file = dir / "n.hympo";
+  toy::PointMass env_a, env_b;
+  AgentConfig cfg = ckpt_tiny();
+  cfg.normalize_observations = true;
+  cfg.normalization_clip = 5.0;
+  Agent<toy::PointMass> uninterrupted(env_a.spec(), cfg, 4, toy::quiet());
+  CkptRecorder ra;
+  uninterrupted.train(env_a, 480, ra);
+  Agent<toy::PointMass> first(env_b.spec(), cfg, 4, toy::quiet());
+  first.train(env_b, 240);
+  REQUIRE(first.between_episodes());
+  first.save(file.string());
+  Agent<toy::PointMass> resumed = Agent<toy::PointMass>::load(file.string(), toy::quiet());
+  CkptRecorder rb;
+  resumed.train(env_b, 240, rb);
+  REQUIRE(rb.stats.size() == 240);
+  CHECK(std::vector<UpdateStats>(ra.stats.end() - 240, ra.stats.end()) == rb.stats);
+  CHECK(uninterrupted.learner().policy().params().value == resumed.learner().policy().params().value);
+  const Eigen::Vector2f obs(0.3f, -0.2f);
+  CHECK(uninterrupted.act(obs) == resumed.act(obs));
+  // Normalisation changes what is learned: the same seed without it trains differently.
+  cfg.normalize_observations = false;
+  Agent<toy::PointMass> plain(env_a.spec(), cfg, 4, toy::quiet());
+  CkptRecorder rc;
+  toy::PointMass env_c;
+  plain.train(env_c, 480, rc);
+  CHECK_FALSE(rc.stats == ra.stats);
+  fs::remove_all(dir);
+}
+
 TEST_CASE("checkpoint_every writes at episode ends - resuming the last one finishes the run identically",
           "[checkpoint]") {
   const fs::path dir = ckpt_dir(), file = dir / "periodic.hympo";

@@ -50,6 +50,73 @@ TEST_CASE("A runner loaded from an exported policy acts exactly as the agent", "
   CHECK(differ == 0);
 }
 
+TEST_CASE("With observation normalisation, the runner applies the agent's statistics, frozen", "[policy][normalizer]") {
+  const fs::path file = policy_dir() / "pm_norm.policy";
+  toy::PointMass env;
+  AgentConfig cfg = policy_tiny();
+  cfg.normalize_observations = true;
+  Agent<toy::PointMass> agent(env.spec(), cfg, 6);
+  agent.train(env, 400);
+  REQUIRE(agent.learner().steps() > 0);
+  agent.export_policy(file.string());
+  auto runner = PolicyRunner<PMSpace>::load(file.string());
+  REQUIRE(runner.normalizer() != nullptr);
+  CHECK(runner.normalizer()->count() == 400 + 400 / 40);  // every observation of the acting stream
+  Rng rng(3);
+  int differ = 0;
+  for (int i = 0; i < 200; ++i) {
+    const Eigen::Vector2f obs(static_cast<float>(rng.uniform(-2.0, 2.0)), static_cast<float>(rng.uniform(-2.0, 2.0)));
+    const Action<PMSpace> want = agent.act(obs);
+    const Action<PMSpace>& got = runner.act(obs);
+    differ += !(got == want);
+  }
+  CHECK(differ == 0);
+  // Evaluating does not move the statistics (frozen outside training).
+  agent.evaluate(env, 2);
+  agent.export_policy(file.string());
+  CHECK(*PolicyRunner<PMSpace>::load(file.string()).normalizer() == *runner.normalizer());
+  // Without the normalizer the same network acts differently: it is really applied.
+  PolicyRunner<PMSpace> raw(agent.learner().policy(), env.spec());
+  differ = 0;
+  for (int i = 0; i < 50; ++i) {
+    const Eigen::Vector2f obs(static_cast<float>(rng.uniform(-2.0, 2.0)), static_cast<float>(rng.uniform(-2.0, 2.0)));
+    differ += !(raw.act(obs) == agent.act(obs));
+  }
+  CHECK(differ > 0);
+}
+
+TEST_CASE("Observation normalisation in threaded mode: the statistics see every observation", "[policy][normalizer]") {
+  toy::PointMass env;
+  AgentConfig cfg = policy_tiny();
+  cfg.normalize_observations = true;
+  TrainOptions o = toy::quiet();
+  o.threaded = true;
+  Agent<toy::PointMass> agent(env.spec(), cfg, 8, o);
+  agent.train(env, 400);
+  const fs::path file = policy_dir() / "pm_thr.policy";
+  agent.export_policy(file.string());
+  auto runner = PolicyRunner<PMSpace>::load(file.string());
+  REQUIRE(runner.normalizer() != nullptr);
+  CHECK(runner.normalizer()->count() == 410);
+  const Eigen::Vector2f obs(-0.4f, 0.7f);
+  CHECK(runner.act(obs) == agent.act(obs));
+}
+
+TEST_CASE("A policy file of format 1 (no normalizer) still loads and acts", "[policy]") {
+  toy::PointMass env;
+  Agent<toy::PointMass> agent(env.spec(), policy_tiny(), 7);
+  agent.train(env, 200);
+  const std::string v1 =
+      io::seal(io::Kind::policy, io::policy_payload(agent.learner().policy(), env.spec(), nullptr, 1), 1);
+  auto runner = PolicyRunner<PMSpace>::from_bytes(v1, "v1");
+  CHECK(runner.normalizer() == nullptr);
+  const Eigen::Vector2f obs(0.5f, 0.1f);
+  CHECK(runner.act(obs) == agent.act(obs));
+  // A format newer than this hympo's is refused, naming the versions.
+  const std::string v9 = io::seal(io::Kind::policy, io::policy_payload(agent.learner().policy(), env.spec()), 9);
+  CHECK_THROWS_WITH(PolicyRunner<PMSpace>::from_bytes(v9, "v9"), Catch::Contains("policy format version 9"));
+}
+
 TEST_CASE("PolicyRunner::sample draws from the policy: frequencies and moments", "[policy]") {
   // A fresh network: head weights ~ 0, so the distribution is the initial one at every
   // observation: Gaussian mean ~ 0, sigma = init_std = 0.5, categorical prior (0.2, 0.8).

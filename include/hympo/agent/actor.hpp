@@ -9,7 +9,8 @@
 /// good observation, the failed step is not counted; HardwareError after 10 in a row).
 ///
 /// Replay writes go through a `Sink` (begin_episode, add, end_episode), so the threaded loop
-/// can hold its lock around them and nothing else.
+/// can hold its lock around them and nothing else; the sink also updates the observation
+/// statistics and normalises the acting policy's input (normalize).
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
@@ -75,7 +76,7 @@ class Actor {
         need_reset_ = false;
         ep_ = EpisodeInfo{};
       }
-      explore(ts_.observation);
+      explore(ts_.observation, sink);
       applied_ = sampled_;
       clip_to_bounds(spec_, applied_, "the acting policy");
       ts_ = env.step(applied_);
@@ -126,9 +127,10 @@ class Actor {
  private:
   // The unclipped sample of the acting policy and its log-prob; the observation passed the
   // checks of validate_timestep, and load_observation also refuses one that overflows S.
-  template <class Obs>
-  void explore(const Obs& observation) {
+  template <class Obs, class Sink>
+  void explore(const Obs& observation, Sink& sink) {
     load_observation(spec_, "the acting policy", observation, obs_);
+    sink.normalize(obs_);
     policy_.forward(obs_, dist_);
     dist_.sample(rng_, 1, batch_);
     dist_.log_prob(batch_, 1, logp_batch_);

@@ -120,8 +120,11 @@ class Agent {
   void save(const std::string& path) const { save_checkpoint(c_, path); }
 
   /// Writes the latest policy for deployment with PolicyRunner<Space> (io/policy.hpp): the
-  /// network and the environment's spec only. Atomic; throws IoError.
-  void export_policy(const std::string& path) const { io::save_policy(path, c_.learner.policy(), c_.spec); }
+  /// network, the environment's spec and, when normalising observations, the normalizer
+  /// (frozen at its current statistics). Atomic; throws IoError.
+  void export_policy(const std::string& path) const {
+    io::save_policy(path, c_.learner.policy(), c_.spec, c_.normalizing() ? &c_.act_norm : nullptr);
+  }
 
   /// An agent restored from a checkpoint of save(), with `options` for its next train()
   /// calls. Throws CheckpointError when the file is truncated, corrupt, of another format

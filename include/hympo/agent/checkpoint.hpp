@@ -1,9 +1,10 @@
 /// @file checkpoint.hpp
 /// An agent's checkpoint (DESIGN section 7): everything needed to resume exactly, sealed as
-/// kind "checkpoint" (format version 2, core/serialize.hpp), written atomically:
+/// kind "checkpoint" (format version 3, core/serialize.hpp), written atomically:
 ///   action-space signature, scalar size, the EnvSpec, the AgentConfig field by field with
 ///   names (visit_fields), the learner (networks, targets, Adam states, duals, RNG,
 ///   counters), the acting and evaluation policies, the replay contents, the rate limiter,
+///   the observation normalizer's statistics,
 ///   the four RNG streams (env, actor, evaluation, replay sampling) and the run state (env
 ///   steps, episodes, the last returns, the update budget, the latest evaluation).
 /// The run options (TrainOptions) are not stored: a resumed run brings its own.
@@ -40,6 +41,7 @@ std::string checkpoint_bytes(const AgentCore<Env>& a) {
   w.matrix(a.act_policy.params().value);
   a.replay.save_state(w);
   a.limiter.save_state(w);
+  a.norm.save_state(w);
   for (const Rng* g : {&a.actor.env_rng(), &a.actor.rng(), &a.eval_rng, &a.sample_rng}) io::put_rng(w, *g);
   a.run.save_state(w);
   return io::seal(io::Kind::checkpoint, w.data());
@@ -88,6 +90,8 @@ AgentCore<Env> load_checkpoint(std::string_view bytes, const std::string& name) 
   r.matrix(a.act_policy.params().value, "evaluation policy parameters");
   a.replay.load_state(r);
   a.limiter.load_state(r);
+  a.norm.load_state(r);
+  a.act_norm.copy_from(a.norm);
   for (Rng* g : {&a.actor.env_rng(), &a.actor.rng(), &a.eval_rng, &a.sample_rng}) io::get_rng(r, *g);
   a.run.load_state(r);
   r.expect_end();

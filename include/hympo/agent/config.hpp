@@ -38,6 +38,11 @@ struct AgentConfig {
   std::int64_t warmup_steps = 10'000;    ///< env steps before the first learner step
   double updates_per_step = 1.0;         ///< learner steps per env step after warm-up (may be fractional)
   std::int64_t actor_update_period = 1;  ///< learner steps between refreshes of the acting policy
+  /// Running mean/std normalisation of observations (ObservationNormalizer), updated from the
+  /// acting stream; the networks see clip((o - mean) / std, +-normalization_clip). Saved in
+  /// checkpoints and policy files. Off by default (the paper does not use it).
+  bool normalize_observations = false;
+  double normalization_clip = 10.0;
 
   /// The CPU preset for small tasks (pendulum-sized): 64x64 networks, 64 sequences of 5, looser
   /// trust regions, faster targets; trains the pendulum in well under a minute of learner time.
@@ -89,6 +94,8 @@ struct AgentConfig {
     if (warmup_steps < 0) fail("warmup_steps", static_cast<double>(warmup_steps), ">= 0");
     if (!(updates_per_step > 0 && updates_per_step <= 1000)) fail("updates_per_step", updates_per_step, "(0, 1000]");
     if (actor_update_period < 1) fail("actor_update_period", static_cast<double>(actor_update_period), ">= 1");
+    if (!(normalization_clip > 0 && std::isfinite(normalization_clip)))
+      fail("normalization_clip", normalization_clip, "(0, inf)");
   }
 };
 
@@ -139,6 +146,8 @@ void visit_fields(C& c, V&& v) {
   v(std::string("warmup_steps"), c.warmup_steps);
   v(std::string("updates_per_step"), c.updates_per_step);
   v(std::string("actor_update_period"), c.actor_update_period);
+  v(std::string("normalize_observations"), c.normalize_observations);
+  v(std::string("normalization_clip"), c.normalization_clip);
 }
 
 namespace io {

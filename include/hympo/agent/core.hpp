@@ -18,6 +18,7 @@
 #include "hympo/env/env.hpp"
 #include "hympo/mpo/learner.hpp"
 #include "hympo/replay/replay.hpp"
+#include "hympo/spaces/normalizer.hpp"
 
 namespace hympo {
 
@@ -35,11 +36,19 @@ struct AgentCore {
         replay(make_replay(spec_, cfg_)),
         limiter(cfg_.replay.max_transition_use, std::max<std::int64_t>(cfg_.warmup_steps, 1)),
         eval_rng(seed, 0xe7),
-        sample_rng(seed, 0x5a) {
+        sample_rng(seed, 0x5a),
+        norm(spec_.observation_dims, cfg_.normalization_clip),
+        act_norm(spec_.observation_dims, cfg_.normalization_clip) {
     actor.policy().params().copy_values_from(learner.policy().params());
     act_policy.params().copy_values_from(learner.policy().params());
     act_policy.set_training(false);
     obs.resize(spec_.observation_dims, 1);
+  }
+
+  bool normalizing() const { return cfg.normalize_observations; }
+  /// Normalises a replayed batch with the current statistics (when normalising).
+  void normalize_batch() {
+    if (normalizing()) norm.apply(batch.observations);
   }
 
   /// Transitions used by one learner step (the limiter's unit).
@@ -68,6 +77,10 @@ struct AgentCore {
   RateLimiter limiter;
   Rng eval_rng, sample_rng;
   RunState run;
+  /// Observation statistics: `norm` is updated by the acting stream (the actor's thread in
+  /// threaded mode, under the loop's lock) and used for acting and for learner batches;
+  /// `act_norm` is its copy for act() and evaluate(), refreshed by the loops' own thread.
+  ObservationNormalizer norm, act_norm;
   SequenceBatch<Space, S> batch;
   MatrixXT<S> obs;
   HybridDistribution<Space, S> act_dist;

@@ -104,6 +104,7 @@ class LoopContext {
     r_.wall_s = wall();
     hooks.end(status(a_.run.env_steps));
     a_.act_policy.params().copy_values_from(a_.learner.policy().params());
+    a_.act_norm.copy_from(a_.norm);
   }
 
  private:

@@ -25,13 +25,28 @@ struct DirectSink {
   template <class Obs>
   void begin_episode(const Obs& o) {
     a.replay.begin_episode(o);
+    observe(o);
   }
   template <class Act, class Obs>
   void add(const Act& act, double reward, double discount, double logp, const Obs& o) {
     a.replay.add(act, reward, discount, logp, o);
     a.limiter.inserted();
+    observe(o);
   }
   void end_episode() { a.replay.end_episode(); }
+  /// The acting policy's input, normalised with the current statistics.
+  template <class M>
+  void normalize(M& obs) const {
+    if (a.normalizing()) a.norm.apply(obs);
+  }
+
+ private:
+  template <class Obs>
+  void observe(const Obs& o) {
+    if (!a.normalizing()) return;
+    a.norm.update(o);
+    a.act_norm.copy_from(a.norm);
+  }
 };
 }  // namespace agent_detail
 
@@ -52,6 +67,7 @@ void train_single(AgentCore<Env>& a, Env& env, LoopContext<Env>& loop, TrainResu
       a.run.budget = std::min(a.run.budget + ups, ups + 1.0);
       while (a.run.budget >= 1.0 && !stop && a.replay.sequences() > 0 && a.limiter.can_sample(a.per_step())) {
         a.replay.sample(a.sample_rng, a.cfg.batch_size, a.batch);
+        a.normalize_batch();
         a.limiter.sampled(a.per_step());
         stop = loop.learn(hooks) || stop;
         a.run.budget -= 1.0;

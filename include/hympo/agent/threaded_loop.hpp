@@ -57,6 +57,7 @@ struct LockedSink {
   void begin_episode(const Obs& o) {
     std::lock_guard<std::mutex> lk(sh.m);
     a.replay.begin_episode(o);
+    if (a.normalizing()) a.norm.update(o);
   }
   template <class Act, class Obs>
   void add(const Act& act, double reward, double discount, double logp, const Obs& o) {
@@ -64,6 +65,7 @@ struct LockedSink {
       std::lock_guard<std::mutex> lk(sh.m);
       a.replay.add(act, reward, discount, logp, o);
       a.limiter.inserted();
+      if (a.normalizing()) a.norm.update(o);
       sh.steps = steps;
     }
     sh.cv.notify_all();
@@ -71,6 +73,11 @@ struct LockedSink {
   void end_episode() {
     std::lock_guard<std::mutex> lk(sh.m);
     a.replay.end_episode();
+  }
+  /// On the actor's thread, the only writer of a.norm: no lock needed to read it.
+  template <class M>
+  void normalize(M& obs) const {
+    if (a.normalizing()) a.norm.apply(obs);
   }
 };
 }  // namespace agent_detail
@@ -153,10 +160,12 @@ void train_threaded(AgentCore<Env>& a, Env& env, LoopContext<Env>& loop, TrainRe
                        [&] { return sh.actor_done || allowed() || !sh.finished.empty() || sh.checkpoint_wanted; });
         eps.swap(sh.finished);
         a.run.env_steps = sh.steps;
+        if (a.normalizing()) a.act_norm.copy_from(a.norm);  // for evaluations on this thread
         done = sh.actor_done;
         save = sh.checkpoint_wanted;
         if (allowed()) {
           a.replay.sample(a.sample_rng, a.cfg.batch_size, a.batch);
+          a.normalize_batch();
           a.limiter.sampled(a.per_step());
           can_learn = true;
         }

@@ -45,14 +45,19 @@ inline const char* kind_name(std::uint32_t k) { return k == 1 ? "checkpoint" : k
 /// Each kind has its own format version. Checkpoints: 1 = hympo 0.1 up to 12963dc; 2 = the run
 /// state (episode count, the last returns, the update budget) and the learned configuration
 /// only (the run options are not stored); 3 = padded replay sequences (every stored transition
-/// starts one) and the action penalty's temperature among the duals. Policy files: 1.
-inline constexpr std::uint32_t format_version(Kind k) { return k == Kind::checkpoint ? 3u : 1u; }
+/// starts one), the action penalty's temperature among the duals and the observation
+/// normalizer. Policy files: 1; 2 = an optional observation normalizer after the parameters
+/// (version-1 policy files still load: they have none).
+inline constexpr std::uint32_t format_version(Kind k) { return k == Kind::checkpoint ? 3u : 2u; }
+/// The oldest version of the kind that this hympo still reads.
+inline constexpr std::uint32_t oldest_readable_version(Kind k) { return k == Kind::checkpoint ? 3u : 1u; }
 
-/// Header + payload.
-inline std::string seal(Kind kind, const std::string& payload) {
+/// Header + payload, in the kind's current format version (or `version`, to write an older
+/// one whose payload the caller built, e.g. in compatibility tests).
+inline std::string seal(Kind kind, const std::string& payload, std::uint32_t version = 0) {
   Writer w;
   w.bytes(kMagic, sizeof kMagic);
-  w.put<std::uint32_t>(format_version(kind));
+  w.put<std::uint32_t>(version ? version : format_version(kind));
   w.put<std::uint32_t>(static_cast<std::uint32_t>(kind));
   w.put<std::uint32_t>(kByteOrderMark);
   w.put<std::uint32_t>(0);
@@ -72,8 +77,10 @@ inline double mlp_weight_count(double in, const std::vector<Index>& hidden, doub
   return n + prev * out;
 }
 
-/// The payload of a sealed file, after checking magic, version, kind, size and checksum.
-inline std::string_view unseal(std::string_view file, Kind kind, const std::string& path) {
+/// The payload of a sealed file, after checking magic, version, kind, size and checksum;
+/// `version` (optional) receives the file's format version.
+inline std::string_view unseal(std::string_view file, Kind kind, const std::string& path,
+                               std::uint32_t* version_out = nullptr) {
   const std::string ctx = "hympo file " + path;
   if (file.size() < kHeaderBytes)
     throw CheckpointError(ctx + ": " + std::to_string(file.size()) + " bytes, shorter than the " +
@@ -91,7 +98,7 @@ inline std::string_view unseal(std::string_view file, Kind kind, const std::stri
   if (k != static_cast<std::uint32_t>(kind))
     throw CheckpointError(ctx + ": is a " + kind_name(k) + " file, expected a " +
                           kind_name(static_cast<std::uint32_t>(kind)) + " file");
-  if (version != format_version(kind))
+  if (version < oldest_readable_version(kind) || version > format_version(kind))
     throw CheckpointError(ctx + ": " + kind_name(k) + " format version " + std::to_string(version) +
                           ", this hympo reads version " + std::to_string(format_version(kind)) +
                           (kind == Kind::checkpoint && version < format_version(kind)
@@ -102,6 +109,7 @@ inline std::string_view unseal(std::string_view file, Kind kind, const std::stri
                           " bytes, the header says " + std::to_string(size) + " (truncated or appended to)");
   const std::string_view payload = file.substr(kHeaderBytes);
   if (fnv1a64(payload.data(), payload.size()) != sum) throw CheckpointError(ctx + ": checksum mismatch (corrupt file)");
+  if (version_out) *version_out = version;
   return payload;
 }
 

@@ -10,7 +10,9 @@
 /// byte-order mark, size, FNV-1a checksum) holding the action-space signature, the scalar
 /// size, the environment's spec (observation size, action bounds, name), the network's shape
 /// (hidden sizes, layer norm, min std) and its parameters: for the paper's 200-200-200 policy
-/// on a 4-d observation about 340 kB; no optimiser state, no critic, no replay.
+/// on a 4-d observation about 340 kB; no optimiser state, no critic, no replay. Format 2 adds
+/// the observation normalizer the agent trained with (if any), applied frozen by the runner;
+/// format-1 files (none) still load.
 ///
 /// act() and sample() allocate nothing: every buffer is sized (and the network run once) when
 /// the runner is made. Both check the observation's size and that it is finite: a NaN sensor
@@ -33,15 +35,19 @@
 #include "hympo/networks/policy_network.hpp"
 #include "hympo/spaces/action.hpp"
 #include "hympo/spaces/hybrid.hpp"
+#include "hympo/spaces/normalizer.hpp"
 #include "hympo/spaces/spec.hpp"
 
 namespace hympo {
 
 namespace io {
 
-/// The policy file's payload (sealed by the caller).
+/// The policy file's payload (sealed by the caller); `norm`: the observation normalizer the
+/// policy expects its input through, or nullptr. `version` 1 writes the old layout (no
+/// normalizer; for compatibility tests).
 template <ActionSpace Space, class S>
-std::string policy_payload(const PolicyNetwork<Space, S>& policy, const SpaceSpec& spec) {
+std::string policy_payload(const PolicyNetwork<Space, S>& policy, const SpaceSpec& spec,
+                           const ObservationNormalizer* norm = nullptr, std::uint32_t version = 2) {
   Writer w;
   w.str(space_signature<Space>());
   w.put<std::uint32_t>(sizeof(S));
@@ -52,14 +58,19 @@ std::string policy_payload(const PolicyNetwork<Space, S>& policy, const SpaceSpe
   detail::put_value(w, c.layer_norm_first);
   detail::put_value(w, c.min_std);
   w.matrix(policy.params().value);
+  if (version >= 2) {
+    w.put<std::uint8_t>(norm ? 1 : 0);
+    if (norm) norm->save_state(w);
+  }
   return std::move(w.data());
 }
 
 /// Writes `policy` for `spec` to `path` atomically (an existing file is replaced only by a
 /// complete new one). Throws IoError.
 template <ActionSpace Space, class S>
-void save_policy(const std::string& path, const PolicyNetwork<Space, S>& policy, const SpaceSpec& spec) {
-  atomic_write(path, seal(Kind::policy, policy_payload(policy, spec)));
+void save_policy(const std::string& path, const PolicyNetwork<Space, S>& policy, const SpaceSpec& spec,
+                 const ObservationNormalizer* norm = nullptr) {
+  atomic_write(path, seal(Kind::policy, policy_payload(policy, spec, norm)));
 }
 
 }  // namespace io
@@ -79,7 +90,8 @@ class PolicyRunner {
 
   /// As load(), from the file's bytes; `name` is used in error messages.
   static PolicyRunner from_bytes(std::string_view file, const std::string& name) {
-    io::Reader r(io::unseal(file, io::Kind::policy, name), "policy " + name);
+    std::uint32_t version = 0;
+    io::Reader r(io::unseal(file, io::Kind::policy, name, &version), "policy " + name);
     const std::string sig = r.str("action space signature", 4096);
     if (sig != space_signature<Space>())
       r.fail("was written for action space \"" + sig + "\", this runner's is \"" + space_signature<Space>() + "\"");
@@ -106,20 +118,38 @@ class PolicyRunner {
            "the policy network's parameters");
     PolicyRunner p(std::move(spec), cfg);
     r.matrix(p.net_.params().value, "policy parameters");
+    if (version >= 2) {
+      const auto has = r.template get<std::uint8_t>("normalizer flag");
+      if (has > 1) r.fail("holds an invalid normalizer flag");
+      if (has == 1) {
+        p.norm_ = ObservationNormalizer(p.spec_.observation_dims, 1.0);
+        p.norm_.load_state(r);
+        p.normalizing_ = true;
+      }
+    }
     r.expect_end();
     if (!p.net_.params().value.allFinite()) r.fail("holds non-finite parameters");
     p.warm_up();
     return p;
   }
 
-  /// A runner around a network (copied), e.g. straight from a Learner in the same process.
-  PolicyRunner(const PolicyNetwork<Space, S>& net, SpaceSpec spec) : spec_(std::move(spec)), net_(net) {
+  /// A runner around a network (copied), e.g. straight from a Learner in the same process;
+  /// `norm`: the observation normalizer it was trained with (copied, frozen), or nullptr.
+  PolicyRunner(const PolicyNetwork<Space, S>& net, SpaceSpec spec, const ObservationNormalizer* norm = nullptr)
+      : spec_(std::move(spec)), net_(net) {
     validate_spec<Space>(spec_);
+    if (norm) {
+      hympo::detail::check_dim("PolicyRunner", "normalizer (size)", norm->dims(), spec_.observation_dims);
+      norm_ = *norm;
+      normalizing_ = true;
+    }
     net_.set_training(false);
     warm_up();
   }
 
   const SpaceSpec& spec() const { return spec_; }
+  /// The frozen observation normalizer, when the policy was trained with one.
+  const ObservationNormalizer* normalizer() const { return normalizing_ ? &norm_ : nullptr; }
   Index observation_dims() const { return spec_.observation_dims; }
 
   /// The policy mode (Gaussian mean, argmax of each categorical), clipped to the action bounds.
@@ -153,6 +183,7 @@ class PolicyRunner {
   template <class Obs>
   void forward(const Obs& observation) {
     load_observation(spec_, "PolicyRunner", observation, obs_);
+    if (normalizing_) norm_.apply(obs_);
     net_.forward(obs_, dist_);
   }
 
@@ -165,6 +196,8 @@ class PolicyRunner {
 
   SpaceSpec spec_;
   PolicyNetwork<Space, S> net_;
+  ObservationNormalizer norm_;
+  bool normalizing_ = false;
   MatrixXT<S> obs_;
   HybridDistribution<Space, S> dist_;
   ActionBatch<Space, S> batch_;
