@@ -97,3 +97,51 @@ TEST_CASE("Duals: softplus parameterisation, slope and clamp", "[estep][duals]")
   CHECK(raw(1) == 1.0);
   CHECK(mpo::dual_value(-18.0) > 0);
 }
+
+TEST_CASE("E-step with a prior: weights p exp(Q/eta) normalised, the dual and its derivative by definition",
+          "[estep][exact]") {
+  const Index states = 4;
+  const int n = 6;
+  const Row q = q_table(states, n, 7);
+  Rng rng(8);
+  Row lp(states * n);
+  for (Index s = 0; s < states; ++s) {  // a random distribution per state
+    double z = 0;
+    for (int k = 0; k < n; ++k) z += (lp(s * n + k) = rng.uniform(0.1, 1.0));
+    for (int k = 0; k < n; ++k) lp(s * n + k) = std::log(lp(s * n + k) / z);
+  }
+  auto g = [&](double eta) {
+    double sum = 0;
+    for (Index s = 0; s < states; ++s) {
+      double z = 0;
+      for (int k = 0; k < n; ++k) z += std::exp(lp(s * n + k)) * std::exp(q(s * n + k) / eta);
+      sum += std::log(z);
+    }
+    return eta * 0.1 + eta * sum / static_cast<double>(states);
+  };
+  const double eta = 0.8;
+  Row w;
+  const auto r = mpo::estep_with_prior(q, lp.data(), states, n, eta, 0.1, w);
+  double kl = 0;
+  for (Index s = 0; s < states; ++s) {
+    double z = 0;
+    for (int k = 0; k < n; ++k) z += std::exp(lp(s * n + k) + q(s * n + k) / eta);
+    for (int k = 0; k < n; ++k) {
+      const double want = std::exp(lp(s * n + k) + q(s * n + k) / eta) / z;
+      CHECK_THAT(w(s * n + k), tol::near(want, 1e-12, 1e-15));
+      kl += want * (std::log(want) - lp(s * n + k)) / static_cast<double>(states);
+    }
+  }
+  CHECK_THAT(r.dual, tol::near(g(eta), 1e-12));
+  const double h = 1e-5;
+  CHECK_THAT(r.dual_grad, tol::near((g(eta + h) - g(eta - h)) / (2 * h), 1e-7));
+  CHECK_THAT(r.kl_q, tol::near(kl, 1e-10, 1e-14));
+  // A uniform prior is the sample-based E-step.
+  Row uniform = Row::Constant(states * n, -std::log(static_cast<double>(n))), w2;
+  const auto a = mpo::estep_with_prior(q, uniform.data(), states, n, eta, 0.1, w);
+  const auto b = mpo::estep(q, states, n, eta, 0.1, w2);
+  CHECK_THAT(a.dual, tol::near(b.dual, 1e-12));
+  CHECK_THAT(a.dual_grad, tol::near(b.dual_grad, 1e-10, 1e-12));
+  CHECK_THAT(a.kl_q, tol::near(b.kl_q, 1e-10, 1e-12));
+  for (Index c = 0; c < w.size(); ++c) CHECK_THAT(w(c), tol::near(w2(c), 1e-12, 1e-15));
+}

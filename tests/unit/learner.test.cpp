@@ -112,6 +112,35 @@ TEST_CASE("Discrete bandit: the best arm dominates", "[learner][bandit]") {
   CHECK(std::exp(b.pi.log_probs(1, 0)) > 0.9);
 }
 
+TEST_CASE("Exact E-step over the discrete part: the bandits' optima as with sampling", "[learner][bandit][exact]") {
+  // Every joint choice weighted exactly (2 x 3 = 6 <= the limit), each with the N
+  // continuous samples; the discrete bandit's best arm and the hybrid bandit's arm-specific
+  // optimum must be found as with the sampled E-step.
+  using Space = HybridSpace<Continuous<1>, Categorical<2>, Categorical<3>>;
+  const double bonus[3] = {0.0, 0.6, 0.2};
+  auto reward = [&](const Action<Space>& a) {
+    const double x = a.continuous(0);
+    const double arm = a.discrete[0] == 0 ? -std::pow(x - 0.5, 2) : 0.5 - std::pow(x + 0.8, 2);
+    return arm + bonus[a.discrete[1]];
+  };
+  Bandit<Space> b(reward, 3);
+  MpoConfig m = Bandit<Space>::mpo();
+  m.exact_discrete_limit = 6;
+  b.learner = Learner<Space>(Bandit<Space>::spec(), m, PolicyConfig{.hidden = {32, 32}}, QConfig{.hidden = {64, 64}}, 3);
+  run_and_check_kls(b, 500, 150);
+  b.current(MatrixX::Ones(1, 1));
+  CHECK(std::exp(b.pi.log_probs(1, 0)) > 0.9);  // arm 1 of the first dim
+  CHECK(std::exp(b.pi.log_probs(2 + 1, 0)) > 0.9);  // choice 1 of the second
+  CHECK_THAT(b.pi.mean(0, 0), tol::near(-0.8, tol::approx_rel, 0.1));
+  // Off (limit 5 < 6): the same learner samples the discrete part; the steps differ.
+  m.exact_discrete_limit = 5;
+  Bandit<Space> x(reward, 3), y(reward, 3);
+  x.learner = Learner<Space>(Bandit<Space>::spec(), m, PolicyConfig{.hidden = {8}}, QConfig{.hidden = {8}}, 3);
+  m.exact_discrete_limit = 6;
+  y.learner = Learner<Space>(Bandit<Space>::spec(), m, PolicyConfig{.hidden = {8}}, QConfig{.hidden = {8}}, 3);
+  CHECK_FALSE(x.step() == y.step());
+}
+
 TEST_CASE("Hybrid bandit: best arm and its own best continuous value", "[learner][bandit]") {
   using Space = HybridSpace<Continuous<1>, Categorical<2>>;
   Bandit<Space> b(

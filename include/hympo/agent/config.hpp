@@ -128,6 +128,7 @@ void visit_fields(C& c, V&& v) {
   v(std::string("mpo.grad_clip"), m.grad_clip);
   v(std::string("mpo.action_penalty"), m.action_penalty);
   v(std::string("mpo.epsilon_penalty"), m.epsilon_penalty);
+  v(std::string("mpo.exact_discrete_limit"), m.exact_discrete_limit);
   adam("mpo.policy_optimizer", m.policy_optimizer);
   adam("mpo.critic_optimizer", m.critic_optimizer);
   adam("mpo.dual_optimizer", m.dual_optimizer);

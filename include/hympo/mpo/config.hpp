@@ -34,6 +34,11 @@ struct MpoConfig {
   /// it nothing keeps the Gaussian means inside the bounds.
   bool action_penalty = true;
   double epsilon_penalty = 1e-3;        ///< its E-step bound (acme's default)
+  /// Exact E-step over the discrete part (beyond the paper; acme does it for categorical-only
+  /// MPO): when the joint discrete choices K_1 x ... x K_d number at most this, every choice
+  /// is weighted exactly, paired with each of the N continuous samples (N x J critic values
+  /// per state instead of N). 0: off, the discrete part is sampled as in the paper.
+  int exact_discrete_limit = 0;
   nn::AdamConfig policy_optimizer{};    ///< Adam 3e-4 (paper)
   nn::AdamConfig critic_optimizer{};    ///< Adam 3e-4 (paper)
   nn::AdamConfig dual_optimizer{1e-2};  ///< duals: Adam 1e-2 (acme, tonic)
@@ -61,6 +66,8 @@ struct MpoConfig {
     if (!(dual_raw_min < 0 && std::isfinite(dual_raw_min))) fail("dual_raw_min", dual_raw_min, "(-inf, 0)");
     if (!(grad_clip >= 0 && std::isfinite(grad_clip))) fail("grad_clip", grad_clip, "[0, inf) (0: off)");
     positive("epsilon_penalty", epsilon_penalty);
+    if (exact_discrete_limit < 0 || exact_discrete_limit > 4096)
+      fail("exact_discrete_limit", exact_discrete_limit, "[0, 4096] (0: off)");
     policy_optimizer.validate(prefix + ".policy_optimizer");
     critic_optimizer.validate(prefix + ".critic_optimizer");
     dual_optimizer.validate(prefix + ".dual_optimizer");

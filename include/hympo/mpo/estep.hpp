@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "hympo/core/error.hpp"
 #include "hympo/core/types.hpp"
@@ -18,6 +19,21 @@ struct EStepResult {
   S dual_grad = 0;  ///< d g / d eta
   S kl_q = 0;       ///< mean_s sum_k w log(N w): KL(q || pi_old) of the sample-based q
 };
+
+/// The dual, its derivative and the KL from the per-state sums (log_n: the uniform prior's
+/// normaliser, 0 when the sums already include the prior).
+template <class S>
+EStepResult<S> estep_result(double lse_sum, double wq_sum, double kl_sum, double log_n, Index real, S eta,
+                            S epsilon) {
+  const double e = static_cast<double>(eta);
+  const double inv = 1.0 / static_cast<double>(std::max<Index>(real, 1));
+  EStepResult<S> r;
+  r.dual = static_cast<S>(e * static_cast<double>(epsilon) + e * (lse_sum * inv - log_n));
+  r.dual_grad = static_cast<S>(static_cast<double>(epsilon) + (lse_sum * inv - log_n) - wq_sum * inv / e);
+  r.kl_q = static_cast<S>(kl_sum * inv);
+  return r;
+}
+
 
 /// q holds S*n values, state-major (column s*n + k); writes the weights (same layout) and
 /// returns the dual, its derivative and the realised KL. Accumulates in double for accuracy.
@@ -51,13 +67,47 @@ EStepResult<S> estep(const Q& q, Index states, int n, S eta, S epsilon, W& weigh
     wq_sum += wq;
     kl_sum += wq * static_cast<double>(inv_eta) - lse + log_n;  // sum_k w_k (Q_k/eta - lse + log N)
   }
-  const double e = static_cast<double>(eta);
-  const double inv = 1.0 / static_cast<double>(std::max<Index>(real, 1));
-  EStepResult<S> r;
-  r.dual = static_cast<S>(e * static_cast<double>(epsilon) + e * (lse_sum * inv - log_n));
-  r.dual_grad = static_cast<S>(static_cast<double>(epsilon) + (lse_sum * inv - log_n) - wq_sum * inv / e);
-  r.kl_q = static_cast<S>(kl_sum * inv);
-  return r;
+  return estep_result(lse_sum, wq_sum, kl_sum, log_n, real, eta, epsilon);
+}
+
+/// As estep(), with a prior over each state's n samples that is not uniform: `log_prior`
+/// (states*n, same layout) holds log p_sk, and q_sk ∝ p_sk exp(Q_sk / eta). The exact E-step
+/// over small discrete spaces uses it: every joint discrete choice j with each of the N
+/// continuous samples k, p = pi_old(j|s) / N. Then g(eta) = eta eps + eta mean_s log sum_k
+/// p_sk exp(Q_sk/eta), and the realised KL is KL(q || p).
+template <class S, class Q, class W>
+EStepResult<S> estep_with_prior(const Q& q, const S* log_prior, Index states, int n, S eta, S epsilon, W& weights,
+                                const S* mask = nullptr) {
+  hympo::detail::check_dim("mpo::estep", "Q values (size)", q.size(), states * n);
+  weights.resize(states * n);
+  double lse_sum = 0, wq_sum = 0, kl_sum = 0;
+  const S inv_eta = S(1) / eta;
+  Index real = 0;
+  for (Index s = 0; s < states; ++s) {
+    auto w = weights.segment(s * n, n).array();
+    if (mask && mask[s] == S(0)) {
+      w.setZero();
+      continue;
+    }
+    ++real;
+    S mx = -std::numeric_limits<S>::infinity();
+    for (int k = 0; k < n; ++k) mx = std::max(mx, q(s * n + k) * inv_eta + log_prior[s * n + k]);
+    S z = 0;
+    for (int k = 0; k < n; ++k) {
+      w(k) = std::exp(q(s * n + k) * inv_eta + log_prior[s * n + k] - mx);
+      z += w(k);
+    }
+    double wq = 0;
+    for (int k = 0; k < n; ++k) {
+      w(k) /= z;
+      wq += static_cast<double>(w(k)) * static_cast<double>(q(s * n + k));
+    }
+    const double lse = static_cast<double>(mx) + std::log(static_cast<double>(z));
+    lse_sum += lse;
+    wq_sum += wq;
+    kl_sum += wq * static_cast<double>(inv_eta) - lse;
+  }
+  return estep_result(lse_sum, wq_sum, kl_sum, 0.0, real, eta, epsilon);
 }
 
 }  // namespace hympo::mpo

@@ -44,6 +44,12 @@ class Learner {
   static constexpr int Dc = Space::continuous_dims;
   static constexpr int Dd = Space::discrete_dims;
   static constexpr Index n_mean_duals = Dc == 0 ? 0 : 1;
+  /// Joint discrete choices K_1 x ... x K_d (1 without discrete dims).
+  static constexpr Index joint_choices = [] {
+    Index j = 1;
+    for (int k : Space::choices) j *= k;
+    return j;
+  }();
 
   /// `spec`: the observation size and action bounds (an EnvSpec is one).
   Learner(const SpaceSpec& spec, const MpoConfig& mpo, const PolicyConfig& policy, const QConfig& critic,
@@ -71,6 +77,7 @@ class Learner {
     // k = Dc per-dim, else 1.
     k_ = Dc == 0 ? 0 : (mpo.per_dim_constraints ? Dc : 1);
     penalty_ = Dc > 0 && mpo.action_penalty;
+    exact_ = Dd > 0 && joint_choices <= mpo.exact_discrete_limit;
     duals_raw_.resize(1 + 2 * k_ + (Dd > 0 ? 1 : 0) + (penalty_ ? 1 : 0));
     if (penalty_) duals_raw_(duals_raw_.size() - 1) = static_cast<S>(dual_raw(mpo.init_temperature));
     duals_raw_(0) = static_cast<S>(dual_raw(mpo.init_temperature));
@@ -89,6 +96,7 @@ class Learner {
   UpdateStats step(const SequenceBatch<Space, S>& batch) {
     const Index B = batch.batch, T = batch.length, BT = B * T, BT1 = B * (T + 1);
     const int N = cfg_.action_samples;
+    const int J = exact_ ? static_cast<int>(joint_choices) : 1, M = N * J;  // critic values per state
     hympo::detail::check_dim("Learner::step", "observations (rows)", batch.observations.rows(), spec_.observation_dims);
     hympo::detail::check_dim("Learner::step", "observations (columns)", batch.observations.cols(), BT1);
     const auto obs_all = batch.observations.leftCols(BT1);
@@ -99,8 +107,10 @@ class Learner {
     // ---- Targets: target policy, N samples per state, target critic.
     target_policy_.forward(obs_all, old_all_);
     old_all_.sample(rng_, N, samples_);
-    clip_into(samples_, samples_clip_);
-    const MatrixXT<S>& qs = target_critic_samples_.forward(obs_all, samples_clip_, N);
+    if (exact_) expand_discrete(BT1, N);
+    const ActionBatch<Space, S>& drawn = exact_ ? samples_x_ : samples_;
+    clip_into(drawn, samples_clip_);
+    const MatrixXT<S>& qs = target_critic_samples_.forward(obs_all, samples_clip_, M);
     // old_ = target policy at states 0..T-1 (the M-step's "old" and Retrace's pi').
     old_.min_std = old_all_.min_std;
     old_.resize(BT);
@@ -115,7 +125,15 @@ class Learner {
     }
     old_.log_prob(batch.actions, 1, log_pi_);
     v_next_.resize(BT);
-    for (Index c = 0; c < BT; ++c) v_next_(c) = qs.middleCols((c + B) * N, N).mean();
+    if (exact_) {  // V(s') = sum_kj pi_old(j|s') / N Q(s', c_k, j)
+      for (Index c = 0; c < BT; ++c) {
+        S v = 0;
+        for (Index i = (c + B) * M; i < (c + B + 1) * M; ++i) v += std::exp(log_prior_(i)) * qs(0, i);
+        v_next_(c) = v;
+      }
+    } else {
+      for (Index c = 0; c < BT; ++c) v_next_(c) = qs.middleCols((c + B) * N, N).mean();
+    }
     clip_into(batch.actions, replay_clip_);
     q_replay_target_ = target_critic_replay_.forward(obs_now, replay_clip_, 1);
     hympo::detail::check_dim("Learner::step", "mask (size)", batch.mask.size(), BT);
@@ -150,21 +168,23 @@ class Learner {
 
     // ---- E-step on states 0..T-1 (the first BT*N sampled Q-values).
     const S eta = dual_value(duals_raw_(0));
-    const auto e = estep(qs.row(0).head(BT * N), BT, N, eta, static_cast<S>(cfg_.epsilon), weights_,
-                         padded ? batch.mask.data() : nullptr);
+    const S* mask = padded ? batch.mask.data() : nullptr;
+    const auto e = exact_ ? estep_with_prior(qs.row(0).head(BT * M), log_prior_.data(), BT, M, eta,
+                                             static_cast<S>(cfg_.epsilon), weights_, mask)
+                          : estep(qs.row(0).head(BT * N), BT, N, eta, static_cast<S>(cfg_.epsilon), weights_, mask);
     dual_grad_.setZero();
     dual_grad_(0) = e.dual_grad * dual_slope(duals_raw_(0));
     st.temperature = static_cast<double>(eta);
     st.kl_q_rel = static_cast<double>(e.kl_q) / cfg_.epsilon;
     if constexpr (Dc > 0)
-      if (penalty_) penalty_estep(BT, N, padded ? batch.mask.data() : nullptr, st);
+      if (penalty_) penalty_estep(BT, M, mask, drawn, st);
 
     // ---- M-step (decoupled), on the online policy at states 0..T-1.
-    samples_now_.resize(BT * N);
-    if constexpr (Dc > 0) samples_now_.continuous = samples_.continuous.leftCols(BT * N);
-    if constexpr (Dd > 0) samples_now_.discrete = samples_.discrete.leftCols(BT * N);
+    samples_now_.resize(BT * M);
+    if constexpr (Dc > 0) samples_now_.continuous = drawn.continuous.leftCols(BT * M);
+    if constexpr (Dd > 0) samples_now_.discrete = drawn.discrete.leftCols(BT * M);
     policy_.forward(obs_now, cur_);
-    mstep_.compute(old_, cur_, samples_now_, N, weights_, duals_raw_, k_, cfg_, dual_grad_, st,
+    mstep_.compute(old_, cur_, samples_now_, M, weights_, duals_raw_, k_, cfg_, dual_grad_, st,
                    padded ? &batch.mask : nullptr);
     policy_.params().zero_grad();
     policy_.backward(obs_now, mstep_.grad());
@@ -235,8 +255,34 @@ class Learner {
     }
     if constexpr (Dd > 0) out.discrete = in.discrete;
   }
+  // The exact E-step's samples: each of the N continuous draws of a state with every joint
+  // discrete choice j (mixed radix over the dims), column (s N + k) J + j, and their log prior
+  // log pi_old(j|s) - log N.
+  void expand_discrete(Index states, int N) {
+    const Index J = joint_choices, M = N * J;
+    samples_x_.resize(states * M);
+    log_prior_.resize(states * M);
+    const S log_n = static_cast<S>(std::log(static_cast<double>(N)));
+    for (Index s = 0; s < states; ++s)
+      for (int k = 0; k < N; ++k)
+        for (Index j = 0; j < J; ++j) {
+          const Index c = (s * N + k) * J + j;
+          if constexpr (Dc > 0) samples_x_.continuous.col(c) = samples_.continuous.col(s * N + k);
+          Index rest = j;
+          S lp = -log_n;
+          for (int d = Dd - 1; d >= 0; --d) {
+            const int K = Space::choices[static_cast<std::size_t>(d)];
+            const int choice = static_cast<int>(rest % K);
+            rest /= K;
+            samples_x_.discrete(d, c) = choice;
+            lp += old_all_.log_probs(logits_offsets<Space>[static_cast<std::size_t>(d)] + choice, s);
+          }
+          log_prior_(c) = lp;
+        }
+  }
+
   // The action penalty's E-step: cost -||a - clip(a)|| per sample, weights added to the task's.
-  void penalty_estep(Index BT, int N, const S* mask, UpdateStats& st) {
+  void penalty_estep(Index BT, int N, const S* mask, const ActionBatch<Space, S>& drawn, UpdateStats& st) {
     const Index n = BT * N, ip = duals_raw_.size() - 1;
     penalty_q_.resize(n);
     double total = 0;
@@ -244,7 +290,7 @@ class Learner {
     for (Index c = 0; c < n; ++c) {
       S sq = 0;
       for (Index i = 0; i < Dc; ++i) {
-        const S v = samples_.continuous(i, c) - samples_clip_.continuous(i, c);
+        const S v = drawn.continuous(i, c) - samples_clip_.continuous(i, c);
         sq += v * v;
       }
       penalty_q_(c) = -std::sqrt(sq);
@@ -253,7 +299,9 @@ class Learner {
       ++counted;
     }
     const S eta = dual_value(duals_raw_(ip));
-    const auto e = estep(penalty_q_, BT, N, eta, static_cast<S>(cfg_.epsilon_penalty), penalty_weights_, mask);
+    const S epsilon = static_cast<S>(cfg_.epsilon_penalty);
+    const auto e = exact_ ? estep_with_prior(penalty_q_, log_prior_.data(), BT, N, eta, epsilon, penalty_weights_, mask)
+                          : estep(penalty_q_, BT, N, eta, epsilon, penalty_weights_, mask);
     weights_ += penalty_weights_;
     dual_grad_(ip) = e.dual_grad * dual_slope(duals_raw_(ip));
     st.penalty_temperature = static_cast<double>(eta);
@@ -272,14 +320,14 @@ class Learner {
   nn::Adam<S> policy_opt_, critic_opt_, dual_opt_;
   Rng rng_;
   Index k_ = 0;
-  bool penalty_ = false;
+  bool penalty_ = false, exact_ = false;
   VectorXT<S> duals_raw_, dual_grad_;
   Eigen::Matrix<S, Dc, 1> low_, high_;
   std::int64_t steps_ = 0;
   // Workspaces (sized on the first step).
   HybridDistribution<Space, S> old_all_, old_, cur_;
-  ActionBatch<Space, S> samples_, samples_clip_, samples_now_, replay_clip_;
-  RowVectorXT<S> log_pi_, v_next_, targets_, weights_, penalty_q_, penalty_weights_;
+  ActionBatch<Space, S> samples_, samples_x_, samples_clip_, samples_now_, replay_clip_;
+  RowVectorXT<S> log_pi_, v_next_, targets_, weights_, penalty_q_, penalty_weights_, log_prior_;
   RowVectorXT<S> q_replay_target_;
   MatrixXT<S> dq_;
   MStep<Space, S> mstep_;
