@@ -129,7 +129,8 @@ int run(const Flags& fl) {
 
 // D categorical dims of K choices each (a humanoid's 21 joints, discretized).
 template <int K, std::size_t... I>
-auto repeated_categorical(std::index_sequence<I...>) -> HybridSpace<std::conditional_t<I == 0 || true, Categorical<K>, void>...>;
+auto repeated_categorical(std::index_sequence<I...>)
+    -> HybridSpace<std::conditional_t<I == 0 || true, Categorical<K>, void>...>;
 template <int D, int K>
 using Categoricals = decltype(repeated_categorical<K>(std::make_index_sequence<D>{}));
 

@@ -168,6 +168,19 @@ if(ODE_FOUND)
                        -DOUT=${CMAKE_CURRENT_BINARY_DIR}/${p}_out -DSUBDIR=${sub_${p}}
                        "-DFILES=curves.csv;config.json;result.json;results.md" "-DEXTRA=${extra_${p}}" -P ${check})
     endforeach()
+    # --evaluate FILE reproduces the evaluation protocol from the policy file a run exported.
+    set(eval_run_args "--steps 600 --eval-every 0 --eval-episodes 1 --jobs 1 --config ${data}/pendulum_tiny.json")
+    add_test(NAME "example: hympo_peg_in_hole --evaluate reproduces the 100-episode protocol from the policy file"
+             COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_peg_in_hole> "-DARGS=${eval_run_args}"
+                     -DVARIANT=hybrid -DSEED=2 -DSUBDIR=peg-in-hole -DWORK=${CMAKE_CURRENT_BINARY_DIR}/peg_evaluate
+                     "-DKEYS=successes=successes;early_terminations=early_terminations;mean_return_200=eval_return"
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/check_evaluate.cmake)
+    add_test(NAME "example: hympo_arm_lift --evaluate reproduces the lift protocol from the policy file"
+             COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_arm_lift> "-DARGS=${eval_run_args} --protocol-episodes 5"
+                     -DVARIANT=both -DSEED=2 -DSUBDIR=arm-lift -DWORK=${CMAKE_CURRENT_BINARY_DIR}/lift_evaluate
+                     "-DEVAL_ARGS=--protocol-episodes 5"
+                     "-DKEYS=successes=successes;force_limit_terminations=force_limit_terminations;mean_return_protocol=eval_return"
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/check_evaluate.cmake)
   endif()
 else()
   message(STATUS "hympo: ODE not found (Debian: libode-dev); the Furuta, arm-lift and peg-in-hole examples skipped")

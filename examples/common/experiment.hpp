@@ -35,6 +35,8 @@ struct RunArgs {
   std::string resume_path;          ///< continue from this checkpoint (empty: a new run)
   double threshold = std::nan("");  ///< report the first periodic evaluation >= this
   bool time_learner_step = false;   ///< measure the learner step on a synthetic batch (the sweeps' table)
+  std::string policy_path;          ///< export the final policy here (Agent::export_policy; empty: none)
+  int protocol_episodes = 100;      ///< episodes of a task's own evaluation protocol (peg-in-hole, lift)
 };
 
 struct RunResult {
@@ -110,6 +112,7 @@ RunResult run_experiment(Env env, Env eval_env, const RunArgs& args, Extra extra
   const std::int64_t to_go = std::max<std::int64_t>(0, args.steps - agent.total_env_steps());
   out.train = agent.train(env, eval_env, to_go, watch);
   if (args.options.checkpoint_every > 0 && agent.between_episodes()) agent.save(args.options.checkpoint_path);
+  if (!args.policy_path.empty()) agent.export_policy(args.policy_path);
   out.curve = out.train.evals;
   out.final_return = agent.evaluate(eval_env, args.final_eval_episodes);
   out.last_episode = hympo::episode_stats_of(eval_env);

@@ -78,10 +78,55 @@ int run_sweep(int argc, char** argv, const SweepSpec& spec) {
                    "continue up to --steps: a checkpoint file (one run only), or an --out directory of an earlier "
                    "sweep (each run from its own checkpoint there, when it has one)")
         ->check(CLI::ExistingPath);
+    std::string evaluate;
+    int protocol_episodes = 100;
+    if (spec.has_protocol)
+      app.add_option("--protocol-episodes", protocol_episodes,
+                     "episodes of the task's evaluation protocol after training and in --evaluate")
+          ->capture_default_str()
+          ->check(CLI::Range(1, 100000));
+    if (spec.evaluate)
+      app.add_option("--evaluate", evaluate,
+                     "run the evaluation protocol from this policy file (<variant>_seed<k>.policy, as every run "
+                     "exports; --experiments V and --seed K override the name) and exit: no training")
+          ->check(CLI::ExistingFile);
     try {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
       return app.exit(e);
+    }
+    if (!evaluate.empty()) {
+      // The variant and seed from the file's name unless given.
+      const std::string stem = fs::path(evaluate).stem().string();
+      const auto at = stem.rfind("_seed");
+      std::string variant = app.count("--experiments") ? experiments : stem.substr(0, at);
+      std::uint64_t s = 0;
+      if (app.count("--seed"))
+        s = seed;
+      else if (at != std::string::npos)
+        s = parse_seed(stem.substr(at + 5));
+      else
+        throw hympo::ConfigError("--evaluate " + evaluate + ": give --seed (the name is not <variant>_seed<k>.policy)");
+      const auto known = spec.variants_of ? spec.variants_of(task) : std::vector<std::string>{variant};
+      if (at == std::string::npos && !app.count("--experiments"))
+        throw hympo::ConfigError("--evaluate " + evaluate + ": give --experiments VARIANT");
+      if (std::find(known.begin(), known.end(), variant) == known.end())
+        throw hympo::ConfigError("--evaluate: variant \"" + variant + "\" is not one of " + task + "'s");
+      if (spec.before_threads) spec.before_threads();
+      const auto t0 = std::chrono::steady_clock::now();
+      const std::map<std::string, double> m = spec.evaluate(evaluate, variant, s, protocol_episodes);
+      nlohmann::json j;
+      j["program"] = spec.program;
+      j["task"] = task;
+      j["variant"] = variant;
+      j["seed"] = s;
+      j["policy"] = evaluate;
+      for (const auto& [k, v] : m) j[k] = v;
+      j["env_steps"] = 0;
+      j["learner_steps"] = 0;
+      j["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::cout << j.dump() << std::endl;
+      return 0;
     }
     if (o.quick) {
       if (app.count("--steps") == 0) o.steps = spec.quick_steps;
@@ -120,6 +165,7 @@ int run_sweep(int argc, char** argv, const SweepSpec& spec) {
     base.options.eval_episodes = o.periodic_eval_episodes;
     if (o.threaded) base.options.threaded = true;
     base.time_learner_step = true;
+    base.protocol_episodes = protocol_episodes;
     base.config.validate();
     base.options.validate();
 
@@ -154,6 +200,7 @@ int run_sweep(int argc, char** argv, const SweepSpec& spec) {
         a.variant = j.variant;
         a.seed = j.seed;
         a.options.csv_path = (dir / "runs" / (j.variant + "_seed" + std::to_string(j.seed) + ".csv")).string();
+        a.policy_path = (dir / "runs" / (j.variant + "_seed" + std::to_string(j.seed) + ".policy")).string();
         if (o.checkpoint_every > 0) {
           a.options.checkpoint_every = o.checkpoint_every;
           a.options.checkpoint_path = run_file(out, j);

@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,14 @@ struct SweepSpec {
   std::function<RunResult(const RunArgs&)> dispatch;
   std::function<std::string(const std::string& variant)> group_of;  ///< the plot a variant goes into
   std::function<void()> before_threads;                             ///< once, before the worker threads
+  /// --evaluate FILE: the task's evaluation protocol run from a policy file of `variant` (as
+  /// every run exports to <out>/<task>/runs/<variant>_seed<k>.policy) with PolicyRunner, no
+  /// training; returns its figures (e.g. successes, early_terminations, episodes) and must
+  /// set "eval_return". Empty: the program has no --evaluate mode.
+  std::function<std::map<std::string, double>(const std::string& file, const std::string& variant, std::uint64_t seed,
+                                              int episodes)>
+      evaluate;
+  bool has_protocol = false;  ///< the program has its own evaluation protocol (--protocol-episodes)
 };
 
 /// Splits "a,b,c" (empty items dropped).

@@ -8,6 +8,9 @@
 //
 //   hympo_peg_in_hole --seeds 1,2,3 --steps 200000 --jobs 2
 //   hympo_peg_in_hole --quick     (the three agents, seed 1, 20k steps)
+//   hympo_peg_in_hole --evaluate out/peg_in_hole/peg-in-hole/runs/hybrid_seed1.policy
+//                                 (the same 100-episode protocol from an exported policy file)
+#include <map>
 #include <string>
 #include <vector>
 
@@ -31,9 +34,10 @@ std::vector<std::string> expand(const std::string&, const std::vector<std::strin
 
 struct Protocol {
   std::uint64_t seed;
+  int episodes;
   template <class Agent, class Env>
   void operator()(Agent& agent, Env& env, hympo_examples::RunResult& r) const {
-    const peg_in_hole::Evaluation e = peg_in_hole::evaluate_protocol(agent, env, seed);
+    const peg_in_hole::Evaluation e = peg_in_hole::evaluate_protocol(agent, env, seed, episodes);
     r.metrics["successes"] = e.successes;
     r.metrics["early_terminations"] = e.early_terminations;
     r.metrics["mean_return_200"] = e.mean_return;
@@ -42,18 +46,44 @@ struct Protocol {
   }
 };
 
+// The protocol's own random stream, the same for every agent of a seed and for --evaluate.
+std::uint64_t protocol_seed(std::uint64_t seed) { return 1000003 * seed + 17; }
+
+using Hybrid = hympo::ModeSelect<PegInHole, 2>;
+Hybrid hybrid_env() { return Hybrid(PegInHole{}, {1.0, 1.0 / 7.0}); }
+PegInHole fine_env() {
+  peg_in_hole::Params p;
+  p.max_speed = 0.01;
+  return PegInHole{p};
+}
+
 hympo_examples::RunResult dispatch(const hympo_examples::RunArgs& a) {
   using hympo_examples::run_experiment;
-  const Protocol protocol{1000003 * a.seed + 17};  // its own stream, the same for every agent of a seed
-  if (a.variant == "hybrid")
-    return run_experiment(hympo::ModeSelect<PegInHole, 2>(PegInHole{}, {1.0, 1.0 / 7.0}), a, protocol);
+  const Protocol protocol{protocol_seed(a.seed), a.protocol_episodes};
+  if (a.variant == "hybrid") return run_experiment(hybrid_env(), a, protocol);
   if (a.variant == "coarse") return run_experiment(PegInHole{}, a, protocol);
-  if (a.variant == "fine") {
-    peg_in_hole::Params p;
-    p.max_speed = 0.01;
-    return run_experiment(PegInHole{p}, a, protocol);
-  }
+  if (a.variant == "fine") return run_experiment(fine_env(), a, protocol);
   throw hympo::ConfigError("hympo_peg_in_hole: variant \"" + a.variant + "\" is not hybrid, coarse or fine");
+}
+
+// --evaluate: the protocol with a PolicyRunner on the policy file, no training.
+template <class Env>
+std::map<std::string, double> evaluate_file(const std::string& file, Env env, std::uint64_t seed, int episodes) {
+  auto runner = hympo::PolicyRunner<typename Env::action_space>::load(file);
+  const peg_in_hole::Evaluation e = peg_in_hole::evaluate_protocol(runner, env, protocol_seed(seed), episodes);
+  std::map<std::string, double> m{{"successes", e.successes},
+                                  {"early_terminations", e.early_terminations},
+                                  {"episodes", e.episodes},
+                                  {"mean_return_200", e.mean_return},
+                                  {"eval_return", e.mean_return}};
+  for (const auto& [k, x] : hympo::episode_stats_of(env)) m[k] = x;
+  return m;
+}
+std::map<std::string, double> evaluate(const std::string& file, const std::string& variant, std::uint64_t seed,
+                                       int episodes) {
+  if (variant == "hybrid") return evaluate_file(file, hybrid_env(), seed, episodes);
+  if (variant == "coarse") return evaluate_file(file, PegInHole{}, seed, episodes);
+  return evaluate_file(file, fine_env(), seed, episodes);
 }
 
 }  // namespace
@@ -73,5 +103,7 @@ int main(int argc, char** argv) {
   spec.dispatch = dispatch;
   spec.group_of = [](const std::string&) { return std::string("comparison"); };
   spec.before_threads = [] { ode_support::init(); };
+  spec.evaluate = evaluate;
+  spec.has_protocol = true;
   return hympo_examples::run_sweep(argc, argv, spec);
 }

@@ -126,10 +126,11 @@ TEST_CASE("Exact E-step over the discrete part: the bandits' optima as with samp
   Bandit<Space> b(reward, 3);
   MpoConfig m = Bandit<Space>::mpo();
   m.exact_discrete_limit = 6;
-  b.learner = Learner<Space>(Bandit<Space>::spec(), m, PolicyConfig{.hidden = {32, 32}}, QConfig{.hidden = {64, 64}}, 3);
+  b.learner =
+      Learner<Space>(Bandit<Space>::spec(), m, PolicyConfig{.hidden = {32, 32}}, QConfig{.hidden = {64, 64}}, 3);
   run_and_check_kls(b, 500, 150);
   b.current(MatrixX::Ones(1, 1));
-  CHECK(std::exp(b.pi.log_probs(1, 0)) > 0.9);  // arm 1 of the first dim
+  CHECK(std::exp(b.pi.log_probs(1, 0)) > 0.9);      // arm 1 of the first dim
   CHECK(std::exp(b.pi.log_probs(2 + 1, 0)) > 0.9);  // choice 1 of the second
   CHECK_THAT(b.pi.mean(0, 0), tol::near(-0.8, tol::approx_rel, 0.1));
   // Off (limit 5 < 6): the same learner samples the discrete part; the steps differ.

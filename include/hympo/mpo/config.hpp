@@ -33,7 +33,7 @@ struct MpoConfig {
   /// and KL bound; its weights add to the task's. The critic sees clipped actions, so without
   /// it nothing keeps the Gaussian means inside the bounds.
   bool action_penalty = true;
-  double epsilon_penalty = 1e-3;        ///< its E-step bound (acme's default)
+  double epsilon_penalty = 1e-3;  ///< its E-step bound (acme's default)
   /// Exact E-step over the discrete part (beyond the paper; acme does it for categorical-only
   /// MPO): when the joint discrete choices K_1 x ... x K_d number at most this, every choice
   /// is weighted exactly, paired with each of the N continuous samples (N x J critic values

@@ -23,8 +23,7 @@ struct EStepResult {
 /// The dual, its derivative and the KL from the per-state sums (log_n: the uniform prior's
 /// normaliser, 0 when the sums already include the prior).
 template <class S>
-EStepResult<S> estep_result(double lse_sum, double wq_sum, double kl_sum, double log_n, Index real, S eta,
-                            S epsilon) {
+EStepResult<S> estep_result(double lse_sum, double wq_sum, double kl_sum, double log_n, Index real, S eta, S epsilon) {
   const double e = static_cast<double>(eta);
   const double inv = 1.0 / static_cast<double>(std::max<Index>(real, 1));
   EStepResult<S> r;
@@ -33,7 +32,6 @@ EStepResult<S> estep_result(double lse_sum, double wq_sum, double kl_sum, double
   r.kl_q = static_cast<S>(kl_sum * inv);
   return r;
 }
-
 
 /// q holds S*n values, state-major (column s*n + k); writes the weights (same layout) and
 /// returns the dual, its derivative and the realised KL. Accumulates in double for accuracy.
