@@ -12,11 +12,18 @@
 // whose top is 5 cm above the floor, centred at the origin; the peg's tip starts 3-6 cm above
 // the block within +-4 cm of the hole's axis. The notes measured with this geometry that an
 // offset within the clearance inserts, and one beyond it is blocked on the top face with more
-// than 100 N. Reward, with d the distance from the peg's tip to the goal point 20 mm deep on
-// the hole's axis: 1 when d < 2 mm, else 1 - tanh^2(atanh(sqrt 0.95) / 0.1 d).
-// Observation: the tip's position (3), the flange velocity / max speed (3), the wrist force / 15 N
-// (3) and torque (3). Physics: dWorldStep, 25 steps of 2 ms per control step (QuickStep let the
-// peg tunnel through the block's edge in the notes' tests).
+// than 100 N. Reward (the paper: "shaped and computed based on the known hole position and
+// forward kinematics"), with d the distance from the peg's tip to the goal point 20 mm deep on
+// the hole's axis, e the tip's lateral offset from the axis and h its depth below the block's
+// top: 1 when inserted (d < 2 mm), else
+//   0.5 (0.4 tanh_r(d, 10 cm) + 0.3 tanh_r(e, 5 mm) + 0.3 tanh_r(e, 5 mm) clamp(h / 20 mm, 0, 1)),
+// tanh_r(x, s) = 1 - tanh^2(atanh(sqrt 0.95) x / s) (0.05 at x = s). Hovering aligned 2 cm
+// above the goal earns about 0.32, a third of the inserted reward: only insertion pays. (The
+// first version, 1 - tanh^2 of d at a 10 cm scale alone, paid 0.83 for that hover, and every
+// agent settled at the hole's mouth.)
+// Observation: the tip's position relative to the goal in cm (a millimetre is 0.1 to the
+// networks) (3), the flange velocity / max speed (3), the wrist force / 15 N (3) and torque (3). Physics: dWorldStep,
+// 25 steps of 2 ms per control step (QuickStep let the peg tunnel through the block's edge in the notes' tests).
 #pragma once
 
 #include <hympo/hympo.hpp>
@@ -105,9 +112,17 @@ class PegInHole {
   }
   /// How far the tip is below the block's top (m; negative above it).
   double depth() const { return p_.block_top - tip().z; }
+  /// The tip's distance from the hole's axis (m).
+  double lateral_offset() const {
+    const robot::Vec3 t = tip();
+    return std::sqrt(t.x * t.x + t.y * t.y);
+  }
   double reward() const {
     const double d = goal_distance();
-    return d < p_.goal_tolerance ? 1.0 : robot::tanh_reward(d, 0.1);
+    if (d < p_.goal_tolerance) return 1.0;
+    const double align = robot::tanh_reward(lateral_offset(), 0.005);
+    const double depth = std::fmin(std::fmax(this->depth() / p_.goal_depth, 0.0), 1.0);
+    return 0.5 * (0.4 * robot::tanh_reward(d, 0.1) + 0.3 * align + 0.3 * align * depth);
   }
   robot::Vec3 wrist_force() const { return flange_.force(); }
 
@@ -159,9 +174,10 @@ class PegInHole {
   hympo::VectorX observation() const {
     hympo::VectorX o(observation_dims);
     const robot::Vec3 t = tip(), v = flange_.velocity(), f = flange_.force(), tq = flange_.torque();
-    const double values[observation_dims] = {t.x,
-                                             t.y,
-                                             t.z,
+    const double gz = p_.block_top - p_.goal_depth;
+    const double values[observation_dims] = {100 * t.x,
+                                             100 * t.y,
+                                             100 * (t.z - gz),
                                              v.x / 0.07,
                                              v.y / 0.07,
                                              v.z / 0.07,

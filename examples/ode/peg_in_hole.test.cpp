@@ -60,6 +60,40 @@ TEST_CASE("PegInHole: a peg offset beyond the clearance is blocked and trips the
   CHECK(env.reward() < 1.0);
 }
 
+TEST_CASE("PegInHole: only insertion pays - hovering at the mouth earns a third of the full reward", "[peg]") {
+  PegInHole env(fine());
+  // Aligned, the tip 2 cm above the goal (at the block's top): the old shaping paid 0.83 here.
+  env.reset_to({0.0, 0.0, 0.05});
+  const double hover = env.reward();
+  CHECK(hover < 0.34);
+  CHECK(hover > 0.3);
+  // 1 mm off the axis earns less than aligned; 5 mm off much less.
+  env.reset_to({0.001, 0.0, 0.05});
+  const double off1 = env.reward();
+  env.reset_to({0.005, 0.0, 0.05});
+  const double off5 = env.reward();
+  CHECK(off1 < hover);
+  CHECK(off5 < off1 - 0.1);
+  // The observation shows a millimetre as 0.1: the tip relative to the goal, in cm.
+  const hympo::TimeStep ts = env.reset_to({0.001, 0.0, 0.05});
+  CHECK_THAT(ts.observation(0), tol::near(0.1, 0.02));
+  CHECK_THAT(ts.observation(2), tol::near(2.0, 0.02));
+  // Deeper in the hole pays more, and the full reward only at the goal.
+  env.reset_to({0.0003, 0.0, 0.055});
+  double last = env.reward();
+  bool rising = true;
+  while (env.reward() < 1.0 && env.depth() < 0.019) {
+    env.step(hympo::Action<PegInHole::action_space>{});
+    hympo::Action<PegInHole::action_space> d;
+    d.continuous << 0.0f, 0.0f, -1.0f;
+    env.step(d);
+    rising = rising && env.reward() >= last - 1e-3;
+    last = env.reward();
+  }
+  CHECK(rising);
+  CHECK(last > 0.45);
+}
+
 TEST_CASE("PegInHole: ModeSelect's coarse and fine modes are the paper's 0.07 and 0.01 m/s", "[peg]") {
   hympo::ModeSelect<PegInHole, 2> env(PegInHole{}, {1.0, 1.0 / 7.0});
   hympo::Rng rng(2);
