@@ -239,6 +239,7 @@ endif()
 hympo_example(hympo_robot_bridge hardware/bridge.cpp)
 hympo_example(hympo_udp_train hardware/train_udp.cpp)
 hympo_example(hympo_udp_deploy hardware/deploy_udp.cpp)
+hympo_example(hympo_udp_flood hardware/flood.cpp)
 if(hympo_example_tests)
   hympo_example_test(test_hardware hardware/hardware.test.cpp PREFIX hardware LIBS nlohmann_json::nlohmann_json Threads::Threads)
   target_compile_definitions(test_hardware PRIVATE HYMPO_BRIDGE_EXE="$<TARGET_FILE:hympo_robot_bridge>")
@@ -256,4 +257,13 @@ if(hympo_example_tests)
                    -DPLAIN=1 "-DEXTRA=--policy ${CMAKE_CURRENT_BINARY_DIR}/udp_train_out/policy.hympo --episodes 2 --speed 20"
                    -P ${check})
   set_tests_properties("example: hympo_udp_deploy runs the policy file through the bridge" PROPERTIES FIXTURES_REQUIRED udp_policy)
+  # 15 episodes while another process floods the bridge (about 8 s of robot time at --speed 20).
+  add_test(NAME "example: hympo_udp_deploy completes 15 episodes while another process floods the bridge"
+           COMMAND ${CMAKE_COMMAND} -DBRIDGE=$<TARGET_FILE:hympo_robot_bridge> -DFLOOD=$<TARGET_FILE:hympo_udp_flood>
+                   -DDEPLOY=$<TARGET_FILE:hympo_udp_deploy> -DPORT=47391 -DSECONDS=12 -DEPISODES=15
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/udp_flood_out
+                   "-DARGS=--policy ${CMAKE_CURRENT_BINARY_DIR}/udp_train_out/policy.hympo --episodes 15"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_flood.cmake)
+  set_tests_properties("example: hympo_udp_deploy completes 15 episodes while another process floods the bridge"
+                       PROPERTIES FIXTURES_REQUIRED udp_policy RUN_SERIAL ON)
 endif()
