@@ -11,10 +11,13 @@
 // as one JSON line on exit (SIGTERM, SIGINT, --max-seconds, or --idle-exit seconds without a
 // packet). The first stdout line is {"port": N}.
 //
-// Session: the first sender of a reset becomes the client; while it is active (a packet
-// within --session-timeout seconds), packets from any other address or port are dropped and
-// counted (foreign_in), resets included, so no other host or process can take the robot
-// over. Every pending datagram is read each tick; empty or damaged ones are counted (bad_in).
+// Session: the first sender of a reset becomes the client, with the session nonce of its
+// reset; while it is active (a packet within --session-timeout seconds), packets from any
+// other address or port, or with another nonce, are dropped and counted (foreign_in), resets
+// included, so no other host or process can take the robot over. Every state echoes the
+// nonce. With --key-file, every packet must carry the key's MAC (protocol.hpp); others are
+// dropped as bad. Every pending datagram is read each tick; empty, damaged or unauthentic
+// ones are counted (bad_in).
 #include <CLI/CLI.hpp>
 #include <hympo/hympo.hpp>
 #include <nlohmann/json.hpp>
@@ -88,6 +91,10 @@ int main(int argc, char** argv) {
   app.add_option("--nan-prob", f.nan_prob, "probability that a state's theta_dot is NaN")->check(CLI::Range(0.0, 1.0));
   app.add_option("--stall-after", f.stall_after, "stop answering after this many ticks (-1: never)");
   app.add_option("--stall-ms", f.stall_ms, "how long a stall lasts (0: for ever)")->check(CLI::NonNegativeNumber);
+  std::string key_file;
+  app.add_option("--key-file", key_file,
+                 "authenticate every packet with this 32-byte key (64 hex digits; the agent needs the same)")
+      ->check(CLI::ExistingFile);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -97,6 +104,9 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
 
   try {
+    std::optional<bridge::Key> key;
+    if (!key_file.empty()) key = bridge::load_key(key_file);
+    const bridge::Key* k = key ? &*key : nullptr;
     bridge::UdpSocket sock(static_cast<std::uint16_t>(port));
     std::cout << nlohmann::json{{"port", sock.port()}}.dump() << std::endl;
     bridge::PendulumModel robot;
@@ -110,6 +120,7 @@ int main(int argc, char** argv) {
     Counters c;
     bool holding = true, have_client = false;
     sockaddr_in client{};
+    std::uint64_t session = 0;  // the client's session nonce, echoed in every state
     std::uint32_t last_seq = 0, ack = 0;
     double command = 0;
     bool new_command = false;
@@ -140,13 +151,14 @@ int main(int argc, char** argv) {
       p.ack = ack;
       p.time = robot.p.t * bridge::PendulumModel::dt;
       p.aux = static_cast<std::uint64_t>(c.ticks);
+      p.session = session;
       robot.sensors(p.values.data());
       if (chance(f.nan_prob)) {
         p.values[1] = std::numeric_limits<double>::quiet_NaN();
         ++c.nan_states;
       }
       Out o;
-      o.n = bridge::encode(p, o.bytes);
+      o.n = bridge::encode(p, o.bytes, k);
       ++c.states_out;
       if (chance(f.drop)) {
         ++c.dropped_out;
@@ -213,11 +225,12 @@ int main(int argc, char** argv) {
           continue;
         }
         bridge::Packet p;
-        if (bridge::parse(buf, static_cast<std::size_t>(n), p) != bridge::ParseError::ok) {
-          ++c.bad_in;
+        if (bridge::parse(buf, static_cast<std::size_t>(n), p, k) != bridge::ParseError::ok) {
+          ++c.bad_in;  // damaged, empty, or (with a key) not authentic
           continue;
         }
-        const bool new_client = !have_client || !bridge::UdpSocket::same_peer(from, client);
+        // The session: the client's address and port and its nonce.
+        const bool new_client = !have_client || !bridge::UdpSocket::same_peer(from, client) || p.session != session;
         if (new_client) {
           // A new agent starts with a reset, and only when the current client has gone quiet.
           const bool client_active = have_client && now - client_seen < std::chrono::duration<double>(session_timeout);
@@ -225,6 +238,7 @@ int main(int argc, char** argv) {
             ++c.foreign_in;
             continue;
           }
+          session = p.session;
         }
         client = from;
         have_client = true;

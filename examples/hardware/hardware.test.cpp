@@ -6,9 +6,15 @@
 // Each test starts its own bridge process (HYMPO_BRIDGE_EXE) at 10x real time.
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
+
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -28,9 +34,9 @@ constexpr double kSpeed = 10;  // 5 ms control period
 struct Rig {
   BridgeProcess process;
   Env env;
-  Rig(std::vector<std::string> faults, hympo::hw::RobotEnvConfig cfg = config())
+  Rig(std::vector<std::string> faults, hympo::hw::RobotEnvConfig cfg = config(), std::optional<Key> key = {})
       : process(HYMPO_BRIDGE_EXE, with_speed(std::move(faults))),
-        env(UdpAdapter(static_cast<std::uint16_t>(process.port()), 3, 1), task(), cfg) {}
+        env(UdpAdapter(static_cast<std::uint16_t>(process.port()), 3, 1, "127.0.0.1", key), task(), cfg) {}
   static hympo::hw::RobotEnvConfig config() {
     hympo::hw::RobotEnvConfig c;
     c.pace = false;
@@ -126,7 +132,7 @@ TEST_CASE("protocol: round trip, and every damaged packet is rejected", "[hardwa
       buf[i] ^= static_cast<std::uint8_t>(1 << bit);
     }
   CHECK(undetected == 0);
-  buf[4] = 2;
+  buf[4] = 1;  // the previous protocol version (no session field)
   CHECK(parse(buf, n, q) == ParseError::bad_version);
   // CRC-32 check value of "123456789" (IEEE 802.3): 0xCBF43926.
   const std::uint8_t digits[] = {'1', '2', '3', '4', '5', '6', '7', '8', '9'};
@@ -314,4 +320,126 @@ TEST_CASE("bridge: a flood of empty datagrams, forged resets and forged states l
   // Only the agent's own resets reached the robot (a few re-sent ones at most), none of the
   // forged ones (about one every 10 ms).
   CHECK(b["resets"].get<long>() <= 3 + rig.env.stats().resends);
+}
+
+namespace {
+/// A key file of 64 hex digits in a fresh temporary directory.
+std::string write_key_file(const std::string& name, char digit) {
+  const auto dir = std::filesystem::temp_directory_path() / ("hympo_key_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto path = dir / name;
+  std::ofstream(path) << std::string(64, digit) << "\n";
+  return path.string();
+}
+}  // namespace
+
+TEST_CASE("protocol: with a key every packet is authenticated, and a forged or re-keyed one is rejected",
+          "[hardware][protocol][security]") {
+  if (!kHaveMac) {
+    WARN("built without libsodium: packet authentication is not tested");
+    return;
+  }
+  const Key key = load_key(write_key_file("a.key", '7')), other = load_key(write_key_file("b.key", '8'));
+  Packet p;
+  p.type = Type::command;
+  p.count = 1;
+  p.seq = 5;
+  p.session = 0x1234567890abcdefull;
+  p.values[0] = 1.5;
+  std::uint8_t buf[kMaxPacket];
+  const std::size_t n = encode(p, buf, &key);
+  REQUIRE(n == kHeader + 8 + 4 + kMacBytes);
+  Packet q;
+  REQUIRE(parse(buf, n, q, &key) == ParseError::ok);
+  CHECK(q.session == p.session);
+  CHECK(q.values[0] == 1.5);
+  CHECK(parse(buf, n, q, &other) == ParseError::bad_mac);               // another key
+  CHECK(parse(buf, n, q) == ParseError::bad_length);                    // a keyed packet on an unkeyed link
+  CHECK(parse(buf, n - kMacBytes, q, &key) == ParseError::bad_length);  // the tag stripped
+  // A forger who knows the format but not the key: a changed command with a valid CRC.
+  p.values[0] = 2.0;
+  std::uint8_t forged[kMaxPacket];
+  const std::size_t m = encode(p, forged);
+  std::memcpy(forged + m, buf + n - kMacBytes, kMacBytes);  // the old tag
+  CHECK(parse(forged, m + kMacBytes, q, &key) == ParseError::bad_mac);
+  int accepted = 0;
+  for (std::size_t i = 0; i < n; ++i) {  // every single-bit change of the packet or its tag
+    buf[i] ^= 0x10;
+    accepted += parse(buf, n, q, &key) == ParseError::ok;
+    buf[i] ^= 0x10;
+  }
+  CHECK(accepted == 0);
+  CHECK_THROWS_WITH(load_key(write_key_file("short.key", 'z')), Catch::Contains("not 64 hex digits"));
+}
+
+TEST_CASE("adapter: a state that does not echo the session nonce is dropped", "[hardware][security]") {
+  UdpSocket robot(0);
+  UdpAdapter adapter(robot.port(), 3, 1);
+  std::thread fake([&] {  // the robot's side: answer the first reset twice, wrong nonce first
+    std::uint8_t buf[kMaxPacket + 16];
+    sockaddr_in from{};
+    Packet reset;
+    for (;;) {
+      const long n = robot.receive(buf, sizeof buf, std::chrono::milliseconds(2000), &from);
+      if (n < 0) return;
+      if (parse(buf, static_cast<std::size_t>(n), reset) == ParseError::ok && reset.type == Type::reset) break;
+    }
+    Packet st;
+    st.type = Type::state;
+    st.count = 3;
+    st.ack = reset.seq;
+    st.aux = 7;
+    st.session = reset.session + 1;  // a stranger who guessed wrong
+    st.values[0] = 9.0;
+    robot.send_to(buf, encode(st, buf), from);
+    st.aux = 8;
+    st.session = reset.session;
+    st.values[0] = 0.25;
+    robot.send_to(buf, encode(st, buf), from);
+  });
+  hympo::hw::Sensors s;
+  const auto status = adapter.reset(3, s, std::chrono::milliseconds(1500));
+  fake.join();
+  REQUIRE(status == hympo::hw::ReadStatus::ok);
+  CHECK(s.values(0) == 0.25);  // the state of this session, not the stranger's
+  CHECK(s.sequence == 8u);
+  CHECK(adapter.stats().wrong_session == 1);
+  CHECK(adapter.session() != 0);
+  CHECK(UdpAdapter(robot.port(), 3, 1).session() != adapter.session());  // a nonce per adapter
+}
+
+TEST_CASE("bridge with a key: episodes complete, and well-formed packets without the key are dropped",
+          "[hardware][bridge][security]") {
+  if (!kHaveMac) {
+    WARN("built without libsodium: packet authentication is not tested");
+    return;
+  }
+  const std::string key_file = write_key_file("bridge.key", 'c');
+  Rig rig({"--key-file", key_file}, Rig::config(), load_key(key_file));
+  std::atomic<bool> stop{false};
+  std::thread forger([&] {  // a sender without the key: well-formed resets and commands (CRC ok)
+    UdpSocket s(0);
+    const sockaddr_in robot = UdpSocket::address("127.0.0.1", static_cast<std::uint16_t>(rig.process.port()));
+    std::uint8_t buf[kMaxPacket];
+    for (std::uint32_t i = 0; !stop; ++i) {
+      Packet p;
+      p.type = i % 2 ? Type::command : Type::reset;
+      p.count = i % 2 ? 1 : 0;
+      p.values[0] = 1.9;
+      p.seq = 1000000 + i;
+      p.session = rig.env.adapter().session();  // even knowing the nonce
+      s.send_to(buf, encode(p, buf), robot);
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+  });
+  const Outcome o = run(rig.env, 2);
+  stop = true;
+  forger.join();
+  CHECK(o.completed == 2);
+  CHECK(o.aborted == 0);
+  const nlohmann::json b = rig.process.stop();
+  INFO("bridge " << b.dump());
+  check_bridge_saw_only_safe_commands(b);
+  CHECK(b["bad_in"].get<long>() > 100);  // every forged packet: no tag
+  CHECK(b["resets"].get<long>() <= 2 + rig.env.stats().resends);
 }

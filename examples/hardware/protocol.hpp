@@ -1,21 +1,25 @@
 // SPDX-License-Identifier: Apache-2.0
-// The robot bridge's UDP protocol, version 1: one datagram per packet, little-endian on the
-// wire whatever the host, every packet checksummed (CRC-32, IEEE 802.3 polynomial).
+// The robot bridge's UDP protocol, version 2: one datagram per packet, little-endian on the
+// wire whatever the host, every packet checksummed (CRC-32, IEEE 802.3 polynomial) and, with
+// a key, authenticated (libsodium's crypto_auth, HMAC-SHA-512-256, 32-byte tag).
 //
 //   offset  size  field
 //        0     4  magic "HYRB"
-//        4     1  version (1)
+//        4     1  version (2)
 //        5     1  type: 1 reset, 2 command, 3 stop (agent -> robot); 4 state (robot -> agent)
 //        6     2  count: number of values (<= 64)
 //        8     4  seq: the sender's packet number (increasing)
 //       12     4  ack: in a state, the seq of the newest reset or command it follows
 //       16     8  time: robot time in seconds (state), 0 otherwise
 //       24     8  aux: reset: the episode's seed; state: the robot's tick counter (sensor sequence)
-//       32  8 x n values (f64): command or sensor values
-//   32+8n      4  CRC-32 of bytes [0, 32 + 8n)
+//       32     8  session: the agent's random session nonce, echoed in every state
+//       40  8 x n values (f64): command or sensor values
+//   40+8n      4  CRC-32 of bytes [0, 40 + 8n)
+//   44+8n     32  with a key only: crypto_auth tag of bytes [0, 44 + 8n)
 //
-// parse() accepts exactly one well-formed packet and says what is wrong with anything else;
-// it never reads outside the buffer (fuzzed by tests/fuzz/udp_packet.fuzz.cpp).
+// parse() accepts exactly one well-formed packet (authentic, when given the key) and says what
+// is wrong with anything else; it never reads outside the buffer (fuzzed by
+// udp_packet.fuzz.cpp). The key is 32 bytes, in a file as 64 hex digits or raw (load_key).
 #pragma once
 
 #include <array>
@@ -23,14 +27,72 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <fstream>
+#include <iterator>
+#include <stdexcept>
+#include <string>
+
+#ifdef HYMPO_WITH_SODIUM
+#include <sodium.h>
+#endif
 
 namespace bridge {
 
 inline constexpr std::uint32_t kMagic = 0x42525948u;  // "HYRB" read as little-endian u32
-inline constexpr std::uint8_t kVersion = 1;
-inline constexpr std::size_t kHeader = 32;
+inline constexpr std::uint8_t kVersion = 2;
+inline constexpr std::size_t kHeader = 40;
 inline constexpr std::size_t kMaxValues = 64;
-inline constexpr std::size_t kMaxPacket = kHeader + 8 * kMaxValues + 4;
+inline constexpr std::size_t kMacBytes = 32;
+inline constexpr std::size_t kMaxPacket = kHeader + 8 * kMaxValues + 4 + kMacBytes;
+
+/// This build can authenticate packets (libsodium found at configure time).
+inline constexpr bool kHaveMac =
+#ifdef HYMPO_WITH_SODIUM
+    true;
+#else
+    false;
+#endif
+
+/// The shared secret of an authenticated link.
+struct Key {
+  std::array<std::uint8_t, 32> bytes{};
+};
+
+/// Reads a key file: 64 hex digits (an optional trailing newline) or 32 raw bytes. Throws
+/// std::runtime_error naming the file and what is wrong; in a build without libsodium, always.
+inline Key load_key(const std::string& path) {
+  if (!kHaveMac)
+    throw std::runtime_error("--key-file " + path +
+                             ": this build has no libsodium (Debian: libsodium-dev); "
+                             "packets cannot be authenticated");
+#ifdef HYMPO_WITH_SODIUM
+  if (sodium_init() < 0) throw std::runtime_error("libsodium could not be initialised");
+#endif
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw std::runtime_error("--key-file " + path + ": cannot be read");
+  std::string b((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  Key k;
+  if (b.size() == 32) {
+    std::memcpy(k.bytes.data(), b.data(), 32);
+    return k;
+  }
+  while (!b.empty() && (b.back() == '\n' || b.back() == '\r')) b.pop_back();
+  auto hex = [](char c) -> int {
+    if (c >= '0' && c <= '9') return c - '0';
+    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+    return -1;
+  };
+  if (b.size() != 64)
+    throw std::runtime_error("--key-file " + path + ": " + std::to_string(b.size()) +
+                             " bytes; a key is 64 hex digits or 32 raw bytes");
+  for (std::size_t i = 0; i < 32; ++i) {
+    const int hi = hex(b[2 * i]), lo = hex(b[2 * i + 1]);
+    if (hi < 0 || lo < 0) throw std::runtime_error("--key-file " + path + ": not 64 hex digits");
+    k.bytes[i] = static_cast<std::uint8_t>(hi * 16 + lo);
+  }
+  return k;
+}
 
 enum class Type : std::uint8_t { reset = 1, command = 2, stop = 3, state = 4 };
 
@@ -40,10 +102,11 @@ struct Packet {
   std::uint32_t seq = 0, ack = 0;
   double time = 0;
   std::uint64_t aux = 0;
+  std::uint64_t session = 0;
   std::array<double, kMaxValues> values{};
 };
 
-enum class ParseError { ok, too_short, bad_magic, bad_version, bad_type, bad_count, bad_length, bad_checksum };
+enum class ParseError { ok, too_short, bad_magic, bad_version, bad_type, bad_count, bad_length, bad_checksum, bad_mac };
 
 inline const char* to_string(ParseError e) {
   switch (e) {
@@ -63,6 +126,8 @@ inline const char* to_string(ParseError e) {
       return "length does not match the value count";
     case ParseError::bad_checksum:
       return "checksum mismatch";
+    case ParseError::bad_mac:
+      return "authentication failed (wrong key or forged)";
   }
   return "?";
 }
@@ -110,10 +175,10 @@ inline std::uint32_t crc32(const std::uint8_t* p, std::size_t n) {
   return c ^ 0xFFFFFFFFu;
 }
 
-/// Encodes `p` into `out` (at least kMaxPacket bytes); returns the packet's size, 0 when
-/// p.count > kMaxValues.
-inline std::size_t encode(const Packet& p, std::uint8_t* out) {
-  if (p.count > kMaxValues) return 0;
+/// Encodes `p` into `out` (at least kMaxPacket bytes), with the tag of `key` when given;
+/// returns the packet's size, 0 when p.count > kMaxValues (or a key without libsodium).
+inline std::size_t encode(const Packet& p, std::uint8_t* out, const Key* key = nullptr) {
+  if (p.count > kMaxValues || (key && !kHaveMac)) return 0;
   using namespace detail;
   put_u32(out, kMagic);
   out[4] = kVersion;
@@ -123,14 +188,20 @@ inline std::size_t encode(const Packet& p, std::uint8_t* out) {
   put_u32(out + 12, p.ack);
   put_f64(out + 16, p.time);
   put_u64(out + 24, p.aux);
+  put_u64(out + 32, p.session);
   for (std::size_t i = 0; i < p.count; ++i) put_f64(out + kHeader + 8 * i, p.values[i]);
   const std::size_t body = kHeader + 8 * static_cast<std::size_t>(p.count);
   put_u32(out + body, crc32(out, body));
-  return body + 4;
+  if (!key) return body + 4;
+#ifdef HYMPO_WITH_SODIUM
+  crypto_auth(out + body + 4, out, body + 4, key->bytes.data());
+#endif
+  return body + 4 + kMacBytes;
 }
 
-/// Decodes one datagram of `n` bytes into `out` (untouched unless ok).
-inline ParseError parse(const std::uint8_t* data, std::size_t n, Packet& out) {
+/// Decodes one datagram of `n` bytes into `out` (untouched unless ok). With `key`, the packet
+/// must carry that key's tag; without, it must carry none.
+inline ParseError parse(const std::uint8_t* data, std::size_t n, Packet& out, const Key* key = nullptr) {
   using namespace detail;
   if (data == nullptr || n < kHeader + 4) return ParseError::too_short;
   if (get_u32(data) != kMagic) return ParseError::bad_magic;
@@ -140,8 +211,15 @@ inline ParseError parse(const std::uint8_t* data, std::size_t n, Packet& out) {
   const std::uint16_t count = get_u16(data + 6);
   if (count > kMaxValues) return ParseError::bad_count;
   const std::size_t body = kHeader + 8 * static_cast<std::size_t>(count);
-  if (n != body + 4) return ParseError::bad_length;
+  if (n != body + 4 + (key ? kMacBytes : 0)) return ParseError::bad_length;
   if (crc32(data, body) != get_u32(data + body)) return ParseError::bad_checksum;
+  if (key) {
+#ifdef HYMPO_WITH_SODIUM
+    if (crypto_auth_verify(data + body + 4, data, body + 4, key->bytes.data()) != 0) return ParseError::bad_mac;
+#else
+    return ParseError::bad_mac;
+#endif
+  }
   Packet p;
   p.type = static_cast<Type>(type);
   p.count = count;
@@ -149,6 +227,7 @@ inline ParseError parse(const std::uint8_t* data, std::size_t n, Packet& out) {
   p.ack = get_u32(data + 12);
   p.time = get_f64(data + 16);
   p.aux = get_u64(data + 24);
+  p.session = get_u64(data + 32);
   for (std::size_t i = 0; i < count; ++i) p.values[i] = get_f64(data + kHeader + 8 * i);
   out = p;
   return ParseError::ok;

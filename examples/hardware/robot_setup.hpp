@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -27,6 +28,7 @@ struct RobotOptions {
   std::string bridge_exe;   ///< default: next to this program
   double speed = 10.0;      ///< real-time factor of a bridge started here
   std::string bridge_args;  ///< extra flags for a bridge started here (fault injection)
+  std::string key_file;     ///< authenticate every packet (a bridge started here gets it too)
 };
 
 inline void add_robot_options(CLI::App& app, RobotOptions& r) {
@@ -36,6 +38,9 @@ inline void add_robot_options(CLI::App& app, RobotOptions& r) {
       ->check(CLI::Range(0.01, 1000.0))
       ->capture_default_str();
   app.add_option("--bridge-args", r.bridge_args, "extra flags for the bridge, e.g. \"--drop 0.05 --nan-prob 0.001\"");
+  app.add_option("--key-file", r.key_file,
+                 "authenticate every packet with this 32-byte key (64 hex digits; the bridge needs the same)")
+      ->check(CLI::ExistingFile);
 }
 
 /// A started bridge (if any) and the environment that talks to it.
@@ -53,6 +58,7 @@ inline Robot connect(const RobotOptions& o, const char* argv0) {
   int port = o.port;
   if (port == 0) {
     std::vector<std::string> args{"--speed", std::to_string(o.speed), "--idle-exit", "30"};
+    if (!o.key_file.empty()) args.insert(args.end(), {"--key-file", o.key_file});
     std::istringstream extra(o.bridge_args);
     for (std::string a; extra >> a;) args.push_back(a);
     r.process =
@@ -64,8 +70,11 @@ inline Robot connect(const RobotOptions& o, const char* argv0) {
   hympo::hw::RobotEnvConfig cfg;
   cfg.pace = false;  // the robot's own loop paces: each state arrives at its tick
   cfg.read_retries = 3;
-  r.env = std::make_unique<PendulumRobotEnv>(
-      UdpAdapter(static_cast<std::uint16_t>(port), PendulumModel::sensor_dims, PendulumModel::command_dims), task, cfg);
+  std::optional<Key> key;
+  if (!o.key_file.empty()) key = load_key(o.key_file);
+  r.env = std::make_unique<PendulumRobotEnv>(UdpAdapter(static_cast<std::uint16_t>(port), PendulumModel::sensor_dims,
+                                                        PendulumModel::command_dims, "127.0.0.1", key),
+                                             task, cfg);
   return r;
 }
 
@@ -101,6 +110,7 @@ inline nlohmann::json env_report(const PendulumRobotEnv& env) {
           {"watchdog_fires", s.watchdog_fires},
           {"bad_packets", a.bad_packets},
           {"foreign_packets", a.foreign_packets},
+          {"wrong_session", a.wrong_session},
           {"old_states", a.old_states},
           {"repeated_states", a.repeated_states},
           {"first_faults", faults}};

@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
 // UdpAdapter: the agent's side of the robot bridge, a hympo::hw::HardwareAdapter.
 //
-// read() returns the first state that (a) comes from the robot's address and port, (b) passes
-// the checksum, (c) follows the newest command (ack >= its seq) and (d) is newer than the
-// last state returned (its tick counter is larger). So a lost state or command shows up as a timeout (RobotEnv
+// Every packet carries the adapter's session nonce (random, drawn when the adapter is made)
+// and, with a key, the packet's MAC. read() returns the first state that (a) comes from the
+// robot's address and port, (b) passes the checksum and, with a key, the MAC, (c) echoes this
+// adapter's session nonce, (d) follows the newest command (ack >= its seq) and (e) is newer
+// than the last state returned (its tick counter is larger). So a lost state or command shows up as a timeout (RobotEnv
 // re-sends), and duplicated, reordered or late packets are dropped here; none reaches the task. Counters in stats() say
 // what was dropped and why.
 #pragma once
@@ -13,6 +15,8 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <optional>
+#include <random>
 #include <string>
 
 #include "protocol.hpp"
@@ -22,7 +26,8 @@ namespace bridge {
 
 struct AdapterStats {
   std::int64_t states = 0;           ///< states returned by read()
-  std::int64_t bad_packets = 0;      ///< failed parse (checksum, length, empty, ...)
+  std::int64_t bad_packets = 0;      ///< failed parse (checksum, MAC, length, empty, ...)
+  std::int64_t wrong_session = 0;    ///< a well-formed state for another session nonce
   std::int64_t foreign_packets = 0;  ///< from another address or port than the robot's
   std::int64_t old_states = 0;       ///< states that followed an older command (late or reordered)
   std::int64_t repeated_states = 0;  ///< states not newer than the last returned (duplicates)
@@ -31,12 +36,15 @@ struct AdapterStats {
 
 class UdpAdapter {
  public:
+  /// `key`: authenticate every packet with it (the bridge must have the same key).
   UdpAdapter(std::uint16_t robot_port, hympo::Index sensor_dims, hympo::Index command_dims,
-             const std::string& host = "127.0.0.1")
+             const std::string& host = "127.0.0.1", std::optional<Key> key = std::nullopt)
       : sock_(0, host),
         robot_(UdpSocket::address(host, robot_port)),
         sensor_dims_(sensor_dims),
-        command_dims_(command_dims) {
+        command_dims_(command_dims),
+        key_(key),
+        session_(new_session()) {
     if (command_dims > static_cast<hympo::Index>(kMaxValues) || sensor_dims > static_cast<hympo::Index>(kMaxValues))
       throw hympo::ConfigError("UdpAdapter: at most " + std::to_string(kMaxValues) + " sensor and command values");
   }
@@ -46,6 +54,8 @@ class UdpAdapter {
         robot_(o.robot_),
         sensor_dims_(o.sensor_dims_),
         command_dims_(o.command_dims_),
+        key_(o.key_),
+        session_(o.session_),
         seq_(o.seq_.load()),
         wait_ack_(o.wait_ack_),
         last_tick_(o.last_tick_),
@@ -55,6 +65,8 @@ class UdpAdapter {
   /// The adapter's own UDP port (where the robot's states arrive).
   std::uint16_t local_port() const { return sock_.port(); }
   hympo::Index command_dims() const { return command_dims_; }
+  /// This adapter's session nonce (in every packet; the robot's states must echo it).
+  std::uint64_t session() const { return session_; }
 
   hympo::hw::ReadStatus reset(std::uint64_t seed, hympo::hw::Sensors& s, std::chrono::microseconds timeout) {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
@@ -104,9 +116,16 @@ class UdpAdapter {
   const AdapterStats& stats() const { return stats_; }
 
  private:
-  bool send(const Packet& p) {
+  static std::uint64_t new_session() {
+    std::random_device rd;
+    std::uint64_t s = 0;
+    while (s == 0) s = (static_cast<std::uint64_t>(rd()) << 32) ^ rd();
+    return s;
+  }
+  bool send(Packet p) {
+    p.session = session_;
     std::uint8_t buf[kMaxPacket];
-    const std::size_t n = encode(p, buf);
+    const std::size_t n = encode(p, buf, key_ ? &*key_ : nullptr);
     return n > 0 && sock_.send_to(buf, n, robot_);
   }
 
@@ -125,9 +144,13 @@ class UdpAdapter {
         ++stats_.foreign_packets;
         continue;
       }
-      if (parse(buf, static_cast<std::size_t>(n), p) != ParseError::ok || p.type != Type::state ||
-          p.count != sensor_dims_) {
+      if (parse(buf, static_cast<std::size_t>(n), p, key_ ? &*key_ : nullptr) != ParseError::ok ||
+          p.type != Type::state || p.count != sensor_dims_) {
         ++stats_.bad_packets;
+        continue;
+      }
+      if (p.session != session_) {
+        ++stats_.wrong_session;
         continue;
       }
       if (static_cast<std::int32_t>(p.ack - wait_ack_) < 0) {  // follows an older command (wrap-safe)
@@ -152,6 +175,8 @@ class UdpAdapter {
   UdpSocket sock_;
   sockaddr_in robot_;
   hympo::Index sensor_dims_, command_dims_;
+  std::optional<Key> key_;
+  std::uint64_t session_;
   std::atomic<std::uint32_t> seq_{0};
   std::uint32_t wait_ack_ = 0;
   std::uint64_t last_tick_ = 0;
