@@ -232,6 +232,10 @@ if(hympo_example_tests)
            COMMAND hympo_pendulum --steps -5)
   set_tests_properties("example: hympo_pendulum rejects a negative --steps before any work" PROPERTIES
                        PASS_REGULAR_EXPRESSION "--steps: Value -5 not in range")
+  add_test(NAME "example: hympo_pendulum rejects --eval-episodes 0 before any work"
+           COMMAND hympo_pendulum --eval-episodes 0 --steps 100000)
+  set_tests_properties("example: hympo_pendulum rejects --eval-episodes 0 before any work" PROPERTIES
+                       PASS_REGULAR_EXPRESSION "--eval-episodes: Value 0 not in range" TIMEOUT 20)
 endif()
 
 # The UDP robot bridge (a simulated robot process), the agent's UdpAdapter, and the two
