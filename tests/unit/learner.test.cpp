@@ -123,11 +123,13 @@ TEST_CASE("Exact E-step over the discrete part: the bandits' optima as with samp
     const double arm = a.discrete[0] == 0 ? -std::pow(x - 0.5, 2) : 0.5 - std::pow(x + 0.8, 2);
     return arm + bonus[a.discrete[1]];
   };
-  Bandit<Space> b(reward, 3);
+  const std::uint64_t seed = std::getenv("SEED") ? std::strtoull(std::getenv("SEED"), nullptr, 10) : 3;
+  Bandit<Space> b(reward, seed);
   MpoConfig m = Bandit<Space>::mpo();
   m.exact_discrete_limit = 6;
+  m.action_samples = 8;  // 48 critic values per state
   b.learner =
-      Learner<Space>(Bandit<Space>::spec(), m, PolicyConfig{.hidden = {32, 32}}, QConfig{.hidden = {64, 64}}, 3);
+      Learner<Space>(Bandit<Space>::spec(), m, PolicyConfig{.hidden = {16, 16}}, QConfig{.hidden = {32, 32}}, seed);
   run_and_check_kls(b, 500, 150);
   b.current(MatrixX::Ones(1, 1));
   CHECK(std::exp(b.pi.log_probs(1, 0)) > 0.9);      // arm 1 of the first dim
@@ -283,8 +285,9 @@ TEST_CASE("The action penalty holds a bandit's mean at the bounds, and without i
     Bandit<Space> b(reward, seed);
     MpoConfig m = Bandit<Space>::mpo();
     m.action_penalty = on == 1;
+    m.action_samples = 10;
     b.learner =
-        Learner<Space>(Bandit<Space>::spec(), m, PolicyConfig{.hidden = {32, 32}}, QConfig{.hidden = {64, 64}}, seed);
+        Learner<Space>(Bandit<Space>::spec(), m, PolicyConfig{.hidden = {16, 16}}, QConfig{.hidden = {32, 32}}, seed);
     for (int i = 0; i < 2000; ++i) {
       const UpdateStats s = b.step();
       REQUIRE(std::isfinite(s.critic_loss));
