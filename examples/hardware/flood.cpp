@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <thread>
 
+#include "forgery.hpp"
 #include "protocol.hpp"
 #include "udp.hpp"
 
@@ -36,19 +37,8 @@ int main(int argc, char** argv) {
   for (std::uint32_t i = 0; std::chrono::steady_clock::now() - t0 < std::chrono::duration<double>(seconds); ++i) {
     empty += s.send_to(buf, 0, robot) ? 1 : 0;
     if (i % 10 == 0) {
-      Packet p;
-      p.type = Type::reset;
-      p.seq = 1000000 + i;
-      p.aux = 99;
-      resets += s.send_to(buf, encode(p, buf), robot) ? 1 : 0;
-      Packet st;
-      st.type = Type::state;
-      st.count = 3;
-      st.seq = i;
-      st.ack = 0xfffffff0u;
-      st.aux = 1ull << 40;
-      st.values[0] = st.values[1] = 0.5;
-      states += s.send_to(buf, encode(st, buf), robot) ? 1 : 0;
+      resets += s.send_to(buf, encode(forged_reset(i), buf), robot) ? 1 : 0;
+      states += s.send_to(buf, encode(forged_state(i), buf), robot) ? 1 : 0;
     }
     next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
     std::this_thread::sleep_until(next);

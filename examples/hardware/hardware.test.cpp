@@ -19,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "forgery.hpp"
 #include "pendulum_robot.hpp"
 #include "protocol.hpp"
 #include "spawn.hpp"
@@ -285,19 +286,8 @@ TEST_CASE("bridge: a flood of empty datagrams, forged resets and forged states l
     for (std::uint32_t i = 0; !stop; ++i) {
       s.send_to(buf, 0, robot);
       if (i % 10 == 0) {
-        Packet p;
-        p.type = Type::reset;
-        p.seq = 1000000 + i;
-        p.aux = 99;
-        s.send_to(buf, encode(p, buf), robot);
-        Packet st;
-        st.type = Type::state;
-        st.count = 3;
-        st.seq = i;
-        st.ack = 0xfffffff0u;
-        st.aux = 1ull << 40;
-        st.values = {0.5, 0.5, 0.0};
-        s.send_to(buf, encode(st, buf), agent);
+        s.send_to(buf, encode(forged_reset(i), buf), robot);
+        s.send_to(buf, encode(forged_state(i), buf), agent);
       }
       sent += 1;
       std::this_thread::sleep_for(std::chrono::milliseconds(1));

@@ -26,6 +26,18 @@ AgentConfig policy_tiny() { return toy::tiny_config(); }
 fs::path policy_dir() { return testfiles::temp_dir("policy"); }
 using testfiles::slurp;
 using testfiles::spit;
+/// How many of `n` random observations in [-2, 2]^2 get another action from `runner` than
+/// from `agent`.
+template <class A, class R>
+int actions_differ(A& agent, R& runner, Rng& rng, int n) {
+  int differ = 0;
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector2f obs(static_cast<float>(rng.uniform(-2.0, 2.0)), static_cast<float>(rng.uniform(-2.0, 2.0)));
+    const Action<PMSpace> want = agent.act(obs);
+    differ += !(runner.act(obs) == want);
+  }
+  return differ;
+}
 }  // namespace
 
 TEST_CASE("A runner loaded from an exported policy acts exactly as the agent", "[policy]") {
@@ -40,14 +52,7 @@ TEST_CASE("A runner loaded from an exported policy acts exactly as the agent", "
   CHECK(runner.observation_dims() == 2);
   CHECK(runner.spec().name == "point-mass");
   Rng rng(2);
-  int differ = 0;
-  for (int i = 0; i < 200; ++i) {
-    const Eigen::Vector2f obs(static_cast<float>(rng.uniform(-2.0, 2.0)), static_cast<float>(rng.uniform(-2.0, 2.0)));
-    const Action<PMSpace> want = agent.act(obs);
-    const Action<PMSpace>& got = runner.act(obs);
-    differ += !(got == want);
-  }
-  CHECK(differ == 0);
+  CHECK(actions_differ(agent, runner, rng, 200) == 0);
 }
 
 TEST_CASE("With observation normalisation, the runner applies the agent's statistics, frozen", "[policy][normalizer]") {
@@ -63,26 +68,14 @@ TEST_CASE("With observation normalisation, the runner applies the agent's statis
   REQUIRE(runner.normalizer() != nullptr);
   CHECK(runner.normalizer()->count() == 400 + 400 / 40);  // every observation of the acting stream
   Rng rng(3);
-  int differ = 0;
-  for (int i = 0; i < 200; ++i) {
-    const Eigen::Vector2f obs(static_cast<float>(rng.uniform(-2.0, 2.0)), static_cast<float>(rng.uniform(-2.0, 2.0)));
-    const Action<PMSpace> want = agent.act(obs);
-    const Action<PMSpace>& got = runner.act(obs);
-    differ += !(got == want);
-  }
-  CHECK(differ == 0);
+  CHECK(actions_differ(agent, runner, rng, 200) == 0);
   // Evaluating does not move the statistics (frozen outside training).
   agent.evaluate(env, 2);
   agent.export_policy(file.string());
   CHECK(*PolicyRunner<PMSpace>::load(file.string()).normalizer() == *runner.normalizer());
   // Without the normalizer the same network acts differently: it is really applied.
   PolicyRunner<PMSpace> raw(agent.learner().policy(), env.spec());
-  differ = 0;
-  for (int i = 0; i < 50; ++i) {
-    const Eigen::Vector2f obs(static_cast<float>(rng.uniform(-2.0, 2.0)), static_cast<float>(rng.uniform(-2.0, 2.0)));
-    differ += !(raw.act(obs) == agent.act(obs));
-  }
-  CHECK(differ > 0);
+  CHECK(actions_differ(agent, raw, rng, 50) > 0);
 }
 
 TEST_CASE("Observation normalisation in threaded mode: the statistics see every observation", "[policy][normalizer]") {
