@@ -143,6 +143,14 @@ class Flange {
  public:
   static constexpr double mass = 0.2;
   Vec3 reach_lo{-0.15, -0.15, 0.02}, reach_hi{0.15, 0.15, 0.35};
+  /// The Cartesian controller's translational stiffness (N/m) and damping (N s/m). 0: the stiff
+  /// velocity motor (FMax 100 N), which answers a command into an obstacle with up to 100 N
+  /// within one physics step. > 0: an impedance controller like a compliant arm's: a set-point
+  /// integrates the commanded velocity and the flange is pulled to it with
+  /// F = stiffness (x_set - x) + damping (v_set - v) + the weight of flange and tool, each axis
+  /// capped at 100 N; pushing into an obstacle at speed v raises the force by about
+  /// stiffness * v per second.
+  double stiffness = 0, damping = 0;
 
   /// Creates the flange at `p` with heading `yaw`; `tool` is fixed to it through the sensor.
   void build(dWorldID w, Vec3 p, double yaw, dBodyID tool) {
@@ -155,13 +163,23 @@ class Flange {
     dRFromAxisAndAngle(R, 0, 0, 1, yaw);
     dBodySetRotation(body_, R);
     yaw_target_ = yaw;
-    lmotor_ = dJointCreateLMotor(w, nullptr);
-    dJointAttach(lmotor_, body_, nullptr);
-    dJointSetLMotorNumAxes(lmotor_, 3);
-    dJointSetLMotorAxis(lmotor_, 0, 0, 1, 0, 0);
-    dJointSetLMotorAxis(lmotor_, 1, 0, 0, 1, 0);
-    dJointSetLMotorAxis(lmotor_, 2, 0, 0, 0, 1);
-    for (int p_ : {dParamFMax, dParamFMax2, dParamFMax3}) dJointSetLMotorParam(lmotor_, p_, 100.0);
+    set_point_ = p;
+    if (stiffness > 0) {
+      lmotor_ = nullptr;
+      dMass tm;
+      dBodyGetMass(tool, &tm);
+      dVector3 g;
+      dWorldGetGravity(w, g);
+      for (int i = 0; i < 3; ++i) weight_[i] = (mass + tm.mass) * g[i];
+    } else {
+      lmotor_ = dJointCreateLMotor(w, nullptr);
+      dJointAttach(lmotor_, body_, nullptr);
+      dJointSetLMotorNumAxes(lmotor_, 3);
+      dJointSetLMotorAxis(lmotor_, 0, 0, 1, 0, 0);
+      dJointSetLMotorAxis(lmotor_, 1, 0, 0, 1, 0);
+      dJointSetLMotorAxis(lmotor_, 2, 0, 0, 0, 1);
+      for (int p_ : {dParamFMax, dParamFMax2, dParamFMax3}) dJointSetLMotorParam(lmotor_, p_, 100.0);
+    }
     amotor_ = dJointCreateAMotor(w, nullptr);
     dJointAttach(amotor_, body_, nullptr);
     dJointSetAMotorMode(amotor_, dAMotorUser);
@@ -195,9 +213,24 @@ class Flange {
   /// Motor set-points for physics step k of n in the control period (k = 1..n).
   void apply(int k, int n, double h) {
     const double f = static_cast<double>(k) / n;
-    dJointSetLMotorParam(lmotor_, dParamVel, from_.x + f * (to_.x - from_.x));
-    dJointSetLMotorParam(lmotor_, dParamVel2, from_.y + f * (to_.y - from_.y));
-    dJointSetLMotorParam(lmotor_, dParamVel3, from_.z + f * (to_.z - from_.z));
+    const double v_set[3] = {from_.x + f * (to_.x - from_.x), from_.y + f * (to_.y - from_.y),
+                             from_.z + f * (to_.z - from_.z)};
+    if (lmotor_) {
+      dJointSetLMotorParam(lmotor_, dParamVel, v_set[0]);
+      dJointSetLMotorParam(lmotor_, dParamVel2, v_set[1]);
+      dJointSetLMotorParam(lmotor_, dParamVel3, v_set[2]);
+    } else {
+      const dReal* x = dBodyGetPosition(body_);
+      const dReal* v = dBodyGetLinearVel(body_);
+      double* xs[3] = {&set_point_.x, &set_point_.y, &set_point_.z};
+      double force[3];
+      for (int i = 0; i < 3; ++i) {
+        *xs[i] += v_set[i] * h;
+        const double u = stiffness * (*xs[i] - x[i]) + damping * (v_set[i] - v[i]) - weight_[i];
+        force[i] = std::fmin(std::fmax(u, -100.0), 100.0);
+      }
+      dBodyAddForce(body_, force[0], force[1], force[2]);
+    }
     const double yaw_rate = yaw_rate_from_ + f * (yaw_rate_to_ - yaw_rate_from_);
     yaw_target_ += yaw_rate * h;
     // Orientation error q_err = q q_target^-1 (world frame); drive its vector part to zero
@@ -240,7 +273,8 @@ class Flange {
   dBodyID body_ = nullptr;
   dJointID lmotor_ = nullptr, amotor_ = nullptr, sensor_ = nullptr;
   dJointFeedback feedback_{};
-  Vec3 from_, to_, tare_, tare_t_;
+  Vec3 from_, to_, tare_, tare_t_, set_point_;
+  double weight_[3] = {0, 0, 0};
   double yaw_rate_from_ = 0, yaw_rate_to_ = 0, yaw_target_ = 0;
 };
 

@@ -41,6 +41,9 @@ struct Params {
   double clearance = 0.001, hole_depth = 0.030, block_top = 0.05;
   double goal_depth = 0.020, goal_tolerance = 0.002;
   double force_limit = 15.0;
+  /// The arm's Cartesian impedance (robot::Flange): 1000 N/m, damped near critically for the
+  /// 0.3 kg of flange and peg. 0 gives the stiff velocity motor.
+  double stiffness = 1000.0, damping = 35.0;
   double physics_dt = 0.002;
   int substeps = 25;
   int episode_steps = 600;
@@ -147,6 +150,8 @@ class PegInHole {
     dGeomSetBody(dCreateBox(s, p_.peg_side, p_.peg_side, p_.peg_length), peg_);
     flange_.reach_lo = {-0.10, -0.10, 0.0};
     flange_.reach_hi = {0.10, 0.10, 0.25};
+    flange_.stiffness = p_.stiffness;
+    flange_.damping = p_.damping;
     flange_.build(w, {tip.x, tip.y, tip.z + p_.peg_length}, 0.0, peg_);
   }
 

@@ -133,3 +133,41 @@ TEST_CASE("PegInHole: episodes are reproducible, bad actions rejected", "[peg]")
   bad.continuous(1) = std::numeric_limits<float>::infinity();
   CHECK_THROWS_AS(env.step(bad), hympo::EnvironmentError);
 }
+
+TEST_CASE("PegInHole: the arm is compliant - pushing into the hole's wall raises the force at stiffness x speed",
+          "[peg]") {
+  // The tip 5 mm deep on the axis; the fine mode pushes +x into the wall 1 mm away. After the
+  // gap closes the set-point keeps moving at v = 0.01 m/s, so the wall force rises at about
+  // stiffness * v = 10 N/s (the damping term adds a constant damping * v = 0.35 N).
+  Params p = fine();
+  PegInHole env(p);
+  env.reset_to({0.0, 0.0, p.block_top - 0.005});
+  hympo::Action<PegInHole::action_space> push;
+  push.continuous << 1.0f, 0.0f, 0.0f;
+  std::vector<double> fx;
+  for (int k = 0; k < 24; ++k) {
+    const hympo::TimeStep ts = env.step(push);
+    REQUIRE(ts.type == hympo::StepType::mid);
+    fx.push_back(env.wrist_force().x);
+  }
+  const double slope = (fx[23] - fx[13]) / (10 * PegInHole::dt);
+  INFO("Fx after 1, 14, 24 steps: " << fx[0] << ", " << fx[13] << ", " << fx[23] << " N; slope " << slope << " N/s");
+  CHECK(std::abs(fx[0]) < 0.5);  // still crossing the 1 mm gap (up to 0.5 mm per step)
+  CHECK_THAT(slope, tol::near(p.stiffness * p.max_speed, 0.15));
+  // At the wall, not through it (ODE's contact surface layer lets bodies overlap by 0.5 mm).
+  CHECK(env.lateral_offset() > p.clearance);
+  CHECK(env.lateral_offset() < p.clearance + 0.0008);
+
+  // The stiff velocity motor answers the same push with more than the 15 N limit at once.
+  Params stiff = fine();
+  stiff.stiffness = 0;
+  PegInHole rigid(stiff);
+  rigid.reset_to({0.0, 0.0, stiff.block_top - 0.005});
+  int steps = 0;
+  hympo::TimeStep ts;
+  do ts = rigid.step(push);
+  while (ts.type == hympo::StepType::mid && ++steps < 24);
+  INFO("the stiff arm ended after " << steps << " steps");
+  CHECK(ts.discount == 0.0);
+  CHECK(steps < 5);
+}
