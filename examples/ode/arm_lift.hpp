@@ -38,6 +38,9 @@ struct Params {
   double finger_speed = 0.1, grip_force = 20.0, max_opening = 0.08;
   double cube_size = 0.05, cube_mass = 0.1;
   double h_max = 0.15, force_limit = 15.0;
+  /// The arm's Cartesian impedance (robot::Flange), as in peg-in-hole: 1000 N/m, damped near
+  /// critically for the 0.6 kg of flange, palm and fingers. 0 gives the stiff velocity motor.
+  double stiffness = 1000.0, damping = 50.0;
   double physics_dt = 0.005;
   int substeps = 10;
   int episode_steps = 600;
@@ -202,6 +205,9 @@ class ArmLift {
     std::tie(left_body_, left_) = finger(-1.0);
     scene_.ignore_pair(left_body_, right_body_);
     scene_.watch(cube_, {left_body_, right_body_});
+    flange_.stiffness = p_.stiffness;
+    flange_.damping = p_.damping;
+    flange_.payload = 2 * finger_mass;
     flange_.build(w, hand, hand_yaw, palm_);
   }
 

@@ -1,10 +1,13 @@
 // SPDX-License-Identifier: Apache-2.0
 // A Sawyer-like Cartesian-velocity end effector in ODE for the arm-lift and peg-in-hole tasks,
 // wired as ../shared/notes/physics-engines.md sections 4 and appendix B measured it:
-//  - a 0.2 kg flange body (no geometry) driven by an LMotor on 3 global axes (the commanded
-//    Cartesian velocity, FMax 100 N) and a user-mode AMotor that holds it upright and turns it
-//    about the vertical at the commanded yaw rate (FMax 10 N m): the robot's Cartesian velocity
-//    controller with finite force, not a kinematic body;
+//  - a 0.2 kg flange body (no geometry) driven either by an LMotor on 3 global axes (the
+//    commanded Cartesian velocity, FMax 100 N: stiff) or, as both tasks use it, by an
+//    impedance controller whose set-point integrates the commanded velocity (Flange::stiffness;
+//    a compliant arm like the Sawyer, whose series-elastic joints give under contact), and a
+//    user-mode AMotor that holds it upright and turns it about the vertical at the commanded
+//    yaw rate (FMax 10 N m): the robot's Cartesian velocity controller with finite force, not
+//    a kinematic body;
 //  - a tool (the palm with two fingers, or a peg) fixed to the flange with joint feedback: the
 //    wrist force/torque sensor, tared at reset;
 //  - velocity set-points ramped over the physics steps of a control period (an unramped
@@ -151,6 +154,8 @@ class Flange {
   /// capped at 100 N; pushing into an obstacle at speed v raises the force by about
   /// stiffness * v per second.
   double stiffness = 0, damping = 0;
+  /// Mass (kg) carried by the tool through other joints (fingers), for the weight compensation.
+  double payload = 0;
 
   /// Creates the flange at `p` with heading `yaw`; `tool` is fixed to it through the sensor.
   void build(dWorldID w, Vec3 p, double yaw, dBodyID tool) {
@@ -170,7 +175,7 @@ class Flange {
       dBodyGetMass(tool, &tm);
       dVector3 g;
       dWorldGetGravity(w, g);
-      for (int i = 0; i < 3; ++i) weight_[i] = (mass + tm.mass) * g[i];
+      for (int i = 0; i < 3; ++i) weight_[i] = (mass + tm.mass + payload) * g[i];
     } else {
       lmotor_ = dJointCreateLMotor(w, nullptr);
       dJointAttach(lmotor_, body_, nullptr);
