@@ -27,6 +27,21 @@ function(hympo_target_defaults target)
     target_compile_options(${target} PRIVATE -fsanitize=${HYMPO_SANITIZE} -fno-sanitize-recover=all
                                              -fno-omit-frame-pointer)
     target_link_options(${target} PRIVATE -fsanitize=${HYMPO_SANITIZE})
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang" AND HYMPO_SANITIZE MATCHES "undefined")
+      # UBSan instruments hympo's code and the tests', not Eigen's internals: checked on every
+      # packet load and pointer step, Eigen's inlined GEMM kernels ran the learner 15x slower
+      # than unsanitized (6.9 vs 107 updates/s, tiny learner step at -O1; ASan alone: 90), and
+      # they made most of the sanitized suite's time. ASan still covers Eigen's code, and
+      # Eigen's own assertions stay on.
+      set(list "${CMAKE_BINARY_DIR}/hympo_ubsan_ignore.txt")
+      get_target_property(eigen_dirs Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+      set(lines "[undefined]\n")
+      foreach(d IN LISTS eigen_dirs)
+        string(APPEND lines "src:${d}/*\n")
+      endforeach()
+      file(CONFIGURE OUTPUT "${list}" CONTENT "${lines}")  # rewritten only when it changes
+      target_compile_options(${target} PRIVATE "-fsanitize-ignorelist=${list}")
+    endif()
     if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
       # Sanitizer instrumentation defeats GCC's flow analysis: -O1 -fsanitize=address reports
       # "may be used uninitialized" inside libstdc++'s own std::function/std::regex (used by

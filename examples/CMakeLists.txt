@@ -172,8 +172,8 @@ if(ODE_FOUND)
     set(eval_run_args "--steps 600 --eval-every 0 --eval-episodes 1 --jobs 1 --config ${data}/pendulum_tiny.json")
     add_test(NAME "example: hympo_peg_in_hole --evaluate reproduces the 100-episode protocol from the policy file"
              COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_peg_in_hole> "-DARGS=${eval_run_args}"
-                     -DVARIANT=hybrid -DSEED=2 -DSUBDIR=peg-in-hole -DWORK=${CMAKE_CURRENT_BINARY_DIR}/peg_evaluate
-                     "-DKEYS=successes=successes;early_terminations=early_terminations;mean_return_200=eval_return"
+                     -DVARIANT=hybrid_stiff -DSEED=2 -DSUBDIR=peg-in-hole -DWORK=${CMAKE_CURRENT_BINARY_DIR}/peg_evaluate
+                     "-DKEYS=successes=successes;early_terminations=early_terminations;mean_return_200=eval_return;steps_to_insert=steps_to_insert"
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/check_evaluate.cmake)
     add_test(NAME "example: hympo_arm_lift --evaluate reproduces the lift protocol from the policy file"
              COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_arm_lift> "-DARGS=${eval_run_args} --protocol-episodes 5"

@@ -26,6 +26,8 @@ std::vector<std::string> expand(const std::string&, const std::vector<std::strin
   for (const auto& n : names) {
     if (n == "comparison")
       v.insert(v.end(), {"hybrid", "coarse", "fine"});
+    else if (n == "stiff")
+      v.insert(v.end(), {"hybrid_stiff", "coarse_stiff", "fine_stiff"});
     else
       v.push_back(n);
   }
@@ -41,6 +43,7 @@ struct Protocol {
     r.metrics["successes"] = e.successes;
     r.metrics["early_terminations"] = e.early_terminations;
     r.metrics["mean_return_200"] = e.mean_return;
+    r.metrics["steps_to_insert"] = e.mean_steps_to_insert;
     // How often the hybrid agent's policy picks the fine mode (last evaluation episode).
     for (const auto& [k, x] : hympo::episode_stats_of(env)) r.metrics[k] = x;
   }
@@ -49,10 +52,24 @@ struct Protocol {
 // The protocol's own random stream, the same for every agent of a seed and for --evaluate.
 std::uint64_t protocol_seed(std::uint64_t seed) { return 1000003 * seed + 17; }
 
-using Hybrid = hympo::ModeSelect<PegInHole, 2>;
-Hybrid hybrid_env() { return Hybrid(PegInHole{}, {1.0, 1.0 / 7.0}); }
-PegInHole fine_env() {
+// The arm: the default compliant one (1000 N/m), or for the "_stiff" variants a stiffer arm
+// (3000 N/m, damping critical for the 0.3 kg), on which a push at the coarse speed reaches the
+// force limit three times sooner.
+peg_in_hole::Params arm(const std::string& variant) {
   peg_in_hole::Params p;
+  if (variant.ends_with("_stiff")) {
+    p.stiffness = 3000;
+    p.damping = 60;
+  }
+  return p;
+}
+std::string base_variant(const std::string& variant) {
+  return variant.ends_with("_stiff") ? variant.substr(0, variant.size() - 6) : variant;
+}
+
+using Hybrid = hympo::ModeSelect<PegInHole, 2>;
+Hybrid hybrid_env(peg_in_hole::Params p) { return Hybrid(PegInHole{p}, {1.0, 1.0 / 7.0}); }
+PegInHole fine_env(peg_in_hole::Params p) {
   p.max_speed = 0.01;
   return PegInHole{p};
 }
@@ -60,10 +77,13 @@ PegInHole fine_env() {
 hympo_examples::RunResult dispatch(const hympo_examples::RunArgs& a) {
   using hympo_examples::run_experiment;
   const Protocol protocol{protocol_seed(a.seed), a.protocol_episodes};
-  if (a.variant == "hybrid") return run_experiment(hybrid_env(), a, protocol);
-  if (a.variant == "coarse") return run_experiment(PegInHole{}, a, protocol);
-  if (a.variant == "fine") return run_experiment(fine_env(), a, protocol);
-  throw hympo::ConfigError("hympo_peg_in_hole: variant \"" + a.variant + "\" is not hybrid, coarse or fine");
+  const peg_in_hole::Params p = arm(a.variant);
+  const std::string v = base_variant(a.variant);
+  if (v == "hybrid") return run_experiment(hybrid_env(p), a, protocol);
+  if (v == "coarse") return run_experiment(PegInHole{p}, a, protocol);
+  if (v == "fine") return run_experiment(fine_env(p), a, protocol);
+  throw hympo::ConfigError("hympo_peg_in_hole: variant \"" + a.variant +
+                           "\" is not hybrid, coarse or fine (each with an optional _stiff)");
 }
 
 // --evaluate: the protocol with a PolicyRunner on the policy file, no training.
@@ -71,19 +91,19 @@ template <class Env>
 std::map<std::string, double> evaluate_file(const std::string& file, Env env, std::uint64_t seed, int episodes) {
   auto runner = hympo::PolicyRunner<typename Env::action_space>::load(file);
   const peg_in_hole::Evaluation e = peg_in_hole::evaluate_protocol(runner, env, protocol_seed(seed), episodes);
-  std::map<std::string, double> m{{"successes", e.successes},
-                                  {"early_terminations", e.early_terminations},
-                                  {"episodes", e.episodes},
-                                  {"mean_return_200", e.mean_return},
-                                  {"eval_return", e.mean_return}};
+  std::map<std::string, double> m{
+      {"successes", e.successes},         {"early_terminations", e.early_terminations}, {"episodes", e.episodes},
+      {"mean_return_200", e.mean_return}, {"steps_to_insert", e.mean_steps_to_insert},  {"eval_return", e.mean_return}};
   for (const auto& [k, x] : hympo::episode_stats_of(env)) m[k] = x;
   return m;
 }
 std::map<std::string, double> evaluate(const std::string& file, const std::string& variant, std::uint64_t seed,
                                        int episodes) {
-  if (variant == "hybrid") return evaluate_file(file, hybrid_env(), seed, episodes);
-  if (variant == "coarse") return evaluate_file(file, PegInHole{}, seed, episodes);
-  return evaluate_file(file, fine_env(), seed, episodes);
+  const peg_in_hole::Params p = arm(variant);
+  const std::string v = base_variant(variant);
+  if (v == "hybrid") return evaluate_file(file, hybrid_env(p), seed, episodes);
+  if (v == "coarse") return evaluate_file(file, PegInHole{p}, seed, episodes);
+  return evaluate_file(file, fine_env(p), seed, episodes);
 }
 
 }  // namespace
@@ -99,7 +119,9 @@ int main(int argc, char** argv) {
   spec.quick_help = "the three agents, seed 1, 20k steps (a few minutes)";
   spec.base.warmup_steps = 2000;
   spec.expand = expand;
-  spec.variants_of = [](const std::string&) { return std::vector<std::string>{"hybrid", "coarse", "fine"}; };
+  spec.variants_of = [](const std::string&) {
+    return std::vector<std::string>{"hybrid", "coarse", "fine", "hybrid_stiff", "coarse_stiff", "fine_stiff"};
+  };
   spec.dispatch = dispatch;
   spec.group_of = [](const std::string&) { return std::string("comparison"); };
   spec.before_threads = [] { ode_support::init(); };

@@ -208,6 +208,7 @@ class PegInHole {
 struct Evaluation {
   int episodes = 0, successes = 0, early_terminations = 0;
   double mean_return = 0;
+  double mean_steps_to_insert = 0;  ///< steps to the first full reward, over the successful episodes (0: none)
 };
 
 template <class Agent, class Env>
@@ -215,13 +216,14 @@ Evaluation evaluate_protocol(Agent& agent, Env& env, std::uint64_t seed, int epi
   Evaluation e;
   e.episodes = episodes;
   hympo::Rng rng(seed);
-  double total = 0;
+  double total = 0, steps_to_insert = 0;
   for (int k = 0; k < episodes; ++k) {
     hympo::TimeStep ts = env.reset(rng);
     bool success = false;
     for (int t = 0; t < steps; ++t) {
       ts = env.step(agent.act(ts.observation));
       total += ts.reward;
+      if (!success && ts.reward >= 1.0) steps_to_insert += t + 1;
       success = success || ts.reward >= 1.0;
       if (ts.last()) {
         if (ts.discount == 0.0) ++e.early_terminations;
@@ -231,6 +233,7 @@ Evaluation evaluate_protocol(Agent& agent, Env& env, std::uint64_t seed, int epi
     if (success) ++e.successes;
   }
   e.mean_return = total / episodes;
+  e.mean_steps_to_insert = e.successes > 0 ? steps_to_insert / e.successes : 0.0;
   return e;
 }
 
