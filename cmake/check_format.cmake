@@ -5,7 +5,16 @@ cmake_minimum_required(VERSION 3.20)
 file(GLOB_RECURSE sources ${ROOT}/include/*.hpp ${ROOT}/examples/*.hpp ${ROOT}/examples/*.cpp
      ${ROOT}/tests/*.hpp ${ROOT}/tests/*.cpp ${ROOT}/benchmarks/*.hpp ${ROOT}/benchmarks/*.cpp)
 set(bad "")
-foreach(f IN LISTS sources)
+# One clang-format process for every file (a process per file took 20 s); only when that fails,
+# one per file to name the ones that differ.
+execute_process(COMMAND ${CLANG_FORMAT} --style=file --dry-run -Werror ${sources}
+                WORKING_DIRECTORY ${ROOT} RESULT_VARIABLE all_rc OUTPUT_QUIET ERROR_QUIET)
+if(all_rc EQUAL 0)
+  set(per_file "")
+else()
+  set(per_file ${sources})
+endif()
+foreach(f IN LISTS per_file)
   execute_process(COMMAND ${CLANG_FORMAT} --style=file --dry-run -Werror ${f}
                   WORKING_DIRECTORY ${ROOT} RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
   if(NOT rc EQUAL 0)
