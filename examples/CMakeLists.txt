@@ -181,6 +181,12 @@ if(ODE_FOUND)
                      "-DEVAL_ARGS=--protocol-episodes 5"
                      "-DKEYS=successes=successes;force_limit_terminations=force_limit_terminations;mean_return_protocol=eval_return"
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/check_evaluate.cmake)
+    # The committed hybrid peg-in-hole policy shows the successes docs/results-robotics.md reports.
+    add_test(NAME "example: the committed hybrid peg-in-hole policy (seed 1) inserts in 100 of 100 protocol episodes"
+             COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_peg_in_hole>
+                     -DFILE=${PROJECT_SOURCE_DIR}/docs/results/policies/peg_hybrid_seed1.policy
+                     "-DARGS=--experiments hybrid --seed 1" "-DEXPECT=successes=100;early_terminations=0"
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/check_committed_policy.cmake)
   endif()
 else()
   message(STATUS "hympo: ODE not found (Debian: libode-dev); the Furuta, arm-lift and peg-in-hole examples skipped")
