@@ -16,11 +16,11 @@
 // yaw, the hand 16-20 cm above the floor within +-3 cm, the gripper open; the yaw rate command
 // is at most 0.5 rad/s; fingers move at up to 0.1 m/s with 20 N grip force, 8 cm opening;
 // u_gripper = +1 opens, -1 closes. The grasp signal (the Robotiq gripper's object detection) is
-// on when both fingers touch the cube while the gripper closes. h_c is the height of the cube's
-// bottom face above the floor. Wrist forces are tared at reset and read at the control rate
-// (the notes: substep peaks of 6-9 N when fingers close are not what a 20 Hz sensor reports).
-// Physics: dWorldStep, 10 steps of 5 ms per control step (the grasp held with 0.000 mm slip at
-// 5 ms in the notes' tests).
+// on when both fingers touch the cube while the gripper closes and the cube holds them apart
+// (opening above half the cube's size: fingers stalled on the object, not closed on its top). h_c is the height of the
+// cube's bottom face above the floor. Wrist forces are tared at reset and read at the control rate (the notes: substep
+// peaks of 6-9 N when fingers close are not what a 20 Hz sensor reports). Physics: dWorldStep, 10 steps of 5 ms per
+// control step (the grasp held with 0.000 mm slip at 5 ms in the notes' tests).
 #pragma once
 
 #include <hympo/hympo.hpp>
@@ -233,7 +233,11 @@ class ArmLift {
         throw hympo::EnvironmentError(
             "arm-lift: the simulated state became NaN or inf (the world is rebuilt on reset)");
       }
-    grasp_ = closing_ && scene_.touched(0) && scene_.touched(1);
+    // The gripper's object detection: closing, both fingers on the cube, and held apart by it
+    // (stalled at more than half the cube's size). Without the last condition, closed fingers
+    // pressed onto the cube's top face lit the signal: the discrete-gripper policies of 150k-step
+    // runs did that in 7 of 8 episodes, for a third of the full reward without ever lifting.
+    grasp_ = closing_ && scene_.touched(0) && scene_.touched(1) && opening() > 0.5 * p_.cube_size;
   }
 
   hympo::VectorX observation() const {

@@ -49,6 +49,24 @@ TEST_CASE("ArmLift: a scripted descend-close-lift holds the cube, and the wrist 
   CHECK_THAT(env.lift_reward(), tol::near(robot::tanh_reward(env.cube_height() - 0.15, 0.15)));
 }
 
+TEST_CASE("ArmLift: closed fingers pressed onto the cube's top are not a grasp", "[arm_lift]") {
+  ArmLift env;
+  // Gripper closed, the finger tips 1 cm above the cube's top face (5 cm), over its centre.
+  const double tips_above_flange = ArmLift::palm_z / 2 + ArmLift::finger_z;
+  env.reset_to({0.0, 0.0, 0.06 + tips_above_flange}, 0.0, 0.0, {0.0, 0.0, 0}, 0.0);
+  hympo::TimeStep ts;
+  bool touched_down = false;
+  for (int i = 0; i < 16; ++i) {  // 17 mm down at 0.3 x 0.07 m/s, closing all the while
+    ts = env.step(cmd(0, 0, -0.3, 0, -1));
+    REQUIRE(ts.type == hympo::StepType::mid);
+    touched_down = touched_down || std::abs(env.wrist_force().z) > 2.0;
+    CHECK_FALSE(env.grasp());
+  }
+  INFO("opening " << env.opening() << " m, wrist Fz " << env.wrist_force().z << " N");
+  CHECK(touched_down);  // the fingers did press on the cube
+  CHECK(env.opening() < 0.01);
+}
+
 TEST_CASE("ArmLift: pushing into the floor exceeds the 15 N force limit and ends the episode", "[arm_lift]") {
   ArmLift env;
   env.reset_to({-0.06, 0.06, 0.12}, 0.0, 0.08, {0.05, -0.05, 0}, 0.0);
