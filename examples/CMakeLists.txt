@@ -187,6 +187,11 @@ if(ODE_FOUND)
                      -DFILE=${PROJECT_SOURCE_DIR}/docs/results/policies/peg_hybrid_seed1.policy
                      "-DARGS=--experiments hybrid --seed 1" "-DEXPECT=successes=100;early_terminations=0"
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/check_committed_policy.cmake)
+    add_test(NAME "example: the committed discrete-gripper lift policy (seed 2, 300k steps) lifts in 81 of 100 protocol episodes"
+             COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_arm_lift>
+                     -DFILE=${PROJECT_SOURCE_DIR}/docs/results/policies/lift_discrete_seed2.policy
+                     "-DARGS=--experiments discrete --seed 2" "-DEXPECT=successes=81;force_limit_terminations=10"
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/check_committed_policy.cmake)
   endif()
 else()
   message(STATUS "hympo: ODE not found (Debian: libode-dev); the Furuta, arm-lift and peg-in-hole examples skipped")
