@@ -192,6 +192,10 @@ if(ODE_FOUND)
                      -DFILE=${PROJECT_SOURCE_DIR}/docs/results/policies/lift_discrete_seed2.policy
                      "-DARGS=--experiments discrete --seed 2" "-DEXPECT=successes=81;force_limit_terminations=10"
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/check_committed_policy.cmake)
+    # 60k env steps (27 s at -O1): start it first, so that it does not end the ctest run alone.
+    set_tests_properties(
+      "example: the committed discrete-gripper lift policy (seed 2, 300k steps) lifts in 81 of 100 protocol episodes"
+      PROPERTIES COST 900)
   endif()
 else()
   message(STATUS "hympo: ODE not found (Debian: libode-dev); the Furuta, arm-lift and peg-in-hole examples skipped")
