@@ -99,10 +99,11 @@ int run(const Flags& fl) {
     batch.discounts(c) = 1.0f;
     batch.behaviour_log_probs(c) = -1.0f;
   }
+  learner.set_threads(fl.threads);
   for (int i = 0; i < 3; ++i) learner.step(batch);  // warm-up: buffers are sized here
   const double flops = step_flops(fl);
   std::printf("config obs=%td dc=%td dd=%td k=%td batch=%td seq=%td samples=%d threads=%d\n", fl.obs, fl.dc, fl.dd,
-              fl.k, fl.batch, fl.seq, fl.samples, fl.threads);
+              fl.k, fl.batch, fl.seq, fl.samples, learner.threads());
   std::printf("step_gflop=%.4f\n", flops / 1e9);
   // The dominant GEMM: the target critic's second layer over the B(T+1)N sampled columns.
   const Index cols = fl.batch * (fl.seq + 1) * fl.samples;
@@ -161,14 +162,12 @@ int main(int argc, char** argv) {
   app.add_option("--samples", f.samples, "actions sampled per state")->capture_default_str();
   app.add_option("--policy-hidden", f.policy_hidden)->delimiter(',');
   app.add_option("--q-hidden", f.q_hidden)->delimiter(',');
-  app.add_option("--threads", f.threads, "hympo's step runs on 1 thread; other values are refused")
-      ->capture_default_str();
+  app.add_option("--threads", f.threads,
+                 "threads of the learner step, the calling one included (0: the automatic count)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 256));
   app.add_option("--seconds", f.seconds, "timing budget")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
-  if (f.threads != 1) {
-    std::fprintf(stderr, "error: --threads %d: hympo's learner step is single-threaded (use 1)\n", f.threads);
-    return 2;
-  }
   // Action spaces are compile-time types: the supported (dc, dd, k) combinations.
   const auto key = std::to_string(f.dc) + "," + std::to_string(f.dd) + "," + std::to_string(f.k);
   if (key == "1,1,3") return Combo<1, 1, 3>::go(f);

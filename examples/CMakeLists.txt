@@ -226,6 +226,12 @@ if(hympo_example_tests)
                    -DSTEPS=800 -DHALF=400
                    "-DARGS=${pendulum_split_args}"
                    -P ${check_resume})
+  # The learner's thread pool changes nothing: 1 and 2 threads print the same result, bit for
+  # bit (the default small() networks: every split of the step has several tasks).
+  add_test(NAME "example: hympo_pendulum prints the same result at 1 and 2 learner threads"
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_pendulum>
+                   "-DARGS=--seed 3 --steps 2000 --eval-every 1000 --periodic-eval-episodes 1 --eval-episodes 2"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_threads.cmake)
   add_test(NAME "example: hympo_pendulum on a full disk fails naming the file, keeps the last checkpoint"
            COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_pendulum> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/pendulum_disk_full
                    -DSTEPS=800 -DHALF=400

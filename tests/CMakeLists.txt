@@ -25,7 +25,7 @@ endif()
 # and lets both cores build in parallel.
 set(HYMPO_UNIT_TESTS
   rng spaces action gaussian categorical hybrid_distribution
-  gemm linear layer_norm activations mlp adam parameters
+  gemm linear layer_norm activations mlp adam parameters thread_pool
   policy_network q_network no_alloc
   retrace estep replay env normalizer)
 # The tests that train or load whole agents share one executable, compiled as two unity

@@ -35,6 +35,9 @@ void add_shared_flags(CLI::App& app, Options& o, bool single_run) {
       ->capture_default_str()
       ->check(CLI::Range(1, 1'000'000));
   app.add_flag("--threaded", o.threaded, "actor thread + learner thread (not bit-reproducible)");
+  app.add_option("--learner-threads", o.learner_threads,
+                 "threads of each learner step (0: automatic; the results are the same at any count)")
+      ->check(CLI::Range(0, 256));
   if (!single_run) return;  // the sweeps name their runs' files themselves (sweep.cpp)
   app.add_option("--out", o.out, "directory for curve.csv, config.json, result.json (and checkpoint.hympo)")
       ->take_last();
@@ -88,6 +91,7 @@ RunArgs make_args(const Options& o, const hympo::AgentConfig& base) {
   a.config = base;
   if (!o.config.empty()) load_config(o.config, a.config, a.options);
   if (o.threaded) a.options.threaded = true;
+  if (o.learner_threads >= 0) a.options.learner_threads = o.learner_threads;
   a.options.eval_every = o.eval_every;
   a.options.eval_episodes = o.periodic_eval_episodes;
   if (!o.out.empty()) a.options.csv_path = (std::filesystem::path(o.out) / "curve.csv").string();

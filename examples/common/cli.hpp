@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // The flags every example program shares, defined once (cli.cpp, compiled once: CLI11 is
 // not parsed by the programs' own translation units): --seed --steps --out --config --quick
-// --eval-episodes --eval-every --periodic-eval-episodes --threaded --checkpoint-every --resume
+// --eval-episodes --eval-every --periodic-eval-episodes --threaded --learner-threads
+// --checkpoint-every --resume
 // (the experiment programs add --seeds, --task, --experiments and --jobs in sweep.cpp). Every
 // value is checked when parsed, before any work.
 #pragma once
@@ -34,6 +35,7 @@ struct Options {
   std::int64_t eval_every = 1000;  ///< periodic evaluation (0: none)
   int periodic_eval_episodes = 10;
   bool threaded = false;
+  int learner_threads = -1;           ///< --learner-threads (-1: not given)
   double threshold = std::nan("");    ///< report the env steps of the first periodic eval >= this
   std::int64_t checkpoint_every = 0;  ///< write the checkpoint at episode ends every N env steps
   std::string resume;                 ///< continue from this checkpoint up to --steps in total

@@ -45,6 +45,7 @@ struct RunResult {
   hympo::TrainResult train;
   std::int64_t env_steps = 0, learner_steps = 0, episodes = 0, resumed_at = -1;
   double wall_s = 0;
+  int learner_threads = 1;    ///< threads of each learner step (TrainOptions::learner_threads)
   double learner_step_s = 0;  ///< median wall time of one learner step (synthetic batch, same config)
   std::optional<hympo::EvalInfo> first_at_threshold;
   hympo::EpisodeStats last_episode;
@@ -120,6 +121,7 @@ RunResult run_experiment(Env env, Env eval_env, const RunArgs& args, Extra extra
   out.env_steps = agent.total_env_steps();
   out.episodes = agent.total_episodes();
   out.learner_steps = out.train.learner_steps;
+  out.learner_threads = agent.learner().threads();
   out.wall_s = out.train.wall_s;
   return out;
 }

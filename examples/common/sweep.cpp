@@ -164,6 +164,11 @@ int run_sweep(int argc, char** argv, const SweepSpec& spec) {
     base.options.eval_every = o.eval_every;
     base.options.eval_episodes = o.periodic_eval_episodes;
     if (o.threaded) base.options.threaded = true;
+    // Runs trained side by side share the cores: one learner thread each unless asked.
+    if (o.learner_threads >= 0)
+      base.options.learner_threads = o.learner_threads;
+    else if (jobs > 1)
+      base.options.learner_threads = 1;
     base.time_learner_step = true;
     base.protocol_episodes = protocol_episodes;
     base.config.validate();

@@ -133,38 +133,41 @@ TEST_CASE("Policy and Q-network forward/backward allocate nothing after warm-up"
   CHECK(count == 0);                                // and any other operator new is counted
 }
 
-TEST_CASE("A whole learner step allocates nothing after warm-up", "[no_alloc][learner]") {
+TEST_CASE("A whole learner step allocates nothing after warm-up, at 1 and 2 threads", "[no_alloc][learner]") {
   EnvSpec spec;
   spec.name = "synthetic";
   spec.observation_dims = 6;
   spec.action_low = VectorX::Constant(3, -1.0f);
   spec.action_high = VectorX::Constant(3, 1.0f);
-  for (bool per_dim : {false, true}) {
-    MpoConfig m;
-    m.per_dim_constraints = per_dim;
-    m.target_update_period = 2;  // the target copy is inside the measured steps too
-    m.grad_clip = 40;
-    Learner<Space> learner(spec, m, PolicyConfig{.hidden = {32, 32}}, QConfig{.hidden = {32, 32}}, 1);
-    const Index B = 16, T = 3;
-    SequenceBatch<Space> batch;
-    batch.resize(6, B, T);
-    Rng rng(4);
-    batch.observations.setRandom();
-    for (Index c = 0; c < B * T; ++c) {
-      batch.actions.continuous.col(c).setRandom();
-      batch.actions.discrete(0, c) = static_cast<int>(rng.uniform_int(3));
-      batch.actions.discrete(1, c) = static_cast<int>(rng.uniform_int(2));
+  for (int threads : {1, 2})
+    for (bool per_dim : {false, true}) {
+      INFO("learner threads = " << threads << ", per-dim constraints = " << per_dim);
+      MpoConfig m;
+      m.per_dim_constraints = per_dim;
+      m.target_update_period = 2;  // the target copy is inside the measured steps too
+      m.grad_clip = 40;
+      Learner<Space> learner(spec, m, PolicyConfig{.hidden = {64, 64}}, QConfig{.hidden = {64, 64}}, 1);
+      learner.set_threads(threads);  // the pool's threads start here, before the measured steps
+      const Index B = 96, T = 3;     // 288 replayed columns: two column blocks; 64 rows: two row blocks
+      SequenceBatch<Space> batch;
+      batch.resize(6, B, T);
+      Rng rng(4);
+      batch.observations.setRandom();
+      for (Index c = 0; c < B * T; ++c) {
+        batch.actions.continuous.col(c).setRandom();
+        batch.actions.discrete(0, c) = static_cast<int>(rng.uniform_int(3));
+        batch.actions.discrete(1, c) = static_cast<int>(rng.uniform_int(2));
+      }
+      batch.rewards.setRandom();
+      batch.discounts.setOnes();
+      batch.behaviour_log_probs.setConstant(-2.0f);
+      learner.step(batch);  // warm-up
+      long count = -1;
+      CHECK_NOTHROW(count = allocations_during([&] {
+                      for (int i = 0; i < 3; ++i) learner.step(batch);
+                    }));
+      CHECK(count == 0);
     }
-    batch.rewards.setRandom();
-    batch.discounts.setOnes();
-    batch.behaviour_log_probs.setConstant(-2.0f);
-    learner.step(batch);  // warm-up
-    long count = -1;
-    CHECK_NOTHROW(count = allocations_during([&] {
-                    for (int i = 0; i < 3; ++i) learner.step(batch);
-                  }));
-    CHECK(count == 0);
-  }
 }
 
 TEST_CASE("Agent::act allocates nothing after the first call", "[no_alloc][agent]") {

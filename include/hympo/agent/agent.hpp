@@ -161,6 +161,7 @@ class Agent {
     check_same_spec(c_.spec, env.spec(), "Agent::train: the environment");
     if (eval_env) check_same_spec(c_.spec, eval_env->spec(), "Agent::train: the evaluation environment");
     const TrainOptions& o = c_.options;
+    c_.learner.set_threads(o.learner_threads);
     std::optional<ProgressLine> progress;
     std::optional<CsvCurve> csv;
     if (o.progress_seconds > 0) progress.emplace(o.progress_seconds);

@@ -21,6 +21,11 @@ struct TrainOptions {
   /// Threaded mode: the actor waits while it is more than this many env steps ahead of the
   /// learner (at updates_per_step learner steps per env step after warm-up).
   std::int64_t actor_lead = 64;
+  /// Threads of each learner step, the calling one included (Learner::set_threads). 0: picked
+  /// from the step's size (one thread for small networks and batches, up to the hardware's
+  /// count for large ones). Results are bit-identical at any count, so a run may be resumed
+  /// with another.
+  int learner_threads = 0;
   double progress_seconds = 2.0;  ///< seconds between progress lines on stderr (0: silent)
   /// The learning curve (one row per evaluation and at the end of train()); empty: none. A
   /// new agent starts the file; an agent that has trained before (a second train() call, a
@@ -41,6 +46,8 @@ struct TrainOptions {
     if (eval_every < 0) fail("eval_every", static_cast<double>(eval_every), ">= 0 (0: no periodic evaluation)");
     if (actor_lead < 1) fail("actor_lead", static_cast<double>(actor_lead), ">= 1");
     if (eval_episodes < 1) fail("eval_episodes", eval_episodes, ">= 1");
+    if (learner_threads < 0 || learner_threads > 256)
+      fail("learner_threads", learner_threads, "0 (automatic) or [1, 256]");
     if (!(progress_seconds >= 0 && std::isfinite(progress_seconds)))
       fail("progress_seconds", progress_seconds, ">= 0 (0: silent)");
     if (checkpoint_every < 0)
@@ -59,6 +66,7 @@ void visit_fields(O& o, V&& v) {
   v(std::string("eval_episodes"), o.eval_episodes);
   v(std::string("threaded"), o.threaded);
   v(std::string("actor_lead"), o.actor_lead);
+  v(std::string("learner_threads"), o.learner_threads);
   v(std::string("progress_seconds"), o.progress_seconds);
 }
 

@@ -10,6 +10,8 @@
 
 #include "hympo/core/error.hpp"
 #include "hympo/core/types.hpp"
+#include "hympo/distributions/hybrid.hpp"
+#include "hympo/spaces/action.hpp"
 
 namespace hympo::mpo {
 
@@ -106,6 +108,38 @@ EStepResult<S> estep_with_prior(const Q& q, const S* log_prior, Index states, in
     kl_sum += wq * static_cast<double>(inv_eta) - lse;
   }
   return estep_result(lse_sum, wq_sum, kl_sum, 0.0, real, eta, epsilon);
+}
+
+/// The exact E-step's samples: each of the N continuous draws of a state (`samples`, N per
+/// state) with every joint discrete choice j (mixed radix over the dims), column (s N + k) J + j
+/// of `out`, and their log prior log pi_old(j|s) - log N in `log_prior` (`old`: the target
+/// policy at those states).
+template <ActionSpace Space, class S>
+void expand_discrete(const HybridDistribution<Space, S>& old, const ActionBatch<Space, S>& samples, Index states, int N,
+                     ActionBatch<Space, S>& out, RowVectorXT<S>& log_prior) {
+  constexpr int Dc = Space::continuous_dims, Dd = Space::discrete_dims;
+  Index J = 1;
+  for (int k : Space::choices) J *= k;
+  const Index M = N * J;
+  out.resize(states * M);
+  log_prior.resize(states * M);
+  const S log_n = static_cast<S>(std::log(static_cast<double>(N)));
+  for (Index s = 0; s < states; ++s)
+    for (int k = 0; k < N; ++k)
+      for (Index j = 0; j < J; ++j) {
+        const Index c = (s * N + k) * J + j;
+        if constexpr (Dc > 0) out.continuous.col(c) = samples.continuous.col(s * N + k);
+        Index rest = j;
+        S lp = -log_n;
+        for (int d = Dd - 1; d >= 0; --d) {
+          const int K = Space::choices[static_cast<std::size_t>(d)];
+          const int choice = static_cast<int>(rest % K);
+          rest /= K;
+          out.discrete(d, c) = choice;
+          lp += old.log_probs(logits_offsets<Space>[static_cast<std::size_t>(d)] + choice, s);
+        }
+        log_prior(c) = lp;
+      }
 }
 
 }  // namespace hympo::mpo

@@ -30,6 +30,7 @@
 #include "hympo/mpo/mstep.hpp"
 #include "hympo/mpo/retrace.hpp"
 #include "hympo/mpo/stats.hpp"
+#include "hympo/mpo/threads.hpp"
 #include "hympo/networks/policy_network.hpp"
 #include "hympo/networks/q_network.hpp"
 #include "hympo/nn/adam.hpp"
@@ -92,11 +93,30 @@ class Learner {
     high_ = spec.action_high.cast<S>();
   }
 
+  /// Threads for each step's network passes, the calling thread included: 1 runs everything on
+  /// the caller (the default); 0 picks a count on the next step from its size (StepThreads).
+  /// Every count gives the same results, bit for bit: the work is split into tasks by shape
+  /// alone and partial sums are added in task order.
+  void set_threads(int threads) {
+    threads_.request(threads);
+    attach_pool();
+  }
+  /// Threads the steps run on now (before the first step with set_threads(0): 1).
+  int threads() const { return threads_.size(); }
+  static int auto_threads(double flops, int hardware) { return StepThreads::auto_threads(flops, hardware); }
+
   /// One learner step on a replayed batch (see the file comment).
   UpdateStats step(const SequenceBatch<Space, S>& batch) {
     const Index B = batch.batch, T = batch.length, BT = B * T, BT1 = B * (T + 1);
     const int N = cfg_.action_samples;
     const int J = exact_ ? static_cast<int>(joint_choices) : 1, M = N * J;  // critic values per state
+    if (threads_.pending()) {
+      double per_column = 0;  // multiply-adds of the critic per sampled action
+      const auto& h = critic_.config().hidden;
+      for (std::size_t l = 1; l < h.size(); ++l) per_column += static_cast<double>(h[l - 1] * h[l]);
+      threads_.choose(2.0 * per_column * static_cast<double>(BT1 * M));
+    }
+    if (policy_.pool() != threads_.pool()) attach_pool();  // a moved learner's networks lost it
     hympo::detail::check_dim("Learner::step", "observations (rows)", batch.observations.rows(), spec_.observation_dims);
     hympo::detail::check_dim("Learner::step", "observations (columns)", batch.observations.cols(), BT1);
     const auto obs_all = batch.observations.leftCols(BT1);
@@ -107,7 +127,7 @@ class Learner {
     // ---- Targets: target policy, N samples per state, target critic.
     target_policy_.forward(obs_all, old_all_);
     old_all_.sample(rng_, N, samples_);
-    if (exact_) expand_discrete(BT1, N);
+    if (exact_) expand_discrete(old_all_, samples_, BT1, N, samples_x_, log_prior_);
     const ActionBatch<Space, S>& drawn = exact_ ? samples_x_ : samples_;
     clip_into(drawn, samples_clip_);
     const MatrixXT<S>& qs = target_critic_samples_.forward(obs_all, samples_clip_, M);
@@ -255,32 +275,6 @@ class Learner {
     }
     if constexpr (Dd > 0) out.discrete = in.discrete;
   }
-  // The exact E-step's samples: each of the N continuous draws of a state with every joint
-  // discrete choice j (mixed radix over the dims), column (s N + k) J + j, and their log prior
-  // log pi_old(j|s) - log N.
-  void expand_discrete(Index states, int N) {
-    const Index J = joint_choices, M = N * J;
-    samples_x_.resize(states * M);
-    log_prior_.resize(states * M);
-    const S log_n = static_cast<S>(std::log(static_cast<double>(N)));
-    for (Index s = 0; s < states; ++s)
-      for (int k = 0; k < N; ++k)
-        for (Index j = 0; j < J; ++j) {
-          const Index c = (s * N + k) * J + j;
-          if constexpr (Dc > 0) samples_x_.continuous.col(c) = samples_.continuous.col(s * N + k);
-          Index rest = j;
-          S lp = -log_n;
-          for (int d = Dd - 1; d >= 0; --d) {
-            const int K = Space::choices[static_cast<std::size_t>(d)];
-            const int choice = static_cast<int>(rest % K);
-            rest /= K;
-            samples_x_.discrete(d, c) = choice;
-            lp += old_all_.log_probs(logits_offsets<Space>[static_cast<std::size_t>(d)] + choice, s);
-          }
-          log_prior_(c) = lp;
-        }
-  }
-
   // The action penalty's E-step: cost -||a - clip(a)|| per sample, weights added to the task's.
   void penalty_estep(Index BT, int N, const S* mask, const ActionBatch<Space, S>& drawn, UpdateStats& st) {
     const Index n = BT * N, ip = duals_raw_.size() - 1;
@@ -307,6 +301,10 @@ class Learner {
     st.penalty_temperature = static_cast<double>(eta);
     st.penalty_violation = total / static_cast<double>(counted);
   }
+  void attach_pool() {
+    for (auto* p : {&policy_, &target_policy_}) p->set_pool(threads_.pool());
+    for (auto* q : {&critic_, &target_critic_samples_, &target_critic_replay_}) q->set_pool(threads_.pool());
+  }
   void clip_grad(VectorXT<S>& g) const {
     if (cfg_.grad_clip <= 0) return;
     const double norm = static_cast<double>(g.norm());
@@ -324,6 +322,7 @@ class Learner {
   VectorXT<S> duals_raw_, dual_grad_;
   Eigen::Matrix<S, Dc, 1> low_, high_;
   std::int64_t steps_ = 0;
+  StepThreads threads_;
   // Workspaces (sized on the first step).
   HybridDistribution<Space, S> old_all_, old_, cur_;
   ActionBatch<Space, S> samples_, samples_x_, samples_clip_, samples_now_, replay_clip_;

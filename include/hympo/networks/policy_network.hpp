@@ -103,7 +103,13 @@ class PolicyNetwork {
   template <class Obs>
   void forward(const Obs& obs, HybridDistribution<Space, S>& out) {
     const MatrixXT<S>& h = torso_.forward(params_, obs);
-    head_.forward(params_, h, head_out_, torso_.workspace());
+    head_out_.resize(head_rows, obs.cols());
+    const nn::Blocks cols{obs.cols(), nn::Linear<S>::column_block};
+    nn::parallel_for(torso_.pool(), cols.count(), [&](Index t, int w) {
+      head_.forward_into(params_, h.middleCols(cols.begin(t), cols.size(t)),
+                         head_out_.middleCols(cols.begin(t), cols.size(t)), torso_.workspace(w));
+    });
+    torso_.share_workspace_sizes();
     out.min_std = static_cast<S>(cfg_.min_std);
     out.resize(obs.cols());
     if constexpr (Dc > 0) {
@@ -124,9 +130,15 @@ class PolicyNetwork {
       head_grad_.middleRows(Dc, Dc) = grad.std_raw;
     }
     if constexpr (L > 0) head_grad_.bottomRows(L) = grad.logits;
-    head_.backward(params_, torso_.output_value(), head_grad_, &torso_.output_grad(), torso_.workspace());
+    head_.backward(params_, torso_.output_value(), head_grad_, &torso_.output_grad(), torso_.pool(),
+                   torso_.workspaces());
     torso_.backward(params_, obs, nullptr);
   }
+
+  /// Runs the network's forward and backward passes on `pool` (null: the calling thread);
+  /// the same results either way (see nn::Mlp::set_pool).
+  void set_pool(nn::ThreadPool* pool) { torso_.set_pool(pool); }
+  nn::ThreadPool* pool() const { return torso_.pool(); }
 
   /// Inference mode for target networks and actors: forward keeps no state for backward.
   void set_training(bool training) { torso_.set_training(training); }

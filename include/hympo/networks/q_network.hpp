@@ -77,12 +77,13 @@ class QNetwork {
     hympo::detail::check_dim("QNetwork::forward", "actions (columns)", actions.cols(), obs.cols() * n);
     const Index h0 = cfg_.hidden[0];
     const Index m = actions.cols();
-    auto& ws = torso_.workspace();
     obs_proj_.resize(h0, obs.cols());
-    obs_proj_.setZero();
-    nn::gemm(obs_proj_, wo_.weight(params_.value), false, obs, false, S(1), ws);
-    const auto b = wo_.bias(params_.value);
-    obs_proj_.colwise() += b;  // once per state, not once per sampled action
+    // W_o obs + b once per state, not once per sampled action (column blocks in parallel).
+    const nn::Blocks states{obs.cols(), nn::Linear<S>::column_block};
+    nn::parallel_for(torso_.pool(), states.count(), [&](Index t, int w) {
+      wo_.forward_into(params_, obs.middleCols(states.begin(t), states.size(t)),
+                       obs_proj_.middleCols(states.begin(t), states.size(t)), torso_.workspace(w));
+    });
     const Eigen::Map<const MatrixXT<S>> wd(params_.value.data() + wd_off_, h0, L);
     const Eigen::Map<const MatrixXT<S>> wc(params_.value.data() + wc_off_, h0, Dc);
     // Layer 0 built column by column (observation product + bias + one-hot columns + W_c a_c)
@@ -90,8 +91,8 @@ class QNetwork {
     // With more than a few continuous dims, W_c a_c is a GEMM per chunk instead (a sum of Dc
     // scaled columns per column costs Dc passes: 61 dims made the step 30x slower).
     q_.resize(1, m);
-    auto output = [&](Index c0, Index nc, const auto& h) {  // output layer on each chunk while it is in cache
-      out_.forward_into(params_, h, q_.middleCols(c0, nc), ws);
+    auto output = [&](Index c0, Index nc, const auto& h, nn::GemmWorkspace<S>& ws) {
+      out_.forward_into(params_, h, q_.middleCols(c0, nc), ws);  // output layer on each chunk while in cache
     };
     if constexpr (Dc <= fused_continuous_dims) {
       torso_.forward_fused_first(
@@ -106,7 +107,7 @@ class QNetwork {
           },
           output);
     } else {
-      auto gemm_continuous = [&](Index c0, Index nc, auto&& z) {  // z = W_c a_c for the chunk
+      auto gemm_continuous = [&](Index c0, Index nc, auto&& z, nn::GemmWorkspace<S>& ws) {  // z = W_c a_c
         z.setZero();
         nn::gemm(z, wc, false, actions.continuous.middleCols(c0, nc), false, S(1), ws);
       };
@@ -129,27 +130,42 @@ class QNetwork {
     hympo::detail::check_dim("QNetwork::backward", "dQ (columns)", dq.cols(), actions.cols());
     const Index h0 = cfg_.hidden[0];
     const Index m = actions.cols();
-    auto& ws = torso_.workspace();
-    out_.backward(params_, torso_.output_value(), dq, &torso_.output_grad(), ws);
+    out_.backward(params_, torso_.output_value(), dq, &torso_.output_grad(), torso_.pool(), torso_.workspaces());
     const MatrixXT<S>& dz = torso_.backward_to_first(params_);
     auto db = wo_.bias(params_.grad);
-    Eigen::Map<MatrixXT<S>> dwd(params_.grad.data() + wd_off_, h0, L);
-    d_obs_proj_.resize(h0, obs.cols());
-    d_obs_proj_.setZero();
-    for (Index c = 0; c < m; ++c) {
-      d_obs_proj_.col(c / n) += dz.col(c);
-      if constexpr (Dd > 0)
-        for (std::size_t j = 0; j < static_cast<std::size_t>(Dd); ++j)
-          dwd.col(logits_offsets<Space>[j] + actions.discrete(static_cast<Index>(j), c)) += dz.col(c);
-    }
-    for (Index s = 0; s < obs.cols(); ++s) db += d_obs_proj_.col(s);
     auto dwo = wo_.weight(params_.grad);
-    nn::gemm(dwo, d_obs_proj_, false, obs, true, S(1), ws);
-    if constexpr (Dc > 0) {
-      Eigen::Map<MatrixXT<S>> dwc(params_.grad.data() + wc_off_, h0, Dc);
-      nn::gemm(dwc, dz, false, actions.continuous, true, S(1), ws);
-    }
+    Eigen::Map<MatrixXT<S>> dwd(params_.grad.data() + wd_off_, h0, L);
+    Eigen::Map<MatrixXT<S>> dwc(params_.grad.data() + wc_off_, h0, Dc);
+    d_obs_proj_.resize(h0, obs.cols());
+    // Everything below is per row of layer 0: row blocks in parallel.
+    const nn::Blocks rows = nn::row_blocks(h0);
+    nn::parallel_for(torso_.pool(), rows.count(), [&](Index t, int w) {
+      const Index r0 = rows.begin(t), nr = rows.size(t);
+      auto dop = d_obs_proj_.middleRows(r0, nr);
+      dop.setZero();
+      for (Index c = 0; c < m; ++c) {
+        const auto d = dz.col(c).segment(r0, nr);
+        dop.col(c / n) += d;
+        if constexpr (Dd > 0)
+          for (std::size_t j = 0; j < static_cast<std::size_t>(Dd); ++j)
+            dwd.col(logits_offsets<Space>[j] + actions.discrete(static_cast<Index>(j), c)).segment(r0, nr) += d;
+      }
+      auto dbr = db.segment(r0, nr);
+      for (Index s = 0; s < obs.cols(); ++s) dbr += dop.col(s);
+      auto dwor = dwo.middleRows(r0, nr);
+      nn::gemm(dwor, dop, false, obs, true, S(1), torso_.workspace(w));
+      if constexpr (Dc > 0) {
+        auto dwcr = dwc.middleRows(r0, nr);
+        nn::gemm(dwcr, dz.middleRows(r0, nr), false, actions.continuous, true, S(1), torso_.workspace(w));
+      }
+    });
+    torso_.share_workspace_sizes();
   }
+
+  /// Runs the network's forward and backward passes on `pool` (null: the calling thread);
+  /// the same results either way (see nn::Mlp::set_pool).
+  void set_pool(nn::ThreadPool* pool) { torso_.set_pool(pool); }
+  nn::ThreadPool* pool() const { return torso_.pool(); }
 
   /// Inference mode for target networks and actors: forward keeps no state for backward.
   void set_training(bool training) { torso_.set_training(training); }

@@ -30,6 +30,13 @@ class GemmWorkspace : public Eigen::internal::level3_blocking<S, S> {
     this->m_blockB = b_.data();
   }
   Index bytes() const { return (a_.size() + b_.size()) * static_cast<Index>(sizeof(S)); }
+  /// Grows the buffers to at least `other`'s: workspaces of a thread pool's workers share their
+  /// sizes after each parallel region, so whichever worker runs a task later finds its buffers
+  /// big enough (no allocation after warm-up, however the tasks were handed out).
+  void grow_to(const GemmWorkspace& other) {
+    if (a_.size() < other.a_.size()) a_.resize(other.a_.size());
+    if (b_.size() < other.b_.size()) b_.resize(other.b_.size());
+  }
 
  private:
   VectorXT<S> a_, b_;

@@ -100,11 +100,21 @@ class LayerNorm {
   /// dL/dgain and dL/dbias to p.grad.
   template <class XH, class D>
   void backward(Parameters<S>& p, const XH& x_hat, const RowVectorXT<S>& inv_std, D& d) const {
-    const auto g = p.value.segment(g_off_, n_);
     auto dg = p.grad.segment(g_off_, n_);
     auto db = p.grad.segment(b_off_, n_);
+    backward_columns(p, x_hat, inv_std, d, 0, d.cols(), dg.data(), db.data());
+  }
+
+  /// backward() for columns c0 .. c0+nc-1 only, adding their dL/dgain and dL/dbias to dg and db
+  /// (n entries each) instead of p.grad: column blocks can run in parallel, each with its own
+  /// partial sums, added in block order afterwards.
+  template <class XH, class D>
+  void backward_columns(const Parameters<S>& p, const XH& x_hat, const RowVectorXT<S>& inv_std, D& d, Index c0,
+                        Index nc, S* dg_out, S* db_out) const {
+    const auto g = p.value.segment(g_off_, n_);
+    Eigen::Map<VectorXT<S>> dg(dg_out, n_), db(db_out, n_);
     const S inv_n = S(1) / static_cast<S>(n_);
-    for (Index c = 0; c < d.cols(); ++c) {
+    for (Index c = c0; c < c0 + nc; ++c) {
       auto dc = d.col(c);
       const auto xh = x_hat.col(c);
       dg += dc.cwiseProduct(xh);
@@ -115,6 +125,9 @@ class LayerNorm {
       dc = inv_std(c) * (dc.array() - m1 - xh.array() * m2).matrix();
     }
   }
+
+  Index gain_offset() const { return g_off_; }
+  Index bias_offset() const { return b_off_; }
 
  private:
   // Per column j < nc: mean[j] and is[j] = 1 / sqrt(var + eps). A block keeps each

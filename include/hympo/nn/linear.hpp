@@ -11,6 +11,7 @@
 #include "hympo/core/types.hpp"
 #include "hympo/nn/gemm.hpp"
 #include "hympo/nn/parameters.hpp"
+#include "hympo/nn/thread_pool.hpp"
 
 namespace hympo::nn {
 
@@ -64,16 +65,39 @@ class Linear {
   /// non-null, writes dL/dx (in x M) into it.
   template <class X, class DY>
   void backward(Parameters<S>& p, const X& x, const DY& dy, MatrixXT<S>* dx, GemmWorkspace<S>& ws) const {
-    auto dw = weight(p.grad);
-    gemm(dw, dy, false, x, true, S(1), ws);
-    auto db = bias(p.grad);
-    for (Index c = 0; c < dy.cols(); ++c) db += dy.col(c);
-    if (dx) {
-      dx->resize(in_, dy.cols());
-      dx->setZero();
-      gemm(*dx, weight(p.value), true, dy, false, S(1), ws);
-    }
+    backward(p, x, dy, dx, nullptr, &ws);
   }
+
+  /// backward() split into tasks that depend only on the shapes: row blocks of dW and db
+  /// (row_blocks(out)), and column blocks of dx (column_block columns each). On `pool` (or in
+  /// order without one); ws holds one workspace per worker.
+  template <class X, class DY>
+  void backward(Parameters<S>& p, const X& x, const DY& dy, MatrixXT<S>* dx, ThreadPool* pool,
+                GemmWorkspace<S>* ws) const {
+    auto dw = weight(p.grad);
+    auto db = bias(p.grad);
+    const Blocks rows = row_blocks(out_);
+    const Blocks cols{dx ? dy.cols() : 0, column_block};
+    if (dx) dx->resize(in_, dy.cols());
+    const auto w = weight(p.value);
+    parallel_for(pool, rows.count() + cols.count(), [&](Index t, int worker) {
+      if (t < rows.count()) {
+        const Index r0 = rows.begin(t), nr = rows.size(t);
+        auto dwr = dw.middleRows(r0, nr);
+        gemm(dwr, dy.middleRows(r0, nr), false, x, true, S(1), ws[worker]);
+        auto dbr = db.segment(r0, nr);
+        for (Index c = 0; c < dy.cols(); ++c) dbr += dy.col(c).segment(r0, nr);
+      } else {
+        const Index c0 = cols.begin(t - rows.count()), nc = cols.size(t - rows.count());
+        auto dxc = dx->middleCols(c0, nc);
+        dxc.setZero();
+        gemm(dxc, w, true, dy.middleCols(c0, nc), false, S(1), ws[worker]);
+      }
+    });
+  }
+
+  /// Columns per task of dx in the parallel backward.
+  static constexpr Index column_block = 256;
 
  private:
   Index in_ = 0, out_ = 0, w_off_ = 0, b_off_ = 0;

@@ -24,6 +24,7 @@
 #include "hympo/nn/layer_norm.hpp"
 #include "hympo/nn/linear.hpp"
 #include "hympo/nn/parameters.hpp"
+#include "hympo/nn/thread_pool.hpp"
 
 namespace hympo::nn {
 
@@ -72,14 +73,25 @@ class Mlp {
   /// The default prologue of forward_fused_first(): nothing (fill writes each column whole).
   struct NoPrologue {
     template <class Z>
-    void operator()(Index, Index, Z&&) const {}
+    void operator()(Index, Index, Z&&, GemmWorkspace<S>&) const {}
   };
 
   /// The default epilogue of forward_fused_first(): nothing.
   struct NoEpilogue {
     template <class H>
-    void operator()(Index, Index, const H&) const {}
+    void operator()(Index, Index, const H&, GemmWorkspace<S>&) const {}
   };
+
+  /// Runs the chunks of forward passes and the blocks of backward passes on `pool` (null: on
+  /// the calling thread). The split into chunks and blocks depends only on the shapes, so the
+  /// results are the same bits with any pool or none. The pool must outlive its use here.
+  /// A copy of the network (a PolicyRunner's, an actor's) has no pool: it runs on the thread
+  /// that calls it.
+  void set_pool(ThreadPool* pool) {
+    pool_.pool = pool;
+    ws_.resize(static_cast<std::size_t>(pool ? pool->size() : 1));
+  }
+  ThreadPool* pool() const { return pool_.pool; }
 
   /// Full forward pass; returns the last layer's output (valid until the next call). Runs a
   /// chunk of columns through every layer at a time (see forward_fused_first()).
@@ -88,8 +100,8 @@ class Mlp {
     eigen_assert(!cfg_.external_first);
     hympo::detail::check_dim("Mlp::forward", "input (rows)", x.rows(), cfg_.input);
     z0_.resize(cfg_.hidden[0], x.cols());
-    auto prologue = [&](Index c0, Index nc) {
-      linear_[0].forward_into(p, x.middleCols(c0, nc), z0_.middleCols(c0, nc), ws_);
+    auto prologue = [&](Index c0, Index nc, GemmWorkspace<S>& ws) {
+      linear_[0].forward_into(p, x.middleCols(c0, nc), z0_.middleCols(c0, nc), ws);
     };
     return run(
         p, x.cols(), prologue, [](Index, auto&) {}, NoEpilogue{});
@@ -99,17 +111,20 @@ class Mlp {
   /// fill(c, column) is called for each column c < m. The batch runs through all layers a chunk
   /// of columns at a time (chunk_columns()), so each layer reads its input while the previous
   /// layer's output for those columns is still in cache; within a chunk, layer 0's columns are
-  /// normalised and activated right after they are filled. When given, epilogue(c0, nc, h) is
+  /// normalised and activated right after they are filled. When given, epilogue(c0, nc, h, ws) is
   /// called after each chunk with the last layer's output for columns c0 .. c0+nc-1 (a caller's
   /// output layer can run on it while it is in cache). All layers' outputs are kept for backward.
-  /// When given, prologue(c0, nc, z) first writes a chunk's pre-activation block z (hidden[0] x
-  /// nc) with whatever is cheaper as a product (e.g. a GEMM), and fill then adds to it.
+  /// When given, prologue(c0, nc, z, ws) first writes a chunk's pre-activation block z (hidden[0]
+  /// x nc) with whatever is cheaper as a product (e.g. a GEMM), and fill then adds to it.
+  /// With a pool (set_pool()) the chunks run in parallel: fill, prologue and epilogue must only
+  /// write their own columns; ws is the running worker's GEMM workspace.
   template <class Fill, class Epilogue = NoEpilogue, class Prologue = NoPrologue>
   const MatrixXT<S>& forward_fused_first(const Parameters<S>& p, Index m, Fill&& fill, Epilogue&& epilogue = {},
                                          Prologue&& prologue = {}) {
     z0_.resize(cfg_.hidden[0], m);
     return run(
-        p, m, [&](Index c0, Index nc) { prologue(c0, nc, z0_.middleCols(c0, nc)); }, fill, epilogue);
+        p, m, [&](Index c0, Index nc, GemmWorkspace<S>& ws) { prologue(c0, nc, z0_.middleCols(c0, nc), ws); }, fill,
+        epilogue);
   }
 
   /// Columns per chunk in forward_fused_first(): about 128 KiB of the widest layer (so a chunk's
@@ -137,7 +152,8 @@ class Mlp {
   void backward(Parameters<S>& p, const X& x, MatrixXT<S>* dx) {
     eigen_assert(!cfg_.external_first);
     const MatrixXT<S>& dz0 = backward_to_first(p);
-    linear_[0].backward(p, x, dz0, dx, ws_);
+    linear_[0].backward(p, x, dz0, dx, pool_.pool, ws_.data());
+    share_workspace_sizes();
   }
 
   /// Backward down to layer 0's pre-activation; returns dL/dz0 (width0 x M). Adds the gradients
@@ -148,20 +164,57 @@ class Mlp {
       throw Error(
           "Mlp::backward: the network is in inference mode (its forward kept no LayerNorm state); "
           "call set_training(true) before a forward that will be back-propagated");
+    const Index m = h_.back().cols();
+    const Blocks cols{m, Linear<S>::column_block};
+    auto elu_back = [&](std::size_t l) {
+      parallel_for(pool_.pool, cols.count(), [&](Index t, int) {
+        auto d = dh_[l].middleCols(cols.begin(t), cols.size(t));
+        Elu::backward(h_[l].middleCols(cols.begin(t), cols.size(t)), d);
+      });
+    };
     for (std::size_t l = linear_.size() - 1; l >= 1; --l) {
-      Elu::backward(h_[l], dh_[l]);
-      linear_[l].backward(p, h_[l - 1], dh_[l], &dh_[l - 1], ws_);
+      elu_back(l);
+      linear_[l].backward(p, h_[l - 1], dh_[l], &dh_[l - 1], pool_.pool, ws_.data());
     }
     if (cfg_.layer_norm_first) {
-      Tanh::backward(h_[0], dh_[0]);
-      norm_.backward(p, z0_, inv_std_, dh_[0]);
+      // Per column block: tanh' and LayerNorm backward, with its own partial gain and bias sums,
+      // added in block order.
+      const Index n = cfg_.hidden[0];
+      ln_partial_.resize(2 * n, cols.count());
+      parallel_for(pool_.pool, cols.count(), [&](Index t, int) {
+        const Index c0 = cols.begin(t), nc = cols.size(t);
+        auto d = dh_[0].middleCols(c0, nc);
+        Tanh::backward(h_[0].middleCols(c0, nc), d);
+        ln_partial_.col(t).setZero();
+        norm_.backward_columns(p, z0_, inv_std_, dh_[0], c0, nc, ln_partial_.col(t).data(),
+                               ln_partial_.col(t).data() + n);
+      });
+      auto dg = p.grad.segment(norm_.gain_offset(), n);
+      auto db = p.grad.segment(norm_.bias_offset(), n);
+      for (Index t = 0; t < cols.count(); ++t) {
+        dg += ln_partial_.col(t).head(n);
+        db += ln_partial_.col(t).tail(n);
+      }
     } else {
-      Elu::backward(h_[0], dh_[0]);
+      elu_back(0);
     }
+    share_workspace_sizes();
     return dh_[0];
   }
 
-  GemmWorkspace<S>& workspace() { return ws_; }
+  /// Grows every worker's workspace to the largest any of them has: called after each parallel
+  /// region (also by the owning network after its own), so a later call at the same shapes
+  /// allocates nothing on whichever worker runs a task.
+  void share_workspace_sizes() {
+    if (ws_.size() < 2) return;
+    for (std::size_t i = 1; i < ws_.size(); ++i) ws_[0].grow_to(ws_[i]);
+    for (std::size_t i = 1; i < ws_.size(); ++i) ws_[i].grow_to(ws_[0]);
+  }
+
+  /// Worker w's GEMM workspace (one per pool thread; 0 is the calling thread's).
+  GemmWorkspace<S>& workspace(int w = 0) { return ws_[static_cast<std::size_t>(w)]; }
+  /// All workers' workspaces, indexed by worker.
+  GemmWorkspace<S>* workspaces() { return ws_.data(); }
 
   /// Inference mode (false) skips what only backward needs (the first layer's normalised
   /// input); target networks and actors use it. Default: training.
@@ -174,21 +227,23 @@ class Mlp {
     z0_.resize(cfg_.hidden[0], m);
     for (std::size_t l = 0; l < h_.size(); ++l) h_[l].resize(cfg_.hidden[l], m);
     if (cfg_.layer_norm_first) inv_std_.resize(m);
-    const Index chunk = chunk_columns();
-    for (Index c0 = 0; c0 < m; c0 += chunk) {
-      const Index nc = std::min(chunk, m - c0);
-      prologue(c0, nc);
+    const Blocks chunks{m, chunk_columns()};
+    parallel_for(pool_.pool, chunks.count(), [&](Index t, int w) {
+      const Index c0 = chunks.begin(t), nc = chunks.size(t);
+      GemmWorkspace<S>& ws = ws_[static_cast<std::size_t>(w)];
+      prologue(c0, nc, ws);
       first_layer(p, c0, nc, fill);
       for (std::size_t l = 1; l < linear_.size(); ++l) {
         // W x into a zeroed block, then bias and ELU in one pass per column.
         auto y = h_[l].middleCols(c0, nc);
         y.setZero();
-        gemm(y, linear_[l].weight(p.value), false, h_[l - 1].middleCols(c0, nc), false, S(1), ws_);
+        gemm(y, linear_[l].weight(p.value), false, h_[l - 1].middleCols(c0, nc), false, S(1), ws);
         const S* b = linear_[l].bias(p.value).data();
         for (Index c = 0; c < nc; ++c) Elu::forward_bias(y.col(c).data(), b, y.rows());
       }
-      epilogue(c0, nc, std::as_const(h_.back()).middleCols(c0, nc));
-    }
+      epilogue(c0, nc, std::as_const(h_.back()).middleCols(c0, nc), ws);
+    });
+    share_workspace_sizes();
     return h_.back();
   }
 
@@ -229,7 +284,18 @@ class Mlp {
   std::vector<MatrixXT<S>> dh_;
   MatrixXT<S> z0_;
   RowVectorXT<S> inv_std_;
-  GemmWorkspace<S> ws_;
+  MatrixXT<S> ln_partial_;  // per column block of backward: LayerNorm's gain and bias sums
+  std::vector<GemmWorkspace<S>> ws_ = std::vector<GemmWorkspace<S>>(1);
+  // The pool, not carried by copies or moves (their owner attaches its own).
+  struct PoolRef {
+    ThreadPool* pool = nullptr;
+    PoolRef() = default;
+    PoolRef(const PoolRef&) {}
+    PoolRef& operator=(const PoolRef&) {
+      pool = nullptr;
+      return *this;
+    }
+  } pool_;
   bool training_ = true;
 };
 

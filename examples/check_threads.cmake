@@ -1,0 +1,25 @@
+# cmake -DEXE=<program> -DARGS="<flags>" -P check_threads.cmake
+# Runs the program with --learner-threads 1 and with --learner-threads 2 and fails unless both
+# print the same result, bit for bit (eval_return, train_return, episodes, learner_steps,
+# env_steps as printed), each reporting the thread count it was given.
+cmake_minimum_required(VERSION 3.20)
+include(${CMAKE_CURRENT_LIST_DIR}/run_last_line.cmake)
+separate_arguments(args UNIX_COMMAND "${ARGS}")
+foreach(n 1 2)
+  run_last_line(line_${n} ${EXE} ${args} --learner-threads ${n})
+  string(JSON threads_${n} ERROR_VARIABLE e GET "${line_${n}}" learner_threads)
+  if(e OR NOT threads_${n} EQUAL n)
+    message(FATAL_ERROR "--learner-threads ${n}: the result reports learner_threads = ${threads_${n}} (${e}):\n${line_${n}}")
+  endif()
+endforeach()
+foreach(key eval_return train_return episodes learner_steps env_steps)
+  string(JSON a ERROR_VARIABLE e1 GET "${line_1}" ${key})
+  string(JSON b ERROR_VARIABLE e2 GET "${line_2}" ${key})
+  if(e1 OR e2)
+    message(FATAL_ERROR "the result has no \"${key}\":\n${line_1}\n${line_2}")
+  endif()
+  if(NOT a STREQUAL b)
+    message(FATAL_ERROR "${key} differs between 1 and 2 learner threads: ${a} vs ${b}")
+  endif()
+  message(STATUS "${key}: ${a} at 1 and 2 learner threads")
+endforeach()

@@ -1,0 +1,60 @@
+/// @file threads.hpp
+/// `StepThreads`: how many threads a learner step runs on, and the pool they form. A fixed
+/// count (1: no pool, the caller's thread only) or 0, automatic: the count is chosen on the
+/// first step from its size, one thread per `flops_per_thread` operations up to the hardware's
+/// count (each parallel region costs a thread wake-up, a few microseconds, so a small step
+/// stays on one thread). The count never changes the results (nn/thread_pool.hpp).
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "hympo/core/error.hpp"
+#include "hympo/nn/thread_pool.hpp"
+
+namespace hympo::mpo {
+
+class StepThreads {
+ public:
+  static constexpr double flops_per_thread = 0.5e9;
+
+  /// The automatic count for a step of `flops` operations on `hardware` threads (0: unknown).
+  static int auto_threads(double flops, int hardware) {
+    const double n = std::floor(flops / flops_per_thread);
+    return static_cast<int>(std::clamp(n, 1.0, static_cast<double>(std::max(1, hardware))));
+  }
+
+  /// 0: automatic; else a fixed count in [1, ThreadPool::max_threads].
+  void request(int threads) {
+    if (threads < 0 || threads > nn::ThreadPool::max_threads)
+      throw ConfigError("learner_threads = " + std::to_string(threads) + " is invalid; allowed: 0 (automatic) or [1, " +
+                        std::to_string(nn::ThreadPool::max_threads) + "]");
+    requested_ = threads;
+    if (threads != 0) use(threads);
+  }
+  /// True while an automatic count waits for its first step's size.
+  bool pending() const { return requested_ == 0 && !chosen_; }
+  /// Fixes an automatic count for steps of `flops` operations.
+  void choose(double flops) {
+    const int hw = static_cast<int>(std::thread::hardware_concurrency());
+    use(auto_threads(flops, hw));
+  }
+  int size() const { return pool_ ? pool_->size() : 1; }
+  nn::ThreadPool* pool() const { return pool_.get(); }
+
+ private:
+  void use(int n) {
+    chosen_ = true;
+    if (size() == n) return;
+    pool_ = n > 1 ? std::make_unique<nn::ThreadPool>(n) : nullptr;
+  }
+  int requested_ = 1;
+  bool chosen_ = true;
+  std::unique_ptr<nn::ThreadPool> pool_;
+};
+
+}  // namespace hympo::mpo
