@@ -31,7 +31,7 @@ set(HYMPO_UNIT_TESTS
 # The tests that train or load whole agents share one executable, compiled as two unity
 # translation units of four files: each file alone paid about 10 s for the same learner and
 # networks.
-set(HYMPO_AGENT_TESTS agent loops checkpoint hostile policy meta hw learner)
+set(HYMPO_AGENT_TESTS agent loops checkpoint hostile policy meta hw learner learner_threads)
 # Unit tests build at -O1 (about a third less compile time than -O3; no unit test measures
 # speed: the benchmarks and experiment programs do, at the build type's level).
 # hympo_unit_test(<target> <prefix> <sources>...)
@@ -47,12 +47,19 @@ function(hympo_unit_test target prefix)
   endif()
   catch_discover_tests(${target} TEST_PREFIX "${prefix}: ")
 endfunction()
+if(HYMPO_SANITIZE MATCHES "thread")
+  # The ThreadSanitizer suite: the learner's thread pool, the learner step on it, and both
+  # training loops (the threaded one with an actor thread beside a 2-thread learner); the rest
+  # of the tests run under ASan+UBSan in the clang suite.
+  hympo_unit_test(test_threads threads unit/thread_pool.test.cpp unit/learner_threads.test.cpp unit/loops.test.cpp)
+  return()
+endif()
 foreach(name IN LISTS HYMPO_UNIT_TESTS)
   hympo_unit_test(test_${name} ${name} unit/${name}.test.cpp)
 endforeach()
 list(TRANSFORM HYMPO_AGENT_TESTS REPLACE "(.+)" "unit/\\1.test.cpp" OUTPUT_VARIABLE agent_test_sources)
 hympo_unit_test(test_agents agents ${agent_test_sources})
-set_target_properties(test_agents PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 4)  # two translation units
+set_target_properties(test_agents PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 5)  # two translation units
 # Learning checks are hidden Catch2 tests tagged [.slow]: one ctest, labelled "slow"
 # (`ctest -LE slow` leaves them out for a quick local run; both CI suites run them).
 add_test(NAME "agents: the [.slow] learning checks" COMMAND test_agents "[.slow]")

@@ -22,10 +22,13 @@ inline hympo::AgentConfig tiny_config(hympo::Index hidden = 16, hympo::Index bat
 }
 
 /// Run options for tests: no progress line (everything else off too unless set).
+/// Threaded runs also put the learner step on a pool of 2 threads (the actor thread, the
+/// learner's and its pool's all run at once: what the ThreadSanitizer suite checks).
 inline hympo::TrainOptions quiet(bool threaded = false) {
   hympo::TrainOptions o;
   o.progress_seconds = 0;
   o.threaded = threaded;
+  if (threaded) o.learner_threads = 2;
   return o;
 }
 

@@ -13,7 +13,6 @@
 #include <cstdlib>
 #include <functional>
 #include <string>
-#include <tuple>
 #include <vector>
 #include "tolerance.hpp"
 
@@ -308,55 +307,4 @@ TEST_CASE("The action penalty holds a bandit's mean at the bounds, and without i
   CHECK(last[0] > 3.5);
   CHECK(worst[1] < 3.0);
   CHECK(last[1] > 1.8);  // the penalty does not push the mean off the best action
-}
-
-TEST_CASE("Learner steps are bit-identical at 1, 2, 3 and 4 threads", "[learner][determinism][threads]") {
-  // Shapes with several tasks in every split: 320 replayed columns (two column blocks of the
-  // backward), 7680 sampled critic columns (30 forward chunks), layers of 64 and 96 rows (two and
-  // three row blocks of the weight gradients); a padded sequence and the action penalty's E-step.
-  using Space = HybridSpace<Continuous<2>, Categorical<3>>;
-  SpaceSpec spec = Bandit<Space>::spec();
-  spec.observation_dims = 5;
-  MpoConfig m;
-  m.target_update_period = 3;
-  m.grad_clip = 10;
-  const PolicyConfig pc{.hidden = {64, 96}};
-  const QConfig qc{.hidden = {96, 64}};
-  SequenceBatch<Space> batch;
-  mpo::fill_synthetic_batch(spec, 64, 5, 11, batch);
-  for (Index t = 2; t < 5; ++t) batch.mask(t * 64 + 7) = 0.0f;
-  auto run = [&](int threads) {
-    Learner<Space> l(spec, m, pc, qc, 5);
-    l.set_threads(threads);
-    std::vector<UpdateStats> stats;
-    for (int i = 0; i < 6; ++i) stats.push_back(l.step(batch));
-    CHECK(l.threads() == threads);
-    return std::make_tuple(stats, l.policy().params().value, l.critic().params().value, VectorX(l.duals_raw()));
-  };
-  const auto one = run(1);
-  for (int threads : {2, 3, 4}) {
-    INFO("threads = " << threads);
-    const auto other = run(threads);
-    CHECK(std::get<0>(other) == std::get<0>(one));
-    CHECK(std::get<1>(other) == std::get<1>(one));
-    CHECK(std::get<2>(other) == std::get<2>(one));
-    CHECK(std::get<3>(other) == std::get<3>(one));
-  }
-}
-
-TEST_CASE("Learner::set_threads: the automatic count and invalid counts", "[learner][threads]") {
-  using Space = HybridSpace<Continuous<1>>;
-  CHECK(Learner<Space>::auto_threads(0.086e9, 8) == 1);  // the tiny benchmark step: one thread
-  CHECK(Learner<Space>::auto_threads(5.35e9, 2) == 2);   // the small one, on two cores
-  CHECK(Learner<Space>::auto_threads(5.35e9, 64) == 10);
-  CHECK(Learner<Space>::auto_threads(1e12, 0) == 1);
-  Learner<Space> l(Bandit<Space>::spec(), MpoConfig{}, PolicyConfig{.hidden = {8}}, QConfig{.hidden = {8}}, 1);
-  CHECK(l.threads() == 1);
-  CHECK_THROWS_WITH(l.set_threads(-1), Catch::Contains("learner_threads = -1"));
-  CHECK_THROWS_AS(l.set_threads(257), ConfigError);
-  SequenceBatch<Space> b;
-  mpo::fill_synthetic_batch(Bandit<Space>::spec(), 4, 2, 1, b);
-  l.set_threads(0);
-  l.step(b);
-  CHECK(l.threads() == 1);  // a step this small stays on one thread
 }
