@@ -18,10 +18,12 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <thread>
 #include <type_traits>
 #include <utility>
 
@@ -161,7 +163,9 @@ class Agent {
     check_same_spec(c_.spec, env.spec(), "Agent::train: the environment");
     if (eval_env) check_same_spec(c_.spec, eval_env->spec(), "Agent::train: the evaluation environment");
     const TrainOptions& o = c_.options;
-    c_.learner.set_threads(o.learner_threads);
+    // Automatic in threaded mode: the actor thread keeps a core of its own.
+    const int cores = static_cast<int>(std::thread::hardware_concurrency());
+    c_.learner.set_threads(o.learner_threads, o.threaded ? std::max(1, cores - 1) : 0);
     std::optional<ProgressLine> progress;
     std::optional<CsvCurve> csv;
     if (o.progress_seconds > 0) progress.emplace(o.progress_seconds);

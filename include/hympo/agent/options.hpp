@@ -23,8 +23,8 @@ struct TrainOptions {
   std::int64_t actor_lead = 64;
   /// Threads of each learner step, the calling one included (Learner::set_threads). 0: picked
   /// from the step's size (one thread for small networks and batches, up to the hardware's
-  /// count for large ones). Results are bit-identical at any count, so a run may be resumed
-  /// with another.
+  /// count for large ones; in threaded mode one core fewer, for the actor). Results are
+  /// bit-identical at any count, so a run may be resumed with another.
   int learner_threads = 0;
   double progress_seconds = 2.0;  ///< seconds between progress lines on stderr (0: silent)
   /// The learning curve (one row per evaluation and at the end of train()); empty: none. A

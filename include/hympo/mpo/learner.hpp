@@ -94,11 +94,12 @@ class Learner {
   }
 
   /// Threads for each step's network passes, the calling thread included: 1 runs everything on
-  /// the caller (the default); 0 picks a count on the next step from its size (StepThreads).
+  /// the caller (the default); 0 picks a count on the next step from its size (StepThreads),
+  /// at most `max_auto` when that is > 0.
   /// Every count gives the same results, bit for bit: the work is split into tasks by shape
   /// alone and partial sums are added in task order.
-  void set_threads(int threads) {
-    threads_.request(threads);
+  void set_threads(int threads, int max_auto = 0) {
+    threads_.request(threads, max_auto);
     attach_pool();
   }
   /// Threads the steps run on now (before the first step with set_threads(0): 1).

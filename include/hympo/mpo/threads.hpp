@@ -28,8 +28,10 @@ class StepThreads {
     return static_cast<int>(std::clamp(n, 1.0, static_cast<double>(std::max(1, hardware))));
   }
 
-  /// 0: automatic; else a fixed count in [1, ThreadPool::max_threads].
-  void request(int threads) {
+  /// 0: automatic (at most `max_auto` threads when > 0, e.g. the cores left beside an actor
+  /// thread); else a fixed count in [1, ThreadPool::max_threads].
+  void request(int threads, int max_auto = 0) {
+    max_auto_ = max_auto;
     if (threads < 0 || threads > nn::ThreadPool::max_threads)
       throw ConfigError("learner_threads = " + std::to_string(threads) + " is invalid; allowed: 0 (automatic) or [1, " +
                         std::to_string(nn::ThreadPool::max_threads) + "]");
@@ -40,7 +42,8 @@ class StepThreads {
   bool pending() const { return requested_ == 0 && !chosen_; }
   /// Fixes an automatic count for steps of `flops` operations.
   void choose(double flops) {
-    const int hw = static_cast<int>(std::thread::hardware_concurrency());
+    int hw = static_cast<int>(std::thread::hardware_concurrency());
+    if (max_auto_ > 0) hw = std::min(std::max(hw, 1), max_auto_);
     use(auto_threads(flops, hw));
   }
   int size() const { return pool_ ? pool_->size() : 1; }
@@ -52,7 +55,7 @@ class StepThreads {
     if (size() == n) return;
     pool_ = n > 1 ? std::make_unique<nn::ThreadPool>(n) : nullptr;
   }
-  int requested_ = 1;
+  int requested_ = 1, max_auto_ = 0;
   bool chosen_ = true;
   std::unique_ptr<nn::ThreadPool> pool_;
 };

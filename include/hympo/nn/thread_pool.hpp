@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <exception>
@@ -34,6 +35,9 @@ class ThreadPool {
  public:
   /// The pool's largest size: more threads than this are refused.
   static constexpr int max_threads = 256;
+  /// How long an idle thread spins before it sleeps: a step's parallel regions follow each
+  /// other within microseconds, and waking a sleeping thread costs more than that.
+  static constexpr std::chrono::microseconds spin_time{50};
 
   /// `threads` in total, the calling thread included (1: no thread is started).
   explicit ThreadPool(int threads = 1) {
@@ -47,11 +51,9 @@ class ThreadPool {
   ThreadPool(const ThreadPool&) = delete;
   ThreadPool& operator=(const ThreadPool&) = delete;
   ~ThreadPool() {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      stop_ = true;
-      ++generation_;
-    }
+    stop_.store(true);
+    generation_.fetch_add(1);
+    { std::lock_guard<std::mutex> lock(mutex_); }
     wake_.notify_all();
     for (auto& t : workers_) t.join();
   }
@@ -75,24 +77,33 @@ class ThreadPool {
       in_task_ = false;
       return;
     }
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      call_ = [](void* ctx, Index t, int w) { (*static_cast<Fn*>(ctx))(t, w); };
-      ctx_ = const_cast<void*>(static_cast<const void*>(&f));
-      tasks_ = tasks;
-      next_.store(0, std::memory_order_relaxed);
-      busy_ = size_ - 1;
-      error_ = nullptr;
-      ++generation_;
+    // Publish the job (every worker is idle: the previous run() waited for all of them), then
+    // wake the sleeping ones. seq_cst on generation_ and sleepers_ on both sides: either this
+    // thread sees a worker's sleepers_ increment and notifies it, or that worker sees the new
+    // generation before it sleeps.
+    call_ = [](void* ctx, Index t, int w) { (*static_cast<Fn*>(ctx))(t, w); };
+    ctx_ = const_cast<void*>(static_cast<const void*>(&f));
+    tasks_ = tasks;
+    next_.store(0, std::memory_order_relaxed);
+    busy_.store(size_ - 1);
+    generation_.fetch_add(1);
+    if (sleepers_.load() > 0) {
+      { std::lock_guard<std::mutex> lock(mutex_); }
+      wake_.notify_all();
     }
-    wake_.notify_all();
     in_task_ = true;
     work(0);
     in_task_ = false;
+    // Wait for the workers: spin first, then sleep until the last one notifies.
+    if (!spin_until([this] { return busy_.load() == 0; })) {
+      std::unique_lock<std::mutex> lock(mutex_);
+      caller_sleeping_.store(true);
+      done_.wait(lock, [this] { return busy_.load() == 0; });
+      caller_sleeping_.store(false);
+    }
     std::exception_ptr error;
     {
-      std::unique_lock<std::mutex> lock(mutex_);
-      done_.wait(lock, [this] { return busy_ == 0; });
+      std::lock_guard<std::mutex> lock(mutex_);
       error = error_;
       error_ = nullptr;
     }
@@ -100,6 +111,17 @@ class ThreadPool {
   }
 
  private:
+  template <class Pred>
+  static bool spin_until(Pred&& ready) {
+    const auto until = std::chrono::steady_clock::now() + spin_time;
+    for (int i = 1;; ++i) {
+      if (ready()) return true;
+      if (i % 64 == 0 && std::chrono::steady_clock::now() > until) return false;
+#if defined(__x86_64__) || defined(__i386__)
+      __builtin_ia32_pause();
+#endif
+    }
+  }
   void work(int w) {
     for (;;) {
       const Index t = next_.fetch_add(1, std::memory_order_relaxed);
@@ -116,18 +138,20 @@ class ThreadPool {
   void loop(int w) {
     std::uint64_t seen = 0;
     for (;;) {
-      {
+      if (!spin_until([&] { return generation_.load() != seen; })) {
         std::unique_lock<std::mutex> lock(mutex_);
-        wake_.wait(lock, [&] { return generation_ != seen; });
-        seen = generation_;
-        if (stop_) return;
+        sleepers_.fetch_add(1);
+        wake_.wait(lock, [&] { return generation_.load() != seen; });
+        sleepers_.fetch_sub(1);
       }
+      seen = generation_.load();
+      if (stop_.load()) return;
       in_task_ = true;
       work(w);
       in_task_ = false;
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        if (--busy_ == 0) done_.notify_one();
+      if (busy_.fetch_sub(1) == 1 && caller_sleeping_.load()) {
+        { std::lock_guard<std::mutex> lock(mutex_); }
+        done_.notify_one();
       }
     }
   }
@@ -136,9 +160,9 @@ class ThreadPool {
   std::vector<std::thread> workers_;
   std::mutex mutex_;
   std::condition_variable wake_, done_;
-  std::uint64_t generation_ = 0;
-  bool stop_ = false;
-  int busy_ = 0;
+  std::atomic<std::uint64_t> generation_{0};
+  std::atomic<bool> stop_{false}, caller_sleeping_{false};
+  std::atomic<int> busy_{0}, sleepers_{0};
   void (*call_)(void*, Index, int) = nullptr;
   void* ctx_ = nullptr;
   Index tasks_ = 0;
