@@ -7,6 +7,8 @@
 #include <hympo/mpo/learner.hpp>
 #include <hympo/mpo/synthetic.hpp>
 
+#include <algorithm>
+#include <thread>
 #include <tuple>
 #include <vector>
 
@@ -58,9 +60,10 @@ TEST_CASE("Learner steps are bit-identical at 1, 2, 3 and 4 threads", "[learner]
 
 TEST_CASE("Learner::set_threads: the automatic count and invalid counts", "[learner][threads]") {
   using Space = HybridSpace<Continuous<1>>;
-  CHECK(Learner<Space>::auto_threads(0.086e9, 8) == 1);  // the tiny benchmark step: one thread
-  CHECK(Learner<Space>::auto_threads(5.35e9, 2) == 2);   // the small one, on two cores
-  CHECK(Learner<Space>::auto_threads(5.35e9, 64) == 10);
+  CHECK(Learner<Space>::auto_threads(1e6, 8) == 1);   // a unit test's 16-unit agent: one thread
+  CHECK(Learner<Space>::auto_threads(63e6, 2) == 2);  // the pendulum's small() preset, two cores
+  CHECK(Learner<Space>::auto_threads(63e6, 64) == 2);
+  CHECK(Learner<Space>::auto_threads(5.35e9, 64) == 64);
   CHECK(Learner<Space>::auto_threads(1e12, 0) == 1);
   Learner<Space> l(test_spec(1, 1), MpoConfig{}, PolicyConfig{.hidden = {8}}, QConfig{.hidden = {8}}, 1);
   CHECK(l.threads() == 1);
@@ -71,4 +74,26 @@ TEST_CASE("Learner::set_threads: the automatic count and invalid counts", "[lear
   l.set_threads(0);
   l.step(b);
   CHECK(l.threads() == 1);  // a step this small stays on one thread
+}
+
+TEST_CASE("StepThreads: an automatic count waits for the step's size, then follows it", "[learner][threads]") {
+  const int hw = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  mpo::StepThreads big;
+  big.request(0);
+  CHECK(big.pending());
+  CHECK(big.size() == 1);
+  big.choose(1e12);  // far more work than one thread's share
+  CHECK_FALSE(big.pending());
+  CHECK(big.size() == hw);
+  CHECK((big.pool() != nullptr) == (hw > 1));
+  mpo::StepThreads capped;
+  capped.request(0, 1);  // e.g. threaded mode on two cores: one left for the learner
+  capped.choose(1e12);
+  CHECK(capped.size() == 1);
+  mpo::StepThreads fixed;
+  fixed.request(3);
+  CHECK_FALSE(fixed.pending());
+  CHECK(fixed.size() == 3);
+  fixed.request(0);
+  CHECK(fixed.pending());
 }

@@ -1,9 +1,10 @@
 /// @file threads.hpp
 /// `StepThreads`: how many threads a learner step runs on, and the pool they form. A fixed
 /// count (1: no pool, the caller's thread only) or 0, automatic: the count is chosen on the
-/// first step from its size, one thread per `flops_per_thread` operations up to the hardware's
-/// count (each parallel region costs a thread wake-up, a few microseconds, so a small step
-/// stays on one thread). The count never changes the results (nn/thread_pool.hpp).
+/// first step from its size (the critic's forward pass over the sampled actions, the bulk of
+/// a step), one thread per `flops_per_thread` operations up to the hardware's count (a
+/// parallel region costs a hand-off, about a microsecond, so a very small step stays on one
+/// thread). The count never changes the results (nn/thread_pool.hpp).
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
@@ -20,7 +21,10 @@ namespace hympo::mpo {
 
 class StepThreads {
  public:
-  static constexpr double flops_per_thread = 0.5e9;
+  /// Measured (docs/benchmarks.md, threads): with the pool's spinning hand-off, 2 threads beat 1
+  /// from about 8 MFLOP of critic forward per step on; 25 MFLOP keeps the unit tests' 16- and
+  /// 32-unit agents on one thread and puts the pendulum's small() preset (63 MFLOP) on two.
+  static constexpr double flops_per_thread = 25e6;
 
   /// The automatic count for a step of `flops` operations on `hardware` threads (0: unknown).
   static int auto_threads(double flops, int hardware) {
@@ -36,7 +40,10 @@ class StepThreads {
       throw ConfigError("learner_threads = " + std::to_string(threads) + " is invalid; allowed: 0 (automatic) or [1, " +
                         std::to_string(nn::ThreadPool::max_threads) + "]");
     requested_ = threads;
-    if (threads != 0) use(threads);
+    if (threads != 0)
+      use(threads);
+    else
+      chosen_ = false;  // the next step's size decides
   }
   /// True while an automatic count waits for its first step's size.
   bool pending() const { return requested_ == 0 && !chosen_; }
