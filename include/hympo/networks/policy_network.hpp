@@ -104,11 +104,7 @@ class PolicyNetwork {
   void forward(const Obs& obs, HybridDistribution<Space, S>& out) {
     const MatrixXT<S>& h = torso_.forward(params_, obs);
     head_out_.resize(head_rows, obs.cols());
-    const nn::Blocks cols{obs.cols(), nn::Linear<S>::column_block};
-    nn::parallel_for(torso_.pool(), cols.count(), [&](Index t, int w) {
-      head_.forward_into(params_, h.middleCols(cols.begin(t), cols.size(t)),
-                         head_out_.middleCols(cols.begin(t), cols.size(t)), torso_.workspace(w));
-    });
+    head_.forward_into(params_, h, head_out_, torso_.pool(), torso_.workspaces());
     torso_.share_workspace_sizes();
     out.min_std = static_cast<S>(cfg_.min_std);
     out.resize(obs.cols());

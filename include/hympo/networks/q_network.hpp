@@ -79,11 +79,7 @@ class QNetwork {
     const Index m = actions.cols();
     obs_proj_.resize(h0, obs.cols());
     // W_o obs + b once per state, not once per sampled action (column blocks in parallel).
-    const nn::Blocks states{obs.cols(), nn::Linear<S>::column_block};
-    nn::parallel_for(torso_.pool(), states.count(), [&](Index t, int w) {
-      wo_.forward_into(params_, obs.middleCols(states.begin(t), states.size(t)),
-                       obs_proj_.middleCols(states.begin(t), states.size(t)), torso_.workspace(w));
-    });
+    wo_.forward_into(params_, obs, obs_proj_, torso_.pool(), torso_.workspaces());
     const Eigen::Map<const MatrixXT<S>> wd(params_.value.data() + wd_off_, h0, L);
     const Eigen::Map<const MatrixXT<S>> wc(params_.value.data() + wc_off_, h0, Dc);
     // Layer 0 built column by column (observation product + bias + one-hot columns + W_c a_c)

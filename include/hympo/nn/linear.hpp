@@ -61,6 +61,16 @@ class Linear {
     gemm(y, weight(p.value), false, x, false, S(1), ws);
   }
 
+  /// forward_into() in column blocks of column_block columns, on `pool` (or in order without
+  /// one); ws holds one workspace per worker.
+  template <class X, class Y>
+  void forward_into(const Parameters<S>& p, const X& x, Y&& y, ThreadPool* pool, GemmWorkspace<S>* ws) const {
+    const Blocks cols{x.cols(), column_block};
+    parallel_for(pool, cols.count(), [&](Index t, int w) {
+      forward_into(p, x.middleCols(cols.begin(t), cols.size(t)), y.middleCols(cols.begin(t), cols.size(t)), ws[w]);
+    });
+  }
+
   /// Given dL/dy (out x M) and the forward input x: adds dL/dW and dL/db to p.grad; when dx is
   /// non-null, writes dL/dx (in x M) into it.
   template <class X, class DY>
