@@ -245,6 +245,16 @@ if(hympo_example_tests)
            COMMAND hympo_pendulum --steps 10 --config ${data}/bad_key.json)
   set_tests_properties("example: hympo_pendulum names the unknown config key" PROPERTIES
                        PASS_REGULAR_EXPRESSION "config key \"batch_sise\" is not an AgentConfig or TrainOptions field")
+  # A dotted key ("mpo.action_samples") is the nested one: it is applied (here, validated),
+  # never silently ignored; the same field given both ways is an error.
+  add_test(NAME "example: hympo_pendulum applies a dotted config key"
+           COMMAND hympo_pendulum --steps 10 --config ${data}/dotted_key.json)
+  set_tests_properties("example: hympo_pendulum applies a dotted config key" PROPERTIES
+                       PASS_REGULAR_EXPRESSION "AgentConfig.mpo.action_samples = 0")
+  add_test(NAME "example: hympo_pendulum rejects a config key given twice"
+           COMMAND hympo_pendulum --steps 10 --config ${data}/twice_key.json)
+  set_tests_properties("example: hympo_pendulum rejects a config key given twice" PROPERTIES
+                       PASS_REGULAR_EXPRESSION "config key \"mpo.epsilon\": is given twice")
   add_test(NAME "example: hympo_pendulum rejects a fractional integer in a config file"
            COMMAND hympo_pendulum --steps 10 --config ${data}/fractional_batch.json)
   set_tests_properties("example: hympo_pendulum rejects a fractional integer in a config file" PROPERTIES

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 // AgentConfig and TrainOptions <-> JSON for the examples (nlohmann-json), both walked with
 // hympo::visit_fields, the one list of their fields. A configuration file is one object with
-// the AgentConfig fields (nested as in C++: {"mpo": {"epsilon": 0.1}, "batch_size": 64}) and
-// the run options eval_every, eval_episodes, threaded and progress_seconds. Reading is
+// the AgentConfig fields (nested as in C++: {"mpo": {"epsilon": 0.1}, "batch_size": 64}, or
+// with dotted keys: {"mpo.epsilon": 0.1}; a field given both ways is an error) and the run
+// options (TrainOptions: eval_every, eval_episodes, threaded, learner_threads ...). Reading is
 // strict: an unknown key, a value of the wrong type (a string, 1.5 for an integer field), an
 // integer out of range are errors naming the key, so a typo never silently trains with
 // defaults.
@@ -81,6 +82,41 @@ void read_value(const json& v, const std::string& key, T& out) {
     }
   }
 }
+// `in` with every dotted key ("mpo.epsilon") moved into nested objects; a key given twice (as
+// "mpo.epsilon" and as {"mpo": {"epsilon"}}) is an error naming it.
+inline json expand_dotted(const json& in, const std::string& path = "") {
+  if (!in.is_object()) return in;
+  json out = json::object();
+  for (auto it = in.begin(); it != in.end(); ++it) {
+    const auto parts = split_path(it.key());
+    json* p = &out;
+    std::string key = path;
+    for (std::size_t i = 0; i < parts.size(); ++i) {
+      key += (key.empty() ? "" : ".") + parts[i];
+      if (parts[i].empty()) bad(key, "has an empty part");
+      if (i + 1 < parts.size()) {
+        json& next = (*p)[parts[i]];
+        if (next.is_null()) next = json::object();
+        if (!next.is_object()) bad(key, "is given twice (as a value and as a group)");
+        p = &next;
+        continue;
+      }
+      json value = expand_dotted(it.value(), key);
+      json& slot = (*p)[parts[i]];
+      if (slot.is_null()) {
+        slot = std::move(value);
+      } else if (slot.is_object() && value.is_object()) {  // {"mpo.x": 1, "mpo": {"y": 2}}
+        for (auto v = value.begin(); v != value.end(); ++v) {
+          if (slot.contains(v.key())) bad(key + "." + v.key(), "is given twice");
+          slot[v.key()] = v.value();
+        }
+      } else {
+        bad(key, "is given twice");
+      }
+    }
+  }
+  return out;
+}
 // Every leaf key of `in` (objects are walked, anything else is a leaf) must be a known field.
 inline void check_keys(const json& in, const std::string& path, const std::set<std::string>& known,
                        const std::set<std::string>& groups) {
@@ -106,7 +142,9 @@ inline json to_json(const hympo::AgentConfig& c, const hympo::TrainOptions& o = 
 }
 
 /// `cfg` and `opts` with the keys of `in` applied (strict), then validated.
-inline void from_json(const json& in, hympo::AgentConfig& cfg, hympo::TrainOptions& opts) {
+inline void from_json(const json& given, hympo::AgentConfig& cfg, hympo::TrainOptions& opts) {
+  if (!given.is_object()) config_detail::bad("", "a configuration must be a JSON object");
+  const json in = config_detail::expand_dotted(given);
   std::set<std::string> known, groups;
   auto note = [&](const std::string& name, const auto&) {
     known.insert(name);
