@@ -23,7 +23,7 @@ int main(int argc, char** argv) {
         .flag("--act-or-repeat", act_or_repeat, "wrap the environment in ActOrRepeat (P(repeat) prior 0.95)");
     if (const int rc = flags.parse(argc, argv); rc >= 0) return rc;
     if (o.quick && !flags.given("--steps")) o.steps = 15000;
-    const hympo_examples::RunArgs args = hympo_examples::make_args(o, hympo::AgentConfig::small());
+    const hympo_examples::RunArgs args = hympo_examples::make_args(o, pendulum::config());
     hympo_examples::JsonFields extra;
     extra.add("mode", bins ? "discretize" : mode).add("act_or_repeat", act_or_repeat);
     if (bins) extra.add("bins", bins);

@@ -12,6 +12,17 @@
 
 namespace pendulum {
 
+/// The pendulum's configuration: AgentConfig::small() with batches of 32 sequences instead of
+/// 64. Each update costs about 0.55x the time; seeds 1-3 first evaluate >= -200 at the same
+/// 4000 / 6000 / 4000 env steps as with 64 (docs/benchmarks.md, "Time to solve the pendulum"),
+/// and the 30k-step results hold (docs/results-validation.md). `--config` keys apply on top
+/// ({"batch_size": 64} for small() itself).
+inline hympo::AgentConfig config() {
+  hympo::AgentConfig c = hympo::AgentConfig::small();
+  c.batch_size = 32;
+  return c;
+}
+
 /// The run on `env`, through ActOrRepeat when `act_or_repeat`.
 template <class Env>
 int train(Env env, bool act_or_repeat, const hympo_examples::RunArgs& args, const hympo_examples::Options& o,

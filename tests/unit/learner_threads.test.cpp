@@ -60,9 +60,10 @@ TEST_CASE("Learner steps are bit-identical at 1, 2, 3 and 4 threads", "[learner]
 
 TEST_CASE("Learner::set_threads: the automatic count and invalid counts", "[learner][threads]") {
   using Space = HybridSpace<Continuous<1>>;
-  CHECK(Learner<Space>::auto_threads(1e6, 8) == 1);   // a unit test's 16-unit agent: one thread
-  CHECK(Learner<Space>::auto_threads(63e6, 2) == 2);  // the pendulum's small() preset, two cores
-  CHECK(Learner<Space>::auto_threads(63e6, 64) == 2);
+  CHECK(Learner<Space>::auto_threads(1e6, 8) == 1);    // a unit test's 16-unit agent: one thread
+  CHECK(Learner<Space>::auto_threads(8e6, 8) == 1);    // a 32-unit agent at batch 32: one thread
+  CHECK(Learner<Space>::auto_threads(31e6, 2) == 2);   // the pendulum (small() at batch 32), two cores
+  CHECK(Learner<Space>::auto_threads(63e6, 64) == 6);  // small() at N = 20: one thread per 10 MFLOP
   CHECK(Learner<Space>::auto_threads(5.35e9, 64) == 64);
   CHECK(Learner<Space>::auto_threads(1e12, 0) == 1);
   Learner<Space> l(test_spec(1, 1), MpoConfig{}, PolicyConfig{.hidden = {8}}, QConfig{.hidden = {8}}, 1);

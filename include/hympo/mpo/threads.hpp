@@ -22,9 +22,10 @@ namespace hympo::mpo {
 class StepThreads {
  public:
   /// Measured (docs/benchmarks.md, threads): with the pool's spinning hand-off, 2 threads beat 1
-  /// from about 8 MFLOP of critic forward per step on; 25 MFLOP keeps the unit tests' 16- and
-  /// 32-unit agents on one thread and puts the pendulum's small() preset (63 MFLOP) on two.
-  static constexpr double flops_per_thread = 25e6;
+  /// from about 8 MFLOP of critic forward per step on; 10 MFLOP keeps the unit tests' 16- and
+  /// 32-unit agents (at most 8 MFLOP) on one thread and puts the pendulum (31 MFLOP: small() at
+  /// batch 32) on two of this project's two cores.
+  static constexpr double flops_per_thread = 10e6;
 
   /// The automatic count for a step of `flops` operations on `hardware` threads (0: unknown).
   static int auto_threads(double flops, int hardware) {

@@ -36,8 +36,11 @@ class ThreadPool {
   /// The pool's largest size: more threads than this are refused.
   static constexpr int max_threads = 256;
   /// How long an idle thread spins before it sleeps: a step's parallel regions follow each
-  /// other within microseconds, and waking a sleeping thread costs more than that.
-  static constexpr std::chrono::microseconds spin_time{50};
+  /// other within microseconds, and waking a sleeping thread costs more than that (a futex
+  /// wake on this project's VM: tens of microseconds). 200 us also covers the sequential parts
+  /// of a small step and the acting between two steps: the pendulum's 2-thread loop ran 5-12%
+  /// faster than with 50 us (docs/benchmarks.md, threads).
+  static constexpr std::chrono::microseconds spin_time{200};
 
   /// `threads` in total, the calling thread included (1: no thread is started).
   explicit ThreadPool(int threads = 1) {
@@ -116,7 +119,12 @@ class ThreadPool {
     const auto until = std::chrono::steady_clock::now() + spin_time;
     for (int i = 1;; ++i) {
       if (ready()) return true;
-      if (i % 64 == 0 && std::chrono::steady_clock::now() > until) return false;
+      if (i % 64 == 0) {
+        if (std::chrono::steady_clock::now() > until) return false;
+        // Give the core away if another thread waits for it (more threads than cores: the
+        // thread this one waits for may be that one); returns at once on an idle core.
+        std::this_thread::yield();
+      }
 #if defined(__x86_64__) || defined(__i386__)
       __builtin_ia32_pause();
 #endif
