@@ -163,9 +163,11 @@ class Agent {
     check_same_spec(c_.spec, env.spec(), "Agent::train: the environment");
     if (eval_env) check_same_spec(c_.spec, eval_env->spec(), "Agent::train: the evaluation environment");
     const TrainOptions& o = c_.options;
-    // Automatic in threaded mode: the actor thread keeps a core of its own.
-    const int cores = static_cast<int>(std::thread::hardware_concurrency());
-    c_.learner.set_threads(o.learner_threads, o.threaded ? std::max(1, cores - 1) : 0);
+    // Automatic: up to every core in threaded mode too. The actor thread waits on the rate
+    // limiter most of the time (an env step per update), and idle pool threads yield the core:
+    // the threaded pendulum ran 1534-1560 updates/s with 2 learner threads on 2 cores, against
+    // 1174-1292 when the actor kept a core of its own (docs/benchmarks.md, issue 20).
+    c_.learner.set_threads(o.learner_threads, 0);
     std::optional<ProgressLine> progress;
     std::optional<CsvCurve> csv;
     if (o.progress_seconds > 0) progress.emplace(o.progress_seconds);
