@@ -1,0 +1,34 @@
+# The Python module `hympo` (HYMPO_BUILD_PYTHON=ON): Debian's pybind11-dev, python3-dev and,
+# for the tests, python3-numpy. The interpreter is /usr/bin/python3 unless Python_EXECUTABLE
+# is given (e.g. a venv's python).
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 2.6 CONFIG REQUIRED)
+include(hympo_python)
+
+# HYMPO_PYTHON_SPACES: the module's action spaces (hympo_add_python_module's SPACES), empty for
+# the default registry of hympo_module.cpp (12 spaces: about 90 CPU-s and 2 GB at -O2). CI
+# builds the three shapes the tests use.
+set(HYMPO_PYTHON_SPACES "" CACHE STRING "Action spaces of the Python module, e.g. 1,2;0,3 (empty: the default set)")
+if(HYMPO_PYTHON_SPACES)
+  hympo_add_python_module(hympo_python MODULE hympo SPACES ${HYMPO_PYTHON_SPACES})
+else()
+  hympo_add_python_module(hympo_python MODULE hympo)
+endif()
+hympo_target_defaults(hympo_python NATIVE)
+
+if(HYMPO_BUILD_TESTS)
+  # The module's tests (unittest, so they also run under pytest), one ctest per file.
+  file(GLOB py_tests ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.py)
+  foreach(t IN LISTS py_tests)
+    get_filename_component(name ${t} NAME_WE)
+    add_test(NAME "python: ${name}"
+             COMMAND ${Python_EXECUTABLE} -m unittest -v ${name}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+    set_tests_properties("python: ${name}" PROPERTIES
+                         ENVIRONMENT "PYTHONPATH=$<TARGET_FILE_DIR:hympo_python>;PYTHONDONTWRITEBYTECODE=1"
+                         TIMEOUT 300)
+  endforeach()
+endif()

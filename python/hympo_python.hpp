@@ -1,0 +1,645 @@
+// SPDX-License-Identifier: Apache-2.0
+// The Python module `hympo` (pybind11), for the action spaces a module is built with:
+// define_module<Space...>(m) binds AgentConfig, TrainOptions, TrainResult, Agent and
+// PolicyRunner; hympo_module.cpp (or a user's module, CMake's hympo_add_python_module) names
+// the spaces. A Python environment is any object with gymnasium's reset/step; learning runs
+// with the GIL released, and the environment's calls take it.
+#pragma once
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <hympo/hympo.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <exception>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace hympo_python {
+
+namespace py = pybind11;
+using hympo::Scalar;
+
+/// HybridSpace<Continuous<C>, Categorical<K>...> (no continuous part when C is 0).
+template <int C, int... K>
+struct SpaceOf {
+  using type = hympo::HybridSpace<hympo::Continuous<C>, hympo::Categorical<K>...>;
+};
+template <int... K>
+struct SpaceOf<0, K...> {
+  static_assert(sizeof...(K) > 0, "a space needs a continuous or a categorical part");
+  using type = hympo::HybridSpace<hympo::Categorical<K>...>;
+};
+template <int C, int... K>
+using Space = typename SpaceOf<C, K...>::type;
+
+template <class Sp>
+std::vector<int> choices_of() {
+  return std::vector<int>(Sp::choices.begin(), Sp::choices.end());
+}
+inline std::string shape_text(int continuous, const std::vector<int>& choices) {
+  std::string s = "continuous=" + std::to_string(continuous) + ", choices=[";
+  for (std::size_t i = 0; i < choices.size(); ++i) s += (i ? ", " : "") + std::to_string(choices[i]);
+  return s + "]";
+}
+
+// ---------------------------------------------------------------------------------------
+// Configuration: attributes mirror the C++ fields (cfg.batch_size, cfg.mpo.action_samples),
+// read and written through hympo::visit_fields, the one list of the fields.
+
+template <class T>
+bool visit_one(T& c, const std::string& name, py::object* get, const py::handle* set) {
+  bool found = false;
+  hympo::visit_fields(c, [&](const std::string& n, auto& x) {
+    if (n != name) return;
+    found = true;
+    using F = std::remove_reference_t<decltype(x)>;
+    if (get) *get = py::cast(x);
+    if (set) {
+      try {
+        if constexpr (std::is_same_v<F, bool>) {
+          if (!py::isinstance<py::bool_>(*set)) throw py::cast_error();
+        } else if constexpr (std::is_integral_v<F>) {
+          if (py::isinstance<py::bool_>(*set) || !py::isinstance<py::int_>(*set)) throw py::cast_error();
+        }
+        x = set->template cast<F>();
+      } catch (const py::cast_error&) {
+        throw py::type_error("config field \"" + name + "\": cannot take " +
+                             py::str(py::repr(*set)).cast<std::string>());
+      }
+    }
+  });
+  return found;
+}
+template <class T>
+bool is_group(T& c, const std::string& prefix) {
+  bool found = false;
+  hympo::visit_fields(c, [&](const std::string& n, auto&) {
+    if (n.size() > prefix.size() && n.compare(0, prefix.size(), prefix) == 0 && n[prefix.size()] == '.') found = true;
+  });
+  return found;
+}
+template <class T>
+py::dict to_dict(T& c) {
+  py::dict d;
+  hympo::visit_fields(c, [&](const std::string& n, auto& x) { d[py::str(n)] = py::cast(x); });
+  return d;
+}
+
+/// A dotted group of a configuration (cfg.mpo, cfg.mpo.policy_optimizer): keeps its owner alive.
+template <class T>
+struct Group {
+  py::object owner;  // the Python object of the T
+  std::string prefix;
+  T& config() const { return owner.cast<T&>(); }
+};
+
+template <class T>
+py::object get_field(py::object owner, const std::string& name) {
+  T& c = owner.cast<T&>();
+  py::object out;
+  if (visit_one(c, name, &out, nullptr)) return out;
+  if (is_group(c, name)) return py::cast(Group<T>{std::move(owner), name});
+  throw py::attribute_error("no config field \"" + name + "\"");
+}
+template <class T>
+void set_field(T& c, const std::string& name, const py::handle& v) {
+  if (!visit_one(c, name, nullptr, &v)) throw py::attribute_error("no config field \"" + name + "\"");
+}
+
+template <class T>
+py::class_<T> bind_config(py::module_& m, const char* name, const char* doc) {
+  py::class_<Group<T>>(m, (std::string(name) + "Group").c_str())
+      .def("__getattr__",
+           [](const Group<T>& g, const std::string& a) { return get_field<T>(g.owner, g.prefix + "." + a); })
+      .def("__setattr__",
+           [](Group<T>& g, const std::string& a, py::handle v) { set_field(g.config(), g.prefix + "." + a, v); })
+      .def("__repr__", [](const Group<T>& g) { return "<" + g.prefix + " group of a config>"; });
+  py::class_<T> cls(m, name, doc);
+  cls.def(py::init<>())
+      .def("__getattr__", [](py::object self, const std::string& a) { return get_field<T>(std::move(self), a); })
+      .def("__setattr__", [](T& c, const std::string& a, py::handle v) { set_field(c, a, v); })
+      .def(
+          "to_dict", [](T& c) { return to_dict(c); }, "every field by its dotted name")
+      .def(
+          "validate", [](const T& c) { c.validate(); }, "raises ValueError naming the first invalid field")
+      .def("__repr__", [name](T& c) { return std::string(name) + py::str(to_dict(c)).cast<std::string>(); });
+  return cls;
+}
+
+// ---------------------------------------------------------------------------------------
+// A Python environment as a hympo environment.
+
+/// What a Python call inside training raised: kept to be re-raised unchanged after train().
+struct PyErrorSlot {
+  std::exception_ptr error;
+};
+
+inline hympo::VectorX observation_from(const py::handle& obs, hympo::Index dims, const std::string& where) {
+  py::array_t<double, py::array::c_style | py::array::forcecast> a;
+  try {
+    a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obs);
+  } catch (const py::error_already_set&) {
+  }
+  if (!a)
+    throw hympo::EnvironmentError(where +
+                                  ": the observation is not a numeric array: " + py::repr(obs).cast<std::string>());
+  if (a.size() != dims)
+    throw hympo::DimensionError(where + ": the observation has " + std::to_string(a.size()) + " entries; expected " +
+                                std::to_string(dims) + " (obs_dims)");
+  hympo::VectorX v(dims);
+  const double* p = a.data();
+  for (hympo::Index i = 0; i < dims; ++i) {
+    if (!std::isfinite(p[i]))
+      throw hympo::EnvironmentError(where + ": observation[" + std::to_string(i) + "] = " + std::to_string(p[i]) +
+                                    " is not finite");
+    v(i) = static_cast<Scalar>(p[i]);
+  }
+  return v;
+}
+
+template <class Sp>
+py::tuple action_to_python(const hympo::Action<Sp>& a) {
+  py::array_t<double> c(static_cast<py::ssize_t>(Sp::continuous_dims));
+  for (int i = 0; i < Sp::continuous_dims; ++i) c.mutable_at(i) = static_cast<double>(a.continuous(i));
+  py::array_t<std::int64_t> d(static_cast<py::ssize_t>(Sp::discrete_dims));
+  for (int i = 0; i < Sp::discrete_dims; ++i) d.mutable_at(i) = a.discrete[static_cast<std::size_t>(i)];
+  return py::make_tuple(c, d);
+}
+
+/// gymnasium's API: reset(seed=...) -> (obs, info); step(action) -> (obs, reward, terminated,
+/// truncated, info), the action as (continuous float64 array, discrete int64 array).
+/// `terminated` ends the episode with discount 0, `truncated` with discount 1. Not copyable
+/// (a copy would share the Python object): periodic evaluation needs an eval_env.
+template <class Sp>
+class PyEnv {
+ public:
+  using action_space = Sp;
+  PyEnv(py::object env, hympo::EnvSpec spec, std::shared_ptr<PyErrorSlot> slot)
+      : env_(std::move(env)), spec_(std::move(spec)), slot_(std::move(slot)) {}
+  PyEnv(const PyEnv&) = delete;
+  PyEnv& operator=(const PyEnv&) = delete;
+  PyEnv(PyEnv&&) = default;
+  ~PyEnv() {
+    py::gil_scoped_acquire gil;
+    env_ = py::object();
+  }
+
+  hympo::EnvSpec spec() const { return spec_; }
+
+  hympo::TimeStep reset(hympo::Rng& rng) {
+    const auto seed = static_cast<std::int64_t>(rng.uniform_int(std::uint64_t{1} << 31));
+    py::gil_scoped_acquire gil;
+    return guarded("reset", [&] {
+      py::object out = env_.attr("reset")(py::arg("seed") = seed);
+      py::handle obs = out;
+      if (py::isinstance<py::tuple>(out)) {
+        auto t = out.cast<py::tuple>();
+        if (t.size() != 2)
+          throw hympo::EnvironmentError(spec_.name + ": reset() must return (obs, info), got a tuple of " +
+                                        std::to_string(t.size()));
+        obs = t[0];
+      }
+      hympo::TimeStep ts;
+      ts.type = hympo::StepType::first;
+      ts.observation = observation_from(obs, spec_.observation_dims, spec_.name + ": reset()");
+      return ts;
+    });
+  }
+
+  hympo::TimeStep step(const hympo::Action<Sp>& a) {
+    py::gil_scoped_acquire gil;
+    return guarded("step", [&] {
+      py::object out = env_.attr("step")(action_to_python(a));
+      if (!py::isinstance<py::tuple>(out) || py::len(out) != 5)
+        throw hympo::EnvironmentError(spec_.name +
+                                      ": step() must return (obs, reward, terminated, truncated, info), got " +
+                                      py::repr(out).cast<std::string>());
+      auto t = out.cast<py::tuple>();
+      hympo::TimeStep ts;
+      ts.observation = observation_from(t[0], spec_.observation_dims, spec_.name + ": step()");
+      double r = 0;
+      try {
+        r = t[1].cast<double>();
+      } catch (const py::cast_error&) {
+        throw hympo::EnvironmentError(
+            spec_.name + ": step() returned a reward that is not a number: " + py::repr(t[1]).cast<std::string>());
+      }
+      if (!std::isfinite(r))
+        throw hympo::EnvironmentError(spec_.name + ": step() returned reward " + std::to_string(r));
+      const bool terminated = py::bool_(t[2]), truncated = py::bool_(t[3]);
+      ts.reward = r;
+      ts.discount = terminated ? 0.0 : 1.0;
+      ts.type = terminated || truncated ? hympo::StepType::last : hympo::StepType::mid;
+      return ts;
+    });
+  }
+
+ private:
+  // A Python exception is kept for train() to re-raise, and ends training as a C++ error.
+  template <class F>
+  hympo::TimeStep guarded(const char* call, F&& f) {
+    try {
+      return f();
+    } catch (py::error_already_set& e) {
+      const std::string what = e.what();
+      slot_->error = std::current_exception();
+      throw hympo::EnvironmentError(spec_.name + ": " + call + "() raised " + what);
+    }
+  }
+
+  py::object env_;
+  hympo::EnvSpec spec_;
+  std::shared_ptr<PyErrorSlot> slot_;
+};
+
+// ---------------------------------------------------------------------------------------
+// Callbacks: one Python callable gets a dict per event; a true result stops training.
+
+struct PyCallback {
+  py::object fn;  // None: no callback
+  std::shared_ptr<PyErrorSlot> slot;
+  template <class Make>
+  bool call(Make&& make) {
+    if (!fn || fn.is_none()) return false;
+    py::gil_scoped_acquire gil;
+    try {
+      return py::bool_(fn(make()));
+    } catch (py::error_already_set&) {
+      slot->error = std::current_exception();
+      throw hympo::Error("the training callback raised");
+    }
+  }
+  bool on_episode(const hympo::EpisodeInfo& e) {
+    return call([&] {
+      return py::dict(py::arg("event") = "episode", py::arg("episode") = e.episode, py::arg("env_steps") = e.env_steps,
+                      py::arg("length") = e.length, py::arg("episode_return") = e.episode_return);
+    });
+  }
+  bool on_eval(const hympo::EvalInfo& e) {
+    return call([&] {
+      return py::dict(py::arg("event") = "eval", py::arg("env_steps") = e.env_steps,
+                      py::arg("learner_steps") = e.learner_steps, py::arg("wall_s") = e.wall_s,
+                      py::arg("mean_return") = e.mean_return);
+    });
+  }
+};
+
+// ---------------------------------------------------------------------------------------
+// The agent behind the Python class, for one space.
+
+struct AnyAgent {
+  virtual ~AnyAgent() = default;
+  virtual hympo::TrainResult train(py::object env, py::object eval_env, std::int64_t steps,
+                                   const hympo::TrainOptions& o, py::object callback) = 0;
+  virtual double evaluate(py::object env, int episodes) = 0;
+  virtual py::tuple act(const py::object& obs) = 0;
+  virtual void save(const std::string& path) const = 0;
+  virtual void export_policy(const std::string& path) const = 0;
+  virtual const hympo::EnvSpec& spec() const = 0;
+  virtual const hympo::AgentConfig& config() const = 0;
+  virtual std::string space() const = 0;
+  virtual std::int64_t total_env_steps() const = 0;
+};
+
+/// Re-raises what Python raised inside training (unchanged), else `cpp`.
+[[noreturn]] inline void rethrow(PyErrorSlot& slot, std::exception_ptr cpp) {
+  if (slot.error) {
+    auto e = slot.error;
+    slot.error = nullptr;
+    std::rethrow_exception(e);
+  }
+  std::rethrow_exception(cpp);
+}
+
+template <class Sp>
+py::tuple act_batch(const py::object& obs_in, hympo::Index dims,
+                    const std::function<hympo::Action<Sp>(const hympo::VectorX&)>& act) {
+  auto obs = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obs_in);
+  if (!obs) throw py::type_error("act: the observation is not a numeric array");
+  const bool single = obs.ndim() == 1;
+  if (!(obs.ndim() == 1 || obs.ndim() == 2) || obs.shape(obs.ndim() - 1) != dims)
+    throw hympo::DimensionError("act: observations must have shape (" + std::to_string(dims) + ",) or (n, " +
+                                std::to_string(dims) + ")");
+  const py::ssize_t n = single ? 1 : obs.shape(0);
+  py::array_t<double> c(single ? std::vector<py::ssize_t>{Sp::continuous_dims}
+                               : std::vector<py::ssize_t>{n, Sp::continuous_dims});
+  py::array_t<std::int64_t> d(single ? std::vector<py::ssize_t>{Sp::discrete_dims}
+                                     : std::vector<py::ssize_t>{n, Sp::discrete_dims});
+  double* cp = c.mutable_data();
+  std::int64_t* dp = d.mutable_data();
+  hympo::VectorX x(dims);
+  for (py::ssize_t i = 0; i < n; ++i) {
+    for (hympo::Index j = 0; j < dims; ++j) x(j) = static_cast<Scalar>(obs.data()[i * dims + j]);
+    const auto a = act(x);
+    for (int j = 0; j < Sp::continuous_dims; ++j)
+      cp[i * Sp::continuous_dims + j] = static_cast<double>(a.continuous(j));
+    for (int j = 0; j < Sp::discrete_dims; ++j) dp[i * Sp::discrete_dims + j] = a.discrete[static_cast<std::size_t>(j)];
+  }
+  return py::make_tuple(c, d);
+}
+
+template <class Sp>
+class AgentImpl final : public AnyAgent {
+ public:
+  AgentImpl(const hympo::EnvSpec& spec, const hympo::AgentConfig& cfg, std::uint64_t seed) : agent_(spec, cfg, seed) {}
+  explicit AgentImpl(hympo::Agent<PyEnv<Sp>>&& a) : agent_(std::move(a)) {}
+
+  hympo::TrainResult train(py::object env, py::object eval_env, std::int64_t steps, const hympo::TrainOptions& o,
+                           py::object callback) override {
+    auto slot = std::make_shared<PyErrorSlot>();
+    PyEnv<Sp> e(std::move(env), agent_.spec(), slot);
+    std::optional<PyEnv<Sp>> ev;
+    hympo::TrainOptions opts = o;
+    if (!eval_env.is_none()) {
+      ev.emplace(std::move(eval_env), agent_.spec(), slot);
+    } else {
+      opts.eval_every = 0;  // no second environment: no periodic evaluation
+    }
+    agent_.set_options(opts);
+    PyCallback cb{std::move(callback), slot};
+    std::exception_ptr failed;
+    hympo::TrainResult r;
+    {
+      py::gil_scoped_release nogil;
+      try {
+        r = ev ? agent_.train(e, *ev, steps, cb) : agent_.train(e, steps, cb);
+      } catch (...) {
+        failed = std::current_exception();
+      }
+    }
+    if (failed) rethrow(*slot, failed);
+    return r;
+  }
+
+  double evaluate(py::object env, int episodes) override {
+    if (episodes < 1) throw hympo::ConfigError("evaluate: episodes = " + std::to_string(episodes) + "; allowed >= 1");
+    auto slot = std::make_shared<PyErrorSlot>();
+    PyEnv<Sp> e(std::move(env), agent_.spec(), slot);
+    std::exception_ptr failed;
+    double r = 0;
+    {
+      py::gil_scoped_release nogil;
+      try {
+        r = agent_.evaluate(e, episodes);
+      } catch (...) {
+        failed = std::current_exception();
+      }
+    }
+    if (failed) rethrow(*slot, failed);
+    return r;
+  }
+
+  py::tuple act(const py::object& obs) override {
+    return act_batch<Sp>(obs, agent_.spec().observation_dims, [&](const hympo::VectorX& x) { return agent_.act(x); });
+  }
+  void save(const std::string& path) const override { agent_.save(path); }
+  void export_policy(const std::string& path) const override { agent_.export_policy(path); }
+  const hympo::EnvSpec& spec() const override { return agent_.spec(); }
+  const hympo::AgentConfig& config() const override { return agent_.config(); }
+  std::string space() const override { return hympo::space_signature<Sp>(); }
+  std::int64_t total_env_steps() const override { return agent_.total_env_steps(); }
+
+ private:
+  hympo::Agent<PyEnv<Sp>> agent_;
+};
+
+struct AnyRunner {
+  virtual ~AnyRunner() = default;
+  virtual py::tuple act(const py::object& obs) = 0;
+  virtual std::string space() const = 0;
+};
+template <class Sp>
+class RunnerImpl final : public AnyRunner {
+ public:
+  explicit RunnerImpl(const std::string& path) : runner_(hympo::PolicyRunner<Sp>::load(path)) {}
+  py::tuple act(const py::object& obs) override {
+    return act_batch<Sp>(obs, runner_.spec().observation_dims, [&](const hympo::VectorX& x) { return runner_.act(x); });
+  }
+  std::string space() const override { return hympo::space_signature<Sp>(); }
+
+ private:
+  hympo::PolicyRunner<Sp> runner_;
+};
+
+// ---------------------------------------------------------------------------------------
+// The registry: the spaces this module was built with.
+
+struct Entry {
+  int continuous;
+  std::vector<int> choices;
+  std::string signature;
+  std::function<std::unique_ptr<AnyAgent>(const hympo::EnvSpec&, const hympo::AgentConfig&, std::uint64_t)> make;
+  std::function<std::unique_ptr<AnyAgent>(const std::string&)> load;
+  std::function<std::unique_ptr<AnyRunner>(const std::string&)> runner;
+};
+
+template <class Sp>
+Entry entry() {
+  return Entry{
+      Sp::continuous_dims,
+      choices_of<Sp>(),
+      hympo::space_signature<Sp>(),
+      [](const hympo::EnvSpec& s, const hympo::AgentConfig& c, std::uint64_t seed) -> std::unique_ptr<AnyAgent> {
+        return std::make_unique<AgentImpl<Sp>>(s, c, seed);
+      },
+      [](const std::string& path) -> std::unique_ptr<AnyAgent> {
+        return std::make_unique<AgentImpl<Sp>>(hympo::Agent<PyEnv<Sp>>::load(path));
+      },
+      [](const std::string& path) -> std::unique_ptr<AnyRunner> { return std::make_unique<RunnerImpl<Sp>>(path); }};
+}
+
+inline std::string supported_text(const std::vector<Entry>& reg) {
+  std::string s;
+  for (const auto& e : reg) s += "\n  " + shape_text(e.continuous, e.choices);
+  return s;
+}
+
+// Tries each registered space; a file of another space is skipped, any other error is raised.
+template <class R, class F>
+R load_any(const std::vector<Entry>& reg, const std::string& path, F&& f) {
+  std::string sig;
+  for (const auto& e : reg) {
+    try {
+      return f(e);
+    } catch (const hympo::CheckpointError& err) {
+      const std::string what = err.what();
+      const auto at = what.find("was written for action space \"");
+      if (at == std::string::npos) throw;
+      sig = what.substr(at + 30, what.find('"', at + 30) - at - 30);
+    }
+  }
+  throw hympo::CheckpointError(path + ": written for action space \"" + sig +
+                               "\", which this module was not built with; it has:" + supported_text(reg) +
+                               "\n(build a module with it: hympo_add_python_module in CMake, docs/python.md)");
+}
+
+struct PyRunner {
+  std::unique_ptr<AnyRunner> r;
+};
+
+class PyAgent {
+ public:
+  PyAgent(std::unique_ptr<AnyAgent> a) : a_(std::move(a)) {}
+  AnyAgent& get() { return *a_; }
+  const AnyAgent& get() const { return *a_; }
+
+ private:
+  std::unique_ptr<AnyAgent> a_;
+};
+
+template <class... Spaces>
+void define_module(py::module_& m) {
+  static const std::vector<Entry> registry{entry<Spaces>()...};
+  m.doc() = "hympo: Hybrid MPO (continuous and discrete actions) from Python";
+
+  static py::exception<hympo::EnvironmentError> env_error(m, "EnvironmentError", PyExc_RuntimeError);
+  static py::exception<hympo::CheckpointError> ckpt_error(m, "CheckpointError", PyExc_RuntimeError);
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const hympo::ConfigError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const hympo::DimensionError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const hympo::EnvironmentError& e) {
+      env_error(e.what());
+    } catch (const hympo::CheckpointError& e) {
+      ckpt_error(e.what());
+    } catch (const hympo::IoError& e) {
+      PyErr_SetString(PyExc_OSError, e.what());
+    }
+  });
+
+  bind_config<hympo::AgentConfig>(m, "AgentConfig",
+                                  "What an agent learns with (saved in checkpoints); fields as in C++")
+      .def_static("small", &hympo::AgentConfig::small, "the CPU preset for small tasks (64x64 networks)");
+  bind_config<hympo::TrainOptions>(m, "TrainOptions", "How a train() call runs (eval_every, threaded, ...)");
+
+  py::class_<hympo::TrainResult>(m, "TrainResult")
+      .def_readonly("env_steps", &hympo::TrainResult::env_steps)
+      .def_readonly("learner_steps", &hympo::TrainResult::learner_steps)
+      .def_readonly("episodes", &hympo::TrainResult::episodes)
+      .def_readonly("total_env_steps", &hympo::TrainResult::total_env_steps)
+      .def_readonly("total_episodes", &hympo::TrainResult::total_episodes)
+      .def_readonly("wall_s", &hympo::TrainResult::wall_s)
+      .def_readonly("train_return", &hympo::TrainResult::train_return)
+      .def_readonly("eval_return", &hympo::TrainResult::eval_return)
+      .def_readonly("stopped_by_callback", &hympo::TrainResult::stopped_by_callback)
+      .def_property_readonly("evals",
+                             [](const hympo::TrainResult& r) {
+                               py::list l;
+                               for (const auto& e : r.evals) l.append(py::make_tuple(e.env_steps, e.mean_return));
+                               return l;
+                             })
+      .def("__repr__", [](const hympo::TrainResult& r) {
+        std::ostringstream s;
+        s << "TrainResult(eval_return=" << r.eval_return << ", train_return=" << r.train_return
+          << ", env_steps=" << r.env_steps << ", learner_steps=" << r.learner_steps << ", episodes=" << r.episodes
+          << ", wall_s=" << r.wall_s << ")";
+        return s.str();
+      });
+
+  m.def(
+      "supported_spaces",
+      [] {
+        py::list l;
+        for (const auto& e : registry) l.append(py::make_tuple(e.continuous, e.choices));
+        return l;
+      },
+      "the (continuous, choices) shapes this module was built with");
+
+  py::class_<PyAgent>(m, "Agent", "A Hybrid MPO agent for one action space")
+      .def(py::init([](hympo::Index obs_dims, int continuous, std::vector<int> choices, std::vector<double> low,
+                       std::vector<double> high, const hympo::AgentConfig& config, std::uint64_t seed,
+                       std::string name) {
+             const Entry* found = nullptr;
+             for (const auto& e : registry)
+               if (e.continuous == continuous && e.choices == choices) found = &e;
+             if (!found)
+               throw hympo::ConfigError(
+                   "hympo.Agent: the action space " + shape_text(continuous, choices) +
+                   " is not in this module; it has:" + supported_text(registry) +
+                   "\nAdd it with hympo_add_python_module(... SPACES ...) in CMake (docs/python.md).");
+             if (low.empty() && continuous > 0) low.assign(static_cast<std::size_t>(continuous), -1.0);
+             if (high.empty() && continuous > 0) high.assign(static_cast<std::size_t>(continuous), 1.0);
+             if (static_cast<int>(low.size()) != continuous || static_cast<int>(high.size()) != continuous)
+               throw hympo::ConfigError("hympo.Agent: low and high need " + std::to_string(continuous) +
+                                        " entries (one per continuous dim), got " + std::to_string(low.size()) +
+                                        " and " + std::to_string(high.size()));
+             hympo::EnvSpec spec;
+             spec.observation_dims = obs_dims;
+             spec.name = name;
+             spec.action_low.resize(continuous);
+             spec.action_high.resize(continuous);
+             for (int i = 0; i < continuous; ++i) {
+               spec.action_low(i) = static_cast<Scalar>(low[static_cast<std::size_t>(i)]);
+               spec.action_high(i) = static_cast<Scalar>(high[static_cast<std::size_t>(i)]);
+             }
+             return PyAgent(found->make(spec, config, seed));
+           }),
+           py::arg("obs_dims"), py::arg("continuous") = 0, py::arg("choices") = std::vector<int>{},
+           py::arg("low") = std::vector<double>{}, py::arg("high") = std::vector<double>{},
+           py::arg("config") = hympo::AgentConfig::small(), py::arg("seed") = 1, py::arg("name") = "environment")
+      .def(
+          "train",
+          [](PyAgent& a, py::object env, std::int64_t steps, py::object eval_env, py::object callback,
+             std::int64_t eval_every, int eval_episodes, double progress_seconds, bool threaded, int learner_threads,
+             std::string csv_path) {
+            hympo::TrainOptions o;
+            o.eval_every = eval_every;
+            o.eval_episodes = eval_episodes;
+            o.progress_seconds = progress_seconds;
+            o.threaded = threaded;
+            o.learner_threads = learner_threads;
+            o.csv_path = std::move(csv_path);
+            return a.get().train(std::move(env), std::move(eval_env), steps, o, std::move(callback));
+          },
+          py::arg("env"), py::arg("steps"), py::arg("eval_env") = py::none(), py::arg("callback") = py::none(),
+          py::arg("eval_every") = 1000, py::arg("eval_episodes") = 10, py::arg("progress_seconds") = 2.0,
+          py::arg("threaded") = false, py::arg("learner_threads") = 0, py::arg("csv_path") = "",
+          "trains for `steps` env steps; periodic evaluation on eval_env (none without it); callback(dict) -> "
+          "True stops")
+      .def(
+          "evaluate",
+          [](PyAgent& a, py::object env, int episodes) { return a.get().evaluate(std::move(env), episodes); },
+          py::arg("env"), py::arg("episodes") = 50, "mean return of the policy mode over `episodes` episodes")
+      .def(
+          "act", [](PyAgent& a, const py::object& obs) { return a.get().act(obs); }, py::arg("obs"),
+          "the policy mode: (continuous, discrete) arrays, for one observation or a batch (n, obs_dims)")
+      .def(
+          "save", [](const PyAgent& a, const std::string& p) { a.get().save(p); }, py::arg("path"))
+      .def(
+          "export_policy", [](const PyAgent& a, const std::string& p) { a.get().export_policy(p); }, py::arg("path"))
+      .def_static(
+          "load",
+          [](const std::string& path) {
+            return PyAgent(
+                load_any<std::unique_ptr<AnyAgent>>(registry, path, [&](const Entry& e) { return e.load(path); }));
+          },
+          py::arg("path"))
+      .def_property_readonly("space", [](const PyAgent& a) { return a.get().space(); })
+      .def_property_readonly("obs_dims", [](const PyAgent& a) { return a.get().spec().observation_dims; })
+      .def_property_readonly("total_env_steps", [](const PyAgent& a) { return a.get().total_env_steps(); })
+      .def_property_readonly("config", [](const PyAgent& a) { return a.get().config(); });
+
+  py::class_<PyRunner>(m, "PolicyRunner", "An exported policy, for inference without training code")
+      .def(py::init([](const std::string& path) {
+             return PyRunner{
+                 load_any<std::unique_ptr<AnyRunner>>(registry, path, [&](const Entry& e) { return e.runner(path); })};
+           }),
+           py::arg("path"))
+      .def(
+          "act", [](PyRunner& r, const py::object& obs) { return r.r->act(obs); }, py::arg("obs"))
+      .def_property_readonly("space", [](const PyRunner& r) { return r.r->space(); });
+}
+
+}  // namespace hympo_python
