@@ -22,13 +22,17 @@ hympo_target_defaults(hympo_python NATIVE)
 if(HYMPO_BUILD_TESTS)
   # The module's tests (unittest, so they also run under pytest), one ctest per file.
   file(GLOB py_tests ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.py)
+  set(py_env "PYTHONPATH=$<TARGET_FILE_DIR:hympo_python>;PYTHONDONTWRITEBYTECODE=1")
+  if(TARGET hympo_pendulum)  # test_native_envs compares a run with the C++ program's, bit for bit
+    list(APPEND py_env "HYMPO_PENDULUM=$<TARGET_FILE:hympo_pendulum>")
+  endif()
   foreach(t IN LISTS py_tests)
     get_filename_component(name ${t} NAME_WE)
     add_test(NAME "python: ${name}"
              COMMAND ${Python_EXECUTABLE} -m unittest -v ${name}
              WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/tests)
     set_tests_properties("python: ${name}" PROPERTIES
-                         ENVIRONMENT "PYTHONPATH=$<TARGET_FILE_DIR:hympo_python>;PYTHONDONTWRITEBYTECODE=1"
+                         ENVIRONMENT "${py_env}"
                          TIMEOUT 300)
   endforeach()
 endif()

@@ -4,6 +4,8 @@
 // hympo_add_python_module(NAME ... SPACES ...), see docs/python.md.
 #include "hympo_python.hpp"
 
+#include "../examples/pendulum/pendulum.hpp"
+
 #ifndef HYMPO_PYTHON_SPACES
 // continuous 1-4 alone; 1-2 continuous with one 2- or 3-way choice (gears, grippers, modes);
 // one 2-, 3- or 5-way choice alone; 2 continuous with two 2-way choices.
@@ -18,4 +20,11 @@
 PYBIND11_MODULE(HYMPO_PYTHON_MODULE, m) {
   using namespace hympo_python;
   define_module<HYMPO_PYTHON_SPACES>(m);
+  // hympo's C++ environments, for comparisons with other libraries and for runs that match the
+  // C++ programs bit for bit (their spaces must be in the module to train on them).
+  py::module_ envs = m.def_submodule("envs", "hympo's C++ environments with gymnasium's API");
+  bind_native<pendulum::PendulumGears>(envs, "PendulumGears",
+                                       "hympo_pendulum's hybrid pendulum: a command in [-1, 1] and a torque range "
+                                       "(0: +-0.5 N m, 1: +-2 N m); 200 steps");
+  bind_native<pendulum::PendulumContinuous>(envs, "Pendulum", "gym's Pendulum-v1: a torque in [-2, 2] N m; 200 steps");
 }

@@ -175,6 +175,21 @@ py::tuple action_to_python(const hympo::Action<Sp>& a) {
   return py::make_tuple(c, d);
 }
 
+/// A C++ environment behind a Python object (hympo.envs.*): given to Agent.train or evaluate,
+/// it is stepped in C++ directly (no GIL, no conversion), so a run gives the C++ program's bits.
+template <class Sp>
+struct NativeHooks {
+  std::function<hympo::EnvSpec()> spec;
+  std::function<hympo::TimeStep(hympo::Rng&)> reset;
+  std::function<hympo::TimeStep(const hympo::Action<Sp>&)> step;
+};
+/// The C++ environment types bound for space Sp: each probe fills the hooks when the object is one.
+template <class Sp>
+std::vector<std::function<bool(py::handle, NativeHooks<Sp>&)>>& native_probes() {
+  static std::vector<std::function<bool(py::handle, NativeHooks<Sp>&)>> probes;
+  return probes;
+}
+
 /// gymnasium's API: reset(seed=...) -> (obs, info); step(action) -> (obs, reward, terminated,
 /// truncated, info), the action as (continuous float64 array, discrete int64 array).
 /// `terminated` ends the episode with discount 0, `truncated` with discount 1. Not copyable
@@ -184,7 +199,13 @@ class PyEnv {
  public:
   using action_space = Sp;
   PyEnv(py::object env, hympo::EnvSpec spec, std::shared_ptr<PyErrorSlot> slot)
-      : env_(std::move(env)), spec_(std::move(spec)), slot_(std::move(slot)) {}
+      : env_(std::move(env)), spec_(std::move(spec)), slot_(std::move(slot)) {
+    for (const auto& probe : native_probes<Sp>())
+      if (probe(env_, native_)) {
+        native = true;
+        break;
+      }
+  }
   PyEnv(const PyEnv&) = delete;
   PyEnv& operator=(const PyEnv&) = delete;
   PyEnv(PyEnv&&) = default;
@@ -193,9 +214,10 @@ class PyEnv {
     env_ = py::object();
   }
 
-  hympo::EnvSpec spec() const { return spec_; }
+  hympo::EnvSpec spec() const { return native ? native_.spec() : spec_; }
 
   hympo::TimeStep reset(hympo::Rng& rng) {
+    if (native) return native_.reset(rng);
     const auto seed = static_cast<std::int64_t>(rng.uniform_int(std::uint64_t{1} << 31));
     py::gil_scoped_acquire gil;
     return guarded("reset", [&] {
@@ -216,6 +238,7 @@ class PyEnv {
   }
 
   hympo::TimeStep step(const hympo::Action<Sp>& a) {
+    if (native) return native_.step(a);
     py::gil_scoped_acquire gil;
     return guarded("step", [&] {
       py::object out = env_.attr("step")(action_to_python(a));
@@ -259,7 +282,85 @@ class PyEnv {
   py::object env_;
   hympo::EnvSpec spec_;
   std::shared_ptr<PyErrorSlot> slot_;
+  NativeHooks<Sp> native_;
+
+ public:
+  bool native = false;  ///< a C++ environment (hympo.envs.*), stepped directly
 };
+
+template <class Sp>
+hympo::Action<Sp> action_from_python(const py::handle& action) {
+  hympo::Action<Sp> a;
+  if (!py::isinstance<py::tuple>(action) || py::len(action) != 2)
+    throw py::type_error("step: the action must be the tuple (continuous array, discrete array)");
+  auto t = py::reinterpret_borrow<py::tuple>(action);
+  auto c = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(t[0]);
+  auto d = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(t[1]);
+  if (!c || c.size() != Sp::continuous_dims || !d || d.size() != Sp::discrete_dims)
+    throw hympo::DimensionError("step: the action needs " + std::to_string(Sp::continuous_dims) + " continuous and " +
+                                std::to_string(Sp::discrete_dims) + " discrete entries");
+  for (int i = 0; i < Sp::continuous_dims; ++i) a.continuous(i) = static_cast<Scalar>(c.data()[i]);
+  for (int i = 0; i < Sp::discrete_dims; ++i) {
+    const auto k = d.data()[i];
+    if (k < 0 || k >= Sp::choices[static_cast<std::size_t>(i)])
+      throw hympo::DimensionError("step: discrete[" + std::to_string(i) + "] = " + std::to_string(k) +
+                                  " is outside [0, " + std::to_string(Sp::choices[static_cast<std::size_t>(i)]) + ")");
+    a.discrete[static_cast<std::size_t>(i)] = static_cast<int>(k);
+  }
+  return a;
+}
+
+inline py::array_t<double> to_numpy(const hympo::VectorX& v) {
+  py::array_t<double> a(static_cast<py::ssize_t>(v.size()));
+  for (hympo::Index i = 0; i < v.size(); ++i) a.mutable_at(i) = static_cast<double>(v(i));
+  return a;
+}
+
+/// A C++ environment with its own random stream (seeded by reset(seed=...)).
+template <class Env>
+struct Native {
+  Env env{};
+  hympo::Rng rng{0};
+};
+
+/// Binds C++ environment Env as Python class `name` in `m`, with gymnasium's API, and lets
+/// Agent.train / evaluate step it in C++.
+template <class Env>
+void bind_native(py::module_& m, const char* name, const char* doc) {
+  using Sp = typename Env::action_space;
+  py::class_<Native<Env>>(m, name, doc)
+      .def(py::init<>())
+      .def(
+          "reset",
+          [](Native<Env>& n, std::optional<std::uint64_t> seed) {
+            if (seed) n.rng = hympo::Rng(*seed);
+            const hympo::TimeStep ts = n.env.reset(n.rng);
+            return py::make_tuple(to_numpy(ts.observation), py::dict());
+          },
+          py::arg("seed") = py::none())
+      .def(
+          "step",
+          [](Native<Env>& n, const py::object& action) {
+            const hympo::TimeStep ts = n.env.step(action_from_python<Sp>(action));
+            const bool end = ts.last(), terminated = end && ts.discount == 0.0;
+            return py::make_tuple(to_numpy(ts.observation), ts.reward, terminated, end && !terminated, py::dict());
+          },
+          py::arg("action"))
+      .def_property_readonly("name", [](const Native<Env>& n) { return n.env.spec().name; })
+      .def_property_readonly("obs_dims", [](const Native<Env>& n) { return n.env.spec().observation_dims; })
+      .def_property_readonly("continuous", [](const Native<Env>&) { return Sp::continuous_dims; })
+      .def_property_readonly("choices", [](const Native<Env>&) { return choices_of<Sp>(); })
+      .def_property_readonly("low", [](const Native<Env>& n) { return to_numpy(n.env.spec().action_low); })
+      .def_property_readonly("high", [](const Native<Env>& n) { return to_numpy(n.env.spec().action_high); });
+  native_probes<Sp>().push_back([](py::handle h, NativeHooks<Sp>& k) {
+    if (!py::isinstance<Native<Env>>(h)) return false;
+    Native<Env>* n = h.cast<Native<Env>*>();  // kept alive by the PyEnv's reference
+    k.spec = [n] { return hympo::EnvSpec(n->env.spec()); };
+    k.reset = [n](hympo::Rng& r) { return n->env.reset(r); };
+    k.step = [n](const hympo::Action<Sp>& a) { return n->env.step(a); };
+    return true;
+  });
+}
 
 // ---------------------------------------------------------------------------------------
 // Callbacks: one Python callable gets a dict per event; a true result stops training.
@@ -440,6 +541,7 @@ struct Entry {
   std::function<std::unique_ptr<AnyAgent>(const hympo::EnvSpec&, const hympo::AgentConfig&, std::uint64_t)> make;
   std::function<std::unique_ptr<AnyAgent>(const std::string&)> load;
   std::function<std::unique_ptr<AnyRunner>(const std::string&)> runner;
+  std::function<bool(py::handle, hympo::EnvSpec&)> native_spec;  ///< a C++ environment of this space?
 };
 
 template <class Sp>
@@ -454,7 +556,16 @@ Entry entry() {
       [](const std::string& path) -> std::unique_ptr<AnyAgent> {
         return std::make_unique<AgentImpl<Sp>>(hympo::Agent<PyEnv<Sp>>::load(path));
       },
-      [](const std::string& path) -> std::unique_ptr<AnyRunner> { return std::make_unique<RunnerImpl<Sp>>(path); }};
+      [](const std::string& path) -> std::unique_ptr<AnyRunner> { return std::make_unique<RunnerImpl<Sp>>(path); },
+      [](py::handle h, hympo::EnvSpec& spec) {
+        NativeHooks<Sp> k;
+        for (const auto& probe : native_probes<Sp>())
+          if (probe(h, k)) {
+            spec = k.spec();
+            return true;
+          }
+        return false;
+      }};
 }
 
 inline std::string supported_text(const std::vector<Entry>& reg) {
@@ -589,6 +700,19 @@ void define_module(py::module_& m) {
            py::arg("obs_dims"), py::arg("continuous") = 0, py::arg("choices") = std::vector<int>{},
            py::arg("low") = std::vector<double>{}, py::arg("high") = std::vector<double>{},
            py::arg("config") = hympo::AgentConfig::small(), py::arg("seed") = 1, py::arg("name") = "environment")
+      .def_static(
+          "for_env",
+          [](py::object env, const hympo::AgentConfig& config, std::uint64_t seed) {
+            hympo::EnvSpec spec;
+            for (const auto& e : registry)
+              if (e.native_spec(env, spec)) return PyAgent(e.make(spec, config, seed));
+            throw py::type_error(
+                "Agent.for_env: " + py::repr(env).cast<std::string>() +
+                " is not a C++ environment of this module's spaces (hympo.envs.*); for a Python environment give "
+                "hympo.Agent(obs_dims=..., continuous=..., choices=..., low=..., high=...)");
+          },
+          py::arg("env"), py::arg("config") = hympo::AgentConfig::small(), py::arg("seed") = 1,
+          "an agent for a C++ environment (hympo.envs.*): its observation size, action space and bounds")
       .def(
           "train",
           [](PyAgent& a, py::object env, std::int64_t steps, py::object eval_env, py::object callback,

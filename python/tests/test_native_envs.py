@@ -1,0 +1,70 @@
+# SPDX-License-Identifier: Apache-2.0
+"""hympo's C++ environments from Python: gymnasium's API for other libraries, and a training
+run on them that gives the C++ program's result bit for bit."""
+import json
+import os
+import subprocess
+import unittest
+
+import numpy as np
+
+import hympo
+
+
+class NativeEnvTest(unittest.TestCase):
+    def test_gymnasium_api_and_reproducible_resets(self):
+        env = hympo.envs.PendulumGears()
+        self.assertEqual((env.obs_dims, env.continuous, env.choices), (3, 1, [2]))
+        np.testing.assert_array_equal(env.low, [-1.0])
+        obs, info = env.reset(seed=4)
+        self.assertEqual(obs.shape, (3,))
+        self.assertEqual(info, {})
+        again, _ = hympo.envs.PendulumGears().reset(seed=4)
+        np.testing.assert_array_equal(obs, again)
+        # cos, sin of the angle: a unit vector.
+        self.assertAlmostEqual(float(obs[0] ** 2 + obs[1] ** 2), 1.0, places=6)
+        steps = 0
+        while True:
+            obs, r, terminated, truncated, _ = env.step((np.array([0.3]), np.array([1])))
+            steps += 1
+            self.assertLessEqual(r, 0.0)  # the pendulum's reward is a cost
+            self.assertFalse(terminated)
+            if truncated:
+                break
+        self.assertEqual(steps, 200)  # gym's time limit: truncated, never terminated
+
+    def test_bad_actions_are_named(self):
+        env = hympo.envs.PendulumGears()
+        env.reset(seed=0)
+        with self.assertRaisesRegex(ValueError, r"discrete\[0\] = 2 is outside \[0, 2\)"):
+            env.step((np.array([0.0]), np.array([2])))
+        with self.assertRaisesRegex(ValueError, "needs 1 continuous and 1 discrete"):
+            env.step((np.array([0.0, 1.0]), np.array([0])))
+        with self.assertRaisesRegex(TypeError, "tuple"):
+            env.step(np.array([0.0, 1.0]))
+
+    def test_for_env_refuses_a_python_object(self):
+        with self.assertRaisesRegex(TypeError, r"not a C\+\+ environment"):
+            hympo.Agent.for_env(object())
+
+    def test_a_run_on_the_cpp_pendulum_matches_hympo_pendulum(self):
+        exe = os.environ.get("HYMPO_PENDULUM")
+        if not exe:
+            self.skipTest("HYMPO_PENDULUM (the hympo_pendulum program) is not given")
+        out = subprocess.run([exe, "--seed", "3", "--steps", "2000", "--eval-every", "1000",
+                              "--periodic-eval-episodes", "1", "--eval-episodes", "2"],
+                             check=True, capture_output=True, text=True).stdout
+        want = json.loads(out.strip().splitlines()[-1])
+        cfg = hympo.AgentConfig.small()
+        cfg.batch_size = 32  # hympo_pendulum's preset (examples/pendulum/train.hpp)
+        env, eval_env = hympo.envs.PendulumGears(), hympo.envs.PendulumGears()
+        agent = hympo.Agent.for_env(env, config=cfg, seed=3)
+        r = agent.train(env, steps=2000, eval_env=eval_env, eval_every=1000, eval_episodes=1, progress_seconds=0)
+        got = agent.evaluate(eval_env, episodes=2)
+        self.assertEqual(got, want["eval_return"])  # bit for bit
+        self.assertEqual(r.train_return, want["train_return"])
+        self.assertEqual((r.episodes, r.learner_steps), (want["episodes"], want["learner_steps"]))
+
+
+if __name__ == "__main__":
+    unittest.main()
