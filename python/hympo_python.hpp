@@ -175,6 +175,179 @@ py::tuple action_to_python(const hympo::Action<Sp>& a) {
   return py::make_tuple(c, d);
 }
 
+/// How an environment's declared action_space (gymnasium's, read duck-typed) lays out hympo's
+/// action: Box (the continuous dims), Discrete (one choice), MultiDiscrete, a Tuple or Dict of
+/// Boxes and Discretes (hympo's discrete dims and continuous dims taken in the layout's order),
+/// or the parameterised Tuple(Discrete(K), Tuple(Box, ...)): the choice and every choice's
+/// parameters. Without an action_space (or an unrecognised one): (continuous, discrete).
+struct ActionLayout {
+  enum class Kind { pair, box, discrete, multi_discrete, tuple, dict, parameterised };
+  struct Slot {
+    bool discrete = false;
+    int index = 0;                   // discrete dim, or first continuous dim
+    int size = 1;                    // continuous dims of a Box
+    std::int64_t start = 0;          // a Discrete's start
+    std::vector<py::ssize_t> shape;  // a Box's shape
+    std::string key;                 // Dict key
+  };
+  Kind kind = Kind::pair;
+  std::vector<Slot> slots;  // tuple / dict: one per element; parameterised: the Discrete, then the Boxes
+  std::string text;         // the layout, for messages
+
+  static bool has(const py::handle& h, const char* a) { return py::hasattr(h, a); }
+  static bool is_discrete(const py::handle& h) { return has(h, "n") && !has(h, "spaces"); }
+  static bool is_box(const py::handle& h) { return has(h, "shape") && has(h, "low") && has(h, "high") && !has(h, "n"); }
+  static std::int64_t box_size(const py::handle& h, std::vector<py::ssize_t>& shape) {
+    std::int64_t n = 1;
+    for (auto d : py::reinterpret_borrow<py::tuple>(py::tuple(h.attr("shape")))) {
+      shape.push_back(d.cast<py::ssize_t>());
+      n *= d.cast<std::int64_t>();
+    }
+    return n;
+  }
+
+  /// The layout of env.action_space, checked against the agent's space (continuous dims, choices).
+  static ActionLayout of(const py::handle& env, int continuous, const std::vector<int>& choices) {
+    ActionLayout l;
+    if (!has(env, "action_space")) return l;
+    const py::object sp = env.attr("action_space");
+    int nc = 0, nd = 0;
+    std::vector<int> ks;
+    std::ostringstream t;
+    auto add = [&](const py::handle& h, const std::string& key) -> bool {
+      Slot s;
+      s.key = key;
+      if (is_discrete(h)) {
+        s.discrete = true;
+        s.index = nd++;
+        ks.push_back(h.attr("n").cast<int>());
+        if (has(h, "start")) s.start = h.attr("start").cast<std::int64_t>();
+        t << "Discrete(" << ks.back() << ")";
+      } else if (is_box(h)) {
+        s.index = nc;
+        s.size = static_cast<int>(box_size(h, s.shape));
+        nc += s.size;
+        t << "Box(" << s.size << ")";
+      } else {
+        return false;
+      }
+      l.slots.push_back(std::move(s));
+      return true;
+    };
+    if (is_box(sp)) {
+      l.kind = Kind::box;
+      add(sp, "");
+    } else if (is_discrete(sp)) {
+      l.kind = Kind::discrete;
+      add(sp, "");
+    } else if (has(sp, "nvec")) {
+      l.kind = Kind::multi_discrete;
+      t << "MultiDiscrete(";
+      for (auto k : py::array_t<std::int64_t, py::array::forcecast>::ensure(sp.attr("nvec"))) {
+        Slot s;
+        s.discrete = true;
+        s.index = nd++;
+        ks.push_back(k.cast<int>());
+        l.slots.push_back(s);
+        t << (nd > 1 ? "," : "") << ks.back();
+      }
+      t << ")";
+    } else if (has(sp, "spaces")) {
+      const py::object parts = sp.attr("spaces");
+      if (py::isinstance<py::dict>(parts) || has(parts, "items")) {
+        l.kind = Kind::dict;
+        t << "Dict(";
+        bool first = true;
+        for (auto kv : parts.attr("items")()) {
+          auto p = py::reinterpret_borrow<py::tuple>(kv);
+          t << (first ? "" : ", ") << py::str(p[0]).cast<std::string>() << ": ";
+          first = false;
+          if (!add(p[1], py::str(p[0]).cast<std::string>())) return l.unknown(sp);
+        }
+        t << ")";
+      } else {
+        const auto elems = py::list(parts);
+        // Tuple(Discrete(K), Tuple(Box, ...)): the parameterised layout.
+        if (elems.size() == 2 && is_discrete(elems[0]) && has(elems[1], "spaces")) {
+          l.kind = Kind::parameterised;
+          t << "Tuple(";
+          add(elems[0], "");
+          t << ", Tuple(";
+          bool first = true;
+          for (auto b : py::list(elems[1].attr("spaces"))) {
+            t << (first ? "" : ", ");
+            first = false;
+            if (!is_box(b) || !add(b, "")) return l.unknown(sp);
+          }
+          t << "))";
+        } else {
+          l.kind = Kind::tuple;
+          t << "Tuple(";
+          for (std::size_t i = 0; i < elems.size(); ++i) {
+            t << (i ? ", " : "");
+            if (!add(elems[i], "")) return l.unknown(sp);
+          }
+          t << ")";
+        }
+      }
+    } else {
+      return l;  // not a space we know: the (continuous, discrete) pair
+    }
+    l.text = t.str();
+    if (nc != continuous || ks != choices)
+      throw hympo::DimensionError("the environment's action_space " + l.text + " needs an agent with " +
+                                  shape_text(nc, ks) + "; this agent has " + shape_text(continuous, choices));
+    return l;
+  }
+  ActionLayout& unknown(const py::handle& sp) {
+    throw hympo::DimensionError("the environment's action_space " + py::repr(sp).cast<std::string>() +
+                                " is not a layout hympo maps (Box, Discrete, MultiDiscrete, a Tuple or Dict of "
+                                "Boxes and Discretes, or Tuple(Discrete(K), Tuple(Box, ...)))");
+  }
+
+  template <class Sp>
+  py::object make(const hympo::Action<Sp>& a) const {
+    auto box = [&](const Slot& s) {
+      py::array_t<double> v(s.shape.empty() ? std::vector<py::ssize_t>{s.size} : s.shape);
+      double* p = v.mutable_data();
+      for (int i = 0; i < s.size; ++i) p[i] = static_cast<double>(a.continuous(s.index + i));
+      return py::object(std::move(v));
+    };
+    auto one = [&](const Slot& s) -> py::object {
+      if (s.discrete) return py::int_(a.discrete[static_cast<std::size_t>(s.index)] + s.start);
+      return box(s);
+    };
+    switch (kind) {
+      case Kind::pair:
+        return action_to_python(a);
+      case Kind::box:
+      case Kind::discrete:
+        return one(slots[0]);
+      case Kind::multi_discrete: {
+        py::array_t<std::int64_t> v(static_cast<py::ssize_t>(slots.size()));
+        for (std::size_t i = 0; i < slots.size(); ++i) v.mutable_at(static_cast<py::ssize_t>(i)) = a.discrete[i];
+        return py::object(std::move(v));
+      }
+      case Kind::tuple: {
+        py::tuple t(slots.size());
+        for (std::size_t i = 0; i < slots.size(); ++i) t[i] = one(slots[i]);
+        return py::object(std::move(t));
+      }
+      case Kind::dict: {
+        py::dict d;
+        for (const auto& s : slots) d[py::str(s.key)] = one(s);
+        return py::object(std::move(d));
+      }
+      case Kind::parameterised: {
+        py::tuple params(slots.size() - 1);
+        for (std::size_t i = 1; i < slots.size(); ++i) params[i - 1] = box(slots[i]);
+        return py::make_tuple(one(slots[0]), params);
+      }
+    }
+    return py::none();
+  }
+};
+
 /// A C++ environment behind a Python object (hympo.envs.*): given to Agent.train or evaluate,
 /// it is stepped in C++ directly (no GIL, no conversion), so a run gives the C++ program's bits.
 template <class Sp>
@@ -191,7 +364,8 @@ std::vector<std::function<bool(py::handle, NativeHooks<Sp>&)>>& native_probes() 
 }
 
 /// gymnasium's API: reset(seed=...) -> (obs, info); step(action) -> (obs, reward, terminated,
-/// truncated, info), the action as (continuous float64 array, discrete int64 array).
+/// truncated, info), the action as (continuous float64 array, discrete int64 array), or in the
+/// layout of the environment's declared action_space (ActionLayout).
 /// `terminated` ends the episode with discount 0, `truncated` with discount 1. Not copyable
 /// (a copy would share the Python object): periodic evaluation needs an eval_env.
 template <class Sp>
@@ -205,6 +379,7 @@ class PyEnv {
         native = true;
         break;
       }
+    if (!native) layout_ = ActionLayout::of(env_, Sp::continuous_dims, choices_of<Sp>());
   }
   PyEnv(const PyEnv&) = delete;
   PyEnv& operator=(const PyEnv&) = delete;
@@ -241,7 +416,7 @@ class PyEnv {
     if (native) return native_.step(a);
     py::gil_scoped_acquire gil;
     return guarded("step", [&] {
-      py::object out = env_.attr("step")(action_to_python(a));
+      py::object out = env_.attr("step")(layout_.make(a));
       if (!py::isinstance<py::tuple>(out) || py::len(out) != 5)
         throw hympo::EnvironmentError(spec_.name +
                                       ": step() must return (obs, reward, terminated, truncated, info), got " +
@@ -283,6 +458,7 @@ class PyEnv {
   hympo::EnvSpec spec_;
   std::shared_ptr<PyErrorSlot> slot_;
   NativeHooks<Sp> native_;
+  ActionLayout layout_;
 
  public:
   bool native = false;  ///< a C++ environment (hympo.envs.*), stepped directly
