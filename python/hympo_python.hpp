@@ -561,6 +561,18 @@ struct PyCallback {
                       py::arg("length") = e.length, py::arg("episode_return") = e.episode_return);
     });
   }
+  /// Every 256 loop turns: Python's pending signals (Ctrl-C raises KeyboardInterrupt here, also
+  /// when the environment is a C++ one and no Python code runs while training).
+  std::int64_t turns = 0;
+  bool on_status(const hympo::RunStatus&) {
+    if (++turns % 256 != 0) return false;
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) {
+      slot->error = std::make_exception_ptr(py::error_already_set());
+      throw hympo::Error("training interrupted by a signal");
+    }
+    return false;
+  }
   bool on_eval(const hympo::EvalInfo& e) {
     return call([&] {
       return py::dict(py::arg("event") = "eval", py::arg("env_steps") = e.env_steps,

@@ -66,5 +66,22 @@ class NativeEnvTest(unittest.TestCase):
         self.assertEqual((r.episodes, r.learner_steps), (want["episodes"], want["learner_steps"]))
 
 
+class InterruptTest(unittest.TestCase):
+    def test_ctrl_c_stops_training_on_a_cpp_environment(self):
+        import _thread
+        import threading
+        import time
+
+        env = hympo.envs.PendulumGears()
+        agent = hympo.Agent.for_env(env, seed=1)
+        threading.Timer(0.5, _thread.interrupt_main).start()  # SIGINT's effect, from another thread
+        t = time.perf_counter()
+        with self.assertRaises(KeyboardInterrupt):
+            agent.train(env, steps=10_000_000, progress_seconds=0)
+        self.assertLess(time.perf_counter() - t, 30.0)
+        r = agent.train(env, steps=100, progress_seconds=0)  # still usable
+        self.assertEqual(r.env_steps, 100)
+
+
 if __name__ == "__main__":
     unittest.main()
