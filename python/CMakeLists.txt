@@ -23,8 +23,10 @@ if(HYMPO_BUILD_TESTS)
   # The module's tests (unittest, so they also run under pytest), one ctest per file.
   file(GLOB py_tests ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.py)
   set(py_env "PYTHONPATH=$<TARGET_FILE_DIR:hympo_python>;PYTHONDONTWRITEBYTECODE=1")
-  if(TARGET hympo_pendulum)  # test_native_envs compares a run with the C++ program's, bit for bit
-    list(APPEND py_env "HYMPO_PENDULUM=$<TARGET_FILE:hympo_pendulum>")
+  # test_native_envs compares a run with the C++ program's, bit for bit (examples/ is configured
+  # after this directory, so its target is not known here: its path is).
+  if(HYMPO_BUILD_EXAMPLES)
+    list(APPEND py_env "HYMPO_PENDULUM=${PROJECT_BINARY_DIR}/examples/hympo_pendulum")
   endif()
   foreach(t IN LISTS py_tests)
     get_filename_component(name ${t} NAME_WE)
