@@ -262,7 +262,7 @@ struct ActionLayout {
           auto p = py::reinterpret_borrow<py::tuple>(kv);
           t << (first ? "" : ", ") << py::str(p[0]).cast<std::string>() << ": ";
           first = false;
-          if (!add(p[1], py::str(p[0]).cast<std::string>())) return l.unknown(sp);
+          if (!add(p[1], py::str(p[0]).cast<std::string>())) unknown(sp);
         }
         t << ")";
       } else {
@@ -277,7 +277,7 @@ struct ActionLayout {
           for (auto b : py::list(elems[1].attr("spaces"))) {
             t << (first ? "" : ", ");
             first = false;
-            if (!is_box(b) || !add(b, "")) return l.unknown(sp);
+            if (!is_box(b) || !add(b, "")) unknown(sp);
           }
           t << "))";
         } else {
@@ -285,7 +285,7 @@ struct ActionLayout {
           t << "Tuple(";
           for (std::size_t i = 0; i < elems.size(); ++i) {
             t << (i ? ", " : "");
-            if (!add(elems[i], "")) return l.unknown(sp);
+            if (!add(elems[i], "")) unknown(sp);
           }
           t << ")";
         }
@@ -299,7 +299,7 @@ struct ActionLayout {
                                   shape_text(nc, ks) + "; this agent has " + shape_text(continuous, choices));
     return l;
   }
-  ActionLayout& unknown(const py::handle& sp) {
+  [[noreturn]] static void unknown(const py::handle& sp) {
     throw hympo::DimensionError("the environment's action_space " + py::repr(sp).cast<std::string>() +
                                 " is not a layout hympo maps (Box, Discrete, MultiDiscrete, a Tuple or Dict of "
                                 "Boxes and Discretes, or Tuple(Discrete(K), Tuple(Box, ...)))");

@@ -20,6 +20,34 @@ import hympo  # noqa: E402
 from pendulum_env import PendulumGears  # noqa: E402
 
 
+def apply_config(cfg, d, prefix=""):
+    """Sets every key of d (nested objects or dotted keys) on cfg; unknown keys raise."""
+    for key, value in d.items():
+        name = prefix + key
+        if isinstance(value, dict):
+            apply_config(cfg, value, name + ".")
+            continue
+        *groups, field = name.split(".")
+        target = cfg
+        for g in groups:
+            target = getattr(target, g)
+        setattr(target, field, value)
+
+
+def evaluate_policy(path, seed, episodes):
+    """Mean return of an exported policy over `episodes` episodes (seeds seed*1000 + i)."""
+    runner = hympo.PolicyRunner(path)
+    env, total = PendulumGears(), 0.0
+    for i in range(episodes):
+        obs, _ = env.reset(seed=seed * 1000 + i)
+        while True:
+            obs, r, term, trunc, _ = env.step(runner.act(obs))
+            total += r
+            if term or trunc:
+                break
+    return {"example": "python-pendulum", "policy": path, "eval_return": total / episodes, "eval_episodes": episodes}
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--seed", type=int, default=1)
@@ -27,12 +55,20 @@ def main():
     p.add_argument("--eval-episodes", type=int, default=50)
     p.add_argument("--eval-every", type=int, default=1000)
     p.add_argument("--quick", action="store_true", help="15000 steps, 20 evaluation episodes")
-    p.add_argument("--out", default="", help="directory for curve.csv")
+    p.add_argument("--out", default="", help="directory for curve.csv and policy.hympo")
+    p.add_argument("--config", default="", help="JSON file of AgentConfig fields (nested or dotted keys)")
+    p.add_argument("--evaluate", default="", help="evaluate this policy file (export_policy's) and stop")
     a = p.parse_args()
     if a.quick:
         a.steps, a.eval_episodes = 15000, 20
+    if a.evaluate:
+        print(json.dumps(evaluate_policy(a.evaluate, a.seed, a.eval_episodes)))
+        return
     cfg = hympo.AgentConfig.small()
     cfg.batch_size = 32
+    if a.config:
+        with open(a.config) as f:
+            apply_config(cfg, json.load(f))
     agent = hympo.Agent(obs_dims=3, continuous=1, choices=[2], low=[-1.0], high=[1.0], config=cfg, seed=a.seed,
                         name="pendulum-gears (Python)")
     csv = ""
@@ -44,6 +80,8 @@ def main():
                     eval_episodes=10, csv_path=csv)
     first_steps = next((s for s, ret in r.evals if ret >= -200), None)
     eval_return = agent.evaluate(PendulumGears(), episodes=a.eval_episodes)
+    if a.out:
+        agent.export_policy(os.path.join(a.out, "policy.hympo"))
     wall = time.perf_counter() - t0
     # hympo's cost per step around a Python environment: acting (the C++ policy) plus the
     # calls into Python, against the environment's own step time.
