@@ -198,10 +198,21 @@ inline Vec7 solve_ik(const Eigen::Vector3d& p, double yaw, int iterations = 200)
 /// through the wrist sensor joint; commands are ramped over a control period as the flange's
 /// are, and cut at the same reach box; the arm's base stands so that the ready posture puts the
 /// hand at `home` in the world.
+///
+/// The arm's joint servos are stiff: a command into an obstacle is answered at the joints'
+/// torque limits within a physics step. The compliance that the Sawyer gets from its
+/// series-elastic joints is here a compliant wrist (as an RCC device gives): with
+/// `stiffness` > 0 the sensor joint is a spring-damper between the last link and the tool, and
+/// the tool's weight (with `payload`, what it carries through other joints) is compensated, so
+/// the spring is at rest in free motion. Pushing into an obstacle at speed v then raises the
+/// force by about stiffness * v per second, as with the flange's impedance controller; the
+/// sensor reads the spring's force.
 class ArmHand {
  public:
   robot::Vec3 reach_lo{-0.15, -0.15, 0.02}, reach_hi{0.15, 0.15, 0.35};
   Eigen::Vector3d home{0.0, 0.0, 0.18};
+  double stiffness = 0, damping = 0;  ///< the wrist's spring (N/m, N s/m); 0: welded
+  double payload = 0;                 ///< kg carried by the tool through other joints
 
   void build(dWorldID w, robot::Vec3 p, double yaw, dBodyID tool) {
     ArmParams ap;
@@ -212,11 +223,20 @@ class ArmHand {
     tool_ = tool;
     sensor_.attach(w, arm_.body(dof - 1), tool);
     ramp_.reset();
+    dMass tm;
+    dBodyGetMass(tool, &tm);
+    dVector3 g;
+    dWorldGetGravity(w, g);
+    for (int i = 0; i < 3; ++i) weight_[static_cast<std::size_t>(i)] = (tm.mass + payload) * g[i];
   }
   void command(robot::Vec3 v, double yaw_rate) { ramp_.command(v, yaw_rate, position(), reach_lo, reach_hi); }
   void apply(int k, int n, double h) {
     const robot::Vec3 v = ramp_.velocity(k, n);
     arm_.control(Eigen::Vector3d(v.x, v.y, v.z), ramp_.yaw_rate(k, n), h);
+    if (stiffness > 0) {
+      sensor_.soften(h, stiffness, damping);
+      dBodyAddForce(tool_, -weight_[0], -weight_[1], -weight_[2]);
+    }
   }
   robot::Vec3 force() const { return sensor_.force(); }
   robot::Vec3 torque() const { return sensor_.torque(); }
@@ -250,6 +270,7 @@ class ArmHand {
  private:
   OdeArm arm_;
   dBodyID tool_ = nullptr;
+  std::array<double, 3> weight_{};
   robot::WristSensor sensor_;
   robot::CommandRamp ramp_;
 };

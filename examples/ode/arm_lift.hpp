@@ -217,6 +217,9 @@ class ArmLift {
     scene_.ignore_pair(left_body_, right_body_);
     scene_.watch(cube_, {left_body_, right_body_});
     if (p_.arm) {
+      arm_.stiffness = p_.stiffness;
+      arm_.damping = p_.damping;
+      arm_.payload = 2 * finger_mass;
       arm_.build(w, hand, hand_yaw, palm_);
       return;
     }

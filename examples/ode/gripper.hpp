@@ -161,6 +161,14 @@ class WristSensor {
     tare_ = {feedback_.f2[0], feedback_.f2[1], feedback_.f2[2]};
     tare_t_ = {feedback_.t2[0], feedback_.t2[1], feedback_.t2[2]};
   }
+  /// Makes the joint a spring-damper for a physics step of h: stiffness k (N/m) and damping d
+  /// (N s/m) on the translation. ODE applies one ERP and CFM to all six rows, so the rotation
+  /// gets k N m/rad and d N m s/rad. The spring is implicit, so stable at any k and h (ODE's
+  /// user guide, "How do I make a spring": ERP = h k / (h k + d), CFM = 1 / (h k + d)).
+  void soften(double h, double k, double d) {
+    dJointSetFixedParam(joint_, dParamERP, h * k / (h * k + d));
+    dJointSetFixedParam(joint_, dParamCFM, 1.0 / (h * k + d));
+  }
 
  private:
   dJointID joint_ = nullptr;

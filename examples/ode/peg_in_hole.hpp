@@ -162,6 +162,8 @@ class PegInHole {
     if (p_.arm) {
       arm_.reach_lo = {-0.10, -0.10, 0.0};
       arm_.reach_hi = {0.10, 0.10, 0.25};
+      arm_.stiffness = p_.stiffness;
+      arm_.damping = p_.damping;
       arm_.build(w, {tip.x, tip.y, tip.z + p_.peg_length}, 0.0, peg_);
       return;
     }

@@ -67,6 +67,9 @@ TEST_CASE("PegInHole on the Sawyer arm: an aligned peg inserts, a blocked one tr
     INFO("ended after " << k << " steps");
     CHECK(ts.type == hympo::StepType::last);
     CHECK(ts.discount == 0.0);
+    // The wrist's spring: 15 N at 1000 N/m is 15 mm of the command's travel, 30 fine-mode steps
+    // after the peg lands (the welded wrist tripped after 10).
+    CHECK(k > 30);
   }
 }
 
@@ -166,24 +169,29 @@ TEST_CASE("PegInHole: the arm is compliant - pushing into the hole's wall raises
   // The tip 5 mm deep on the axis; the fine mode pushes +x into the wall 1 mm away. After the
   // gap closes the set-point keeps moving at v = 0.01 m/s, so the wall force rises at about
   // stiffness * v = 10 N/s (the damping term adds a constant damping * v = 0.35 N).
-  Params p = fine();
-  PegInHole env(p);
-  env.reset_to({0.0, 0.0, p.block_top - 0.005});
+  // The same on the Sawyer arm, whose compliance is its wrist's spring (sawyer::ArmHand).
   hympo::Action<PegInHole::action_space> push;
   push.continuous << 1.0f, 0.0f, 0.0f;
-  std::vector<double> fx;
-  for (int k = 0; k < 24; ++k) {
-    const hympo::TimeStep ts = env.step(push);
-    REQUIRE(ts.type == hympo::StepType::mid);
-    fx.push_back(env.wrist_force().x);
+  for (const bool on_arm : {false, true}) {
+    Params p = fine();
+    p.arm = on_arm;
+    PegInHole env(p);
+    env.reset_to({0.0, 0.0, p.block_top - 0.005});
+    std::vector<double> fx;
+    for (int k = 0; k < 24; ++k) {
+      const hympo::TimeStep ts = env.step(push);
+      REQUIRE(ts.type == hympo::StepType::mid);
+      fx.push_back(env.wrist_force().x);
+    }
+    const double slope = (fx[23] - fx[13]) / (10 * PegInHole::dt);
+    INFO((on_arm ? "arm" : "flange") << ": Fx after 1, 14, 24 steps: " << fx[0] << ", " << fx[13] << ", " << fx[23]
+                                     << " N; slope " << slope << " N/s");
+    CHECK(std::abs(fx[0]) < 0.5);  // still crossing the 1 mm gap (up to 0.5 mm per step)
+    CHECK_THAT(slope, tol::near(p.stiffness * p.max_speed, 0.15));
+    // At the wall, not through it (ODE's contact surface layer lets bodies overlap by 0.5 mm).
+    CHECK(env.lateral_offset() > p.clearance);
+    CHECK(env.lateral_offset() < p.clearance + 0.0008);
   }
-  const double slope = (fx[23] - fx[13]) / (10 * PegInHole::dt);
-  INFO("Fx after 1, 14, 24 steps: " << fx[0] << ", " << fx[13] << ", " << fx[23] << " N; slope " << slope << " N/s");
-  CHECK(std::abs(fx[0]) < 0.5);  // still crossing the 1 mm gap (up to 0.5 mm per step)
-  CHECK_THAT(slope, tol::near(p.stiffness * p.max_speed, 0.15));
-  // At the wall, not through it (ODE's contact surface layer lets bodies overlap by 0.5 mm).
-  CHECK(env.lateral_offset() > p.clearance);
-  CHECK(env.lateral_offset() < p.clearance + 0.0008);
 
   // The stiff velocity motor answers the same push with more than the 15 N limit at once.
   Params stiff = fine();
