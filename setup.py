@@ -9,8 +9,12 @@ libeigen3-dev, python3-setuptools):
 One translation unit: about 90 CPU-s and 2 GB of memory to compile (docs/python.md).
 Environment knobs: HYMPO_PYTHON_SPACES="1,2;0,3" builds those action spaces instead of the
 default set (as CMake's option of that name), HYMPO_OPT="-O1" the optimisation level, and
-HYMPO_NATIVE=0 a portable build (CI's packaging test uses all three to keep it short)."""
+HYMPO_NATIVE=0 a portable build (CI's packaging test uses all three to keep it short).
+hympo.envs gets the lander when pkg-config finds Box2D (libbox2d-dev) and peg-in-hole when it
+finds ODE (libode-dev); HYMPO_PYTHON_ENVS=0 leaves both out."""
 import os
+import shutil
+import subprocess
 import sysconfig
 
 from setuptools import Extension, setup
@@ -32,13 +36,44 @@ if spaces:  # "1,2;0,3" -> Space<1, 2>, Space<0, 3>
 if sysconfig.get_platform().startswith("linux-x86_64") and os.environ.get("HYMPO_NATIVE", "1") == "1":
     flags.append("-march=native")  # as hympo's C++ programs; HYMPO_NATIVE=0 for a portable build
 
+sources = [os.path.join("python", "hympo_module.cpp")]
+libraries, library_dirs = [], []
+
+
+def pkg_config(package):
+    """The compile and link flags of a pkg-config package, or None when it is not installed."""
+    if not shutil.which("pkg-config") or subprocess.run(["pkg-config", "--exists", package]).returncode != 0:
+        return None
+    out = subprocess.run(["pkg-config", "--cflags", "--libs", package], check=True, capture_output=True, text=True)
+    return out.stdout.split()
+
+
+if os.environ.get("HYMPO_PYTHON_ENVS", "1") != "0":
+    for package, macro, extra in (("box2d", "HYMPO_PYTHON_BOX2D", []),
+                                  ("ode", "HYMPO_PYTHON_ODE", [os.path.join("examples", "ode", "arm_hand.cpp")])):
+        found = pkg_config(package)
+        if found is None:
+            continue
+        macros.append((macro, None))
+        sources += extra
+        for f in found:
+            if f.startswith("-I"):
+                includes.append(f[2:])
+            elif f.startswith("-L"):
+                library_dirs.append(f[2:])
+            elif f.startswith("-l"):
+                libraries.append(f[2:])
+            elif f.startswith("-D"):
+                name, _, value = f[2:].partition("=")
+                macros.append((name, value or None))
+
 setup(
     name="hympo",
     version="0.1.0",
     description="Hybrid MPO (continuous and discrete actions) from Python",
     license="Apache-2.0",
-    ext_modules=[Extension("hympo", [os.path.join("python", "hympo_module.cpp")], include_dirs=includes,
-                           define_macros=macros, extra_compile_args=flags, language="c++")],
+    ext_modules=[Extension("hympo", sources, include_dirs=includes, define_macros=macros, libraries=libraries,
+                           library_dirs=library_dirs, extra_compile_args=flags, language="c++")],
     python_requires=">=3.9",
     install_requires=["numpy"],
     zip_safe=False,

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The packaging test: `pip install --no-build-isolation .` of the source tree SRC into a fresh
 # venv (system site packages for numpy), offline (--no-index), then the installed module
-# imports, trains a few steps on its C++ pendulum and reports its spaces. Built with one
-# action space at -O1 (setup.py's HYMPO_PYTHON_SPACES / HYMPO_OPT) to keep CI short; the
+# imports, trains a few steps on its C++ pendulum, reports its spaces and has the task
+# environments (the lander, peg-in-hole) that pkg-config found the engines of. Built with one
+# action space at -O0 (setup.py's HYMPO_PYTHON_SPACES / HYMPO_OPT) to keep CI short; the
 # default registry's build is the same code with more spaces.
 # SPDX-License-Identifier: Apache-2.0
 set -euo pipefail
@@ -11,7 +12,7 @@ work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 # pip builds in a copy, so the test never writes into the source tree.
 cp -r "$src/setup.py" "$src/include" "$src/python" "$src/LICENSE" "$work/"
-mkdir -p "$work/examples" && cp -r "$src/examples/pendulum" "$work/examples/"
+mkdir -p "$work/examples" && cp -r "$src/examples/pendulum" "$src/examples/box2d" "$src/examples/ode" "$work/examples/"
 /usr/bin/python3 -m venv --system-site-packages "$work/venv"
 HYMPO_PYTHON_SPACES="1,2" HYMPO_OPT="-O0" HYMPO_NATIVE=0 \
   "$work/venv/bin/pip" install --no-build-isolation --no-index --disable-pip-version-check -q "$work"
@@ -20,6 +21,11 @@ cd "$work/venv"
 import hympo
 print("installed at", hympo.__file__)
 assert hympo.supported_spaces() == [(1, [2])], hympo.supported_spaces()
+# The task environments come with the engines pkg-config finds (scripts/test installs both).
+obs, _ = hympo.envs.PegInHole().reset(seed=1)
+assert obs.shape == (12,), obs.shape
+obs, _ = hympo.envs.LunarLander().reset(seed=1)
+assert obs.shape == (8,), obs.shape
 env = hympo.envs.PendulumGears()
 cfg = hympo.AgentConfig.small()
 cfg.batch_size = 16

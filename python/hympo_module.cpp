@@ -5,13 +5,35 @@
 #include "hympo_python.hpp"
 
 #include "../examples/pendulum/pendulum.hpp"
+#ifdef HYMPO_PYTHON_BOX2D
+#include "../examples/box2d/lunar_lander.hpp"
+#endif
+#ifdef HYMPO_PYTHON_ODE
+#include "../examples/ode/peg_in_hole.hpp"
+
+namespace {
+// The paper's peg-in-hole with its coarse (0.07 m/s) and fine (0.01 m/s) modes, as
+// hympo_peg_in_hole's hybrid variant: on the Cartesian flange, or on the Sawyer arm.
+template <bool Arm>
+struct PegInHoleModes : hympo::ModeSelect<peg_in_hole::PegInHole, 2> {
+  static peg_in_hole::Params params() {
+    peg_in_hole::Params p;
+    p.arm = Arm;
+    return p;
+  }
+  PegInHoleModes() : ModeSelect(peg_in_hole::PegInHole{params()}, {1.0, 1.0 / 7.0}) {}
+};
+}  // namespace
+#endif
 
 #ifndef HYMPO_PYTHON_SPACES
 // continuous 1-4 alone; 1-2 continuous with one 2- or 3-way choice (gears, grippers, modes);
-// one 2-, 3- or 5-way choice alone; 2 continuous with two 2-way choices.
+// one 2-, 3- or 5-way choice alone; 2 continuous with two 2-way choices; and the spaces of the
+// C++ environments below: 1 continuous with a 4-way choice (the lander), 3 continuous with a
+// 2-way choice (peg-in-hole's modes).
 #define HYMPO_PYTHON_SPACES                                                                                \
   Space<1>, Space<2>, Space<3>, Space<4>, Space<1, 2>, Space<1, 3>, Space<2, 2>, Space<2, 3>, Space<0, 2>, \
-      Space<0, 3>, Space<0, 5>, Space<2, 2, 2>
+      Space<0, 3>, Space<0, 5>, Space<2, 2, 2>, Space<1, 4>, Space<3, 2>
 #endif
 #ifndef HYMPO_PYTHON_MODULE
 #define HYMPO_PYTHON_MODULE hympo
@@ -27,4 +49,18 @@ PYBIND11_MODULE(HYMPO_PYTHON_MODULE, m) {
                                        "hympo_pendulum's hybrid pendulum: a command in [-1, 1] and a torque range "
                                        "(0: +-0.5 N m, 1: +-2 N m); 200 steps");
   bind_native<pendulum::PendulumContinuous>(envs, "Pendulum", "gym's Pendulum-v1: a torque in [-2, 2] N m; 200 steps");
+#ifdef HYMPO_PYTHON_BOX2D
+  bind_native<control::LunarLander>(envs, "LunarLander",
+                                    "gym's LunarLander geometry and reward on Box2D, natively hybrid: an engine "
+                                    "(0 none, 1 main, 2 left, 3 right) and its throttle in [0, 1]; 1000 steps");
+#endif
+#ifdef HYMPO_PYTHON_ODE
+  bind_native<PegInHoleModes<false>>(
+      envs, "PegInHole",
+      "the paper's peg-in-hole on ODE (the Cartesian flange, 1000 N/m): a hand "
+      "velocity in [-1, 1]^3 and a mode (0 coarse 0.07 m/s, 1 fine 0.01 m/s); 600 steps");
+  bind_native<PegInHoleModes<true>>(envs, "PegInHoleSawyer",
+                                    "PegInHole on the articulated Sawyer arm (its 7 joint angles and rates added to "
+                                    "the observation); 600 steps");
+#endif
 }

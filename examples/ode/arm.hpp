@@ -15,7 +15,7 @@
 //    command plus a proportional pull to that target, so that gravity and joint friction do
 //    not make the hand drift (the robot's controller closes the same loop).
 // Joint angles are read from the hinges and unwrapped across +-pi (joints 1 and 6 range
-// beyond it).
+// beyond it). The tasks hold the arm through sawyer::ArmHand (arm_hand.hpp, arm_hand.cpp).
 #pragma once
 
 #include <array>
@@ -193,86 +193,5 @@ inline Vec7 solve_ik(const Eigen::Vector3d& p, double yaw, int iterations = 200)
   }
   return q;
 }
-
-/// The arm as the tasks' hand (robot::Flange's interface): the tool is fixed to the last link
-/// through the wrist sensor joint; commands are ramped over a control period as the flange's
-/// are, and cut at the same reach box; the arm's base stands so that the ready posture puts the
-/// hand at `home` in the world.
-///
-/// The arm's joint servos are stiff: a command into an obstacle is answered at the joints'
-/// torque limits within a physics step. The compliance that the Sawyer gets from its
-/// series-elastic joints is here a compliant wrist (as an RCC device gives): with
-/// `stiffness` > 0 the sensor joint is a spring-damper between the last link and the tool, and
-/// the tool's weight (with `payload`, what it carries through other joints) is compensated, so
-/// the spring is at rest in free motion. Pushing into an obstacle at speed v then raises the
-/// force by about stiffness * v per second, as with the flange's impedance controller; the
-/// sensor reads the spring's force.
-class ArmHand {
- public:
-  robot::Vec3 reach_lo{-0.15, -0.15, 0.02}, reach_hi{0.15, 0.15, 0.35};
-  Eigen::Vector3d home{0.0, 0.0, 0.18};
-  double stiffness = 0, damping = 0;  ///< the wrist's spring (N/m, N s/m); 0: welded
-  double payload = 0;                 ///< kg carried by the tool through other joints
-
-  void build(dWorldID w, robot::Vec3 p, double yaw, dBodyID tool) {
-    ArmParams ap;
-    ap.base = home - forward(ready_posture()).hand.translation();
-    arm_ = OdeArm(ap);
-    const Vec7 q = solve_ik(Eigen::Vector3d(p.x, p.y, p.z) - ap.base, yaw);
-    arm_.build(w, q);
-    tool_ = tool;
-    sensor_.attach(w, arm_.body(dof - 1), tool);
-    ramp_.reset();
-    dMass tm;
-    dBodyGetMass(tool, &tm);
-    dVector3 g;
-    dWorldGetGravity(w, g);
-    for (int i = 0; i < 3; ++i) weight_[static_cast<std::size_t>(i)] = (tm.mass + payload) * g[i];
-  }
-  void command(robot::Vec3 v, double yaw_rate) { ramp_.command(v, yaw_rate, position(), reach_lo, reach_hi); }
-  void apply(int k, int n, double h) {
-    const robot::Vec3 v = ramp_.velocity(k, n);
-    arm_.control(Eigen::Vector3d(v.x, v.y, v.z), ramp_.yaw_rate(k, n), h);
-    if (stiffness > 0) {
-      sensor_.soften(h, stiffness, damping);
-      dBodyAddForce(tool_, -weight_[0], -weight_[1], -weight_[2]);
-    }
-  }
-  robot::Vec3 force() const { return sensor_.force(); }
-  robot::Vec3 torque() const { return sensor_.torque(); }
-  void tare() { sensor_.tare(); }
-  robot::Vec3 position() const {
-    const Eigen::Vector3d p = arm_.hand_pose().translation();
-    return {p.x(), p.y(), p.z()};
-  }
-  robot::Vec3 velocity() const {
-    const Eigen::Vector3d v = arm_.hand_velocity();
-    return {v.x(), v.y(), v.z()};
-  }
-  /// The tool's heading (as the flange reports its own).
-  double yaw() const {
-    const dReal* r = dBodyGetRotation(tool_);
-    return std::atan2(r[4], r[0]);
-  }
-  dBodyID body() const { return arm_.body(dof - 1); }
-  const OdeArm& arm() const { return arm_; }
-  /// The paper's arm observations into o[at, at + 14): the joint angles, then their rates over
-  /// the speed limits.
-  template <class V>
-  void write_joints(V& o, int at) const {
-    const Vec7 q = arm_.q(), qd = arm_.qdot();
-    for (int i = 0; i < dof; ++i) {
-      o(at + i) = static_cast<float>(q(i));
-      o(at + dof + i) = static_cast<float>(qd(i) / joints[static_cast<std::size_t>(i)].velocity);
-    }
-  }
-
- private:
-  OdeArm arm_;
-  dBodyID tool_ = nullptr;
-  std::array<double, 3> weight_{};
-  robot::WristSensor sensor_;
-  robot::CommandRamp ramp_;
-};
 
 }  // namespace sawyer

@@ -29,7 +29,7 @@
 #include <numbers>
 #include <string>
 
-#include "arm.hpp"
+#include "arm_hand.hpp"
 #include "gripper.hpp"
 
 namespace arm_lift {
@@ -46,7 +46,7 @@ struct Params {
   int substeps = 10;
   int episode_steps = 600;
   /// The robot behind the hand: false, the Cartesian flange (robot::Flange, the fast default);
-  /// true, the articulated Sawyer arm (sawyer::ArmHand, examples/ode/arm.hpp), whose joint
+  /// true, the articulated Sawyer arm (sawyer::ArmHand, examples/ode/arm_hand.hpp), whose joint
   /// positions and velocities extend the observation by 14.
   bool arm = false;
 };

@@ -7,6 +7,7 @@
 
 #include <cmath>
 
+#include "arm.hpp"
 #include "arm_lift.hpp"
 #include "tolerance.hpp"
 

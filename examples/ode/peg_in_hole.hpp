@@ -31,7 +31,7 @@
 #include <cmath>
 #include <string>
 
-#include "arm.hpp"
+#include "arm_hand.hpp"
 #include "gripper.hpp"
 
 namespace peg_in_hole {

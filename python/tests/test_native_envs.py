@@ -66,6 +66,53 @@ class NativeEnvTest(unittest.TestCase):
         self.assertEqual((r.episodes, r.learner_steps), (want["episodes"], want["learner_steps"]))
 
 
+@unittest.skipUnless(hasattr(hympo.envs, "PegInHole"), "the module was built without ODE")
+class PegInHoleTest(unittest.TestCase):
+    def test_modes_move_the_hand_at_the_papers_two_speeds(self):
+        for cls, dims in ((hympo.envs.PegInHole, 12), (hympo.envs.PegInHoleSawyer, 26)):
+            env = cls()
+            self.assertEqual((env.obs_dims, env.continuous, env.choices), (dims, 3, [2]))
+            obs, _ = env.reset(seed=3)
+            again, _ = cls().reset(seed=3)
+            np.testing.assert_array_equal(obs, again)
+            for mode, speed in ((0, 0.07), (1, 0.01)):  # coarse, fine
+                env.reset(seed=3)
+                for _ in range(6):
+                    obs, r, terminated, truncated, _ = env.step((np.array([1.0, 0.0, 0.0]), np.array([mode])))
+                    self.assertFalse(terminated or truncated)
+                # observation 3: the hand's x velocity over 0.07 m/s (the command has ramped to it).
+                self.assertAlmostEqual(obs[3] * 0.07, speed, delta=0.02 * speed, msg=f"{env.name} mode {mode}")
+
+    def test_a_short_run_trains_on_it(self):
+        if (3, [2]) not in hympo.supported_spaces():
+            self.skipTest("the module lacks the space 3,2")
+        cfg = hympo.AgentConfig.small()
+        cfg.batch_size = 16
+        cfg.warmup_steps = 100
+        env = hympo.envs.PegInHole()
+        agent = hympo.Agent.for_env(env, config=cfg, seed=2)
+        r = agent.train(env, steps=300, progress_seconds=0)
+        self.assertEqual((r.env_steps, r.learner_steps), (300, 201))
+        cont, disc = agent.act(env.reset(seed=1)[0])
+        self.assertEqual((cont.shape, disc.shape), ((3,), (1,)))
+
+
+@unittest.skipUnless(hasattr(hympo.envs, "LunarLander"), "the module was built without Box2D")
+class LunarLanderTest(unittest.TestCase):
+    def test_an_unpowered_lander_ends_terminated_with_the_crash_or_rest_reward(self):
+        env = hympo.envs.LunarLander()
+        self.assertEqual((env.obs_dims, env.continuous, env.choices), (8, 1, [4]))
+        obs, _ = env.reset(seed=5)
+        again, _ = hympo.envs.LunarLander().reset(seed=5)
+        np.testing.assert_array_equal(obs, again)
+        for step in range(1000):
+            obs, r, terminated, truncated, _ = env.step((np.array([0.0]), np.array([0])))  # no engine
+            if terminated or truncated:
+                break
+        self.assertTrue(terminated, f"still flying after {step + 1} steps")
+        self.assertEqual(abs(r), 100.0)  # the crash's -100 or coming to rest's +100
+
+
 class InterruptTest(unittest.TestCase):
     def test_ctrl_c_stops_training_on_a_cpp_environment(self):
         import _thread
