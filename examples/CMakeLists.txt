@@ -207,6 +207,12 @@ if(ODE_FOUND)
                      -DFILE=${PROJECT_SOURCE_DIR}/docs/results/policies/peg_hybrid_seed1.policy
                      "-DARGS=--experiments hybrid --seed 1" "-DEXPECT=successes=100;early_terminations=0"
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/check_committed_policy.cmake)
+    add_test(NAME "example: the committed hybrid peg-in-hole policy on the Sawyer arm (seed 2) inserts in 100 of 100 protocol episodes"
+             COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_peg_in_hole>
+                     -DFILE=${PROJECT_SOURCE_DIR}/docs/results/policies/peg_sawyer_hybrid_seed2.policy
+                     "-DARGS=--task peg-in-hole-sawyer --experiments hybrid --seed 2"
+                     "-DEXPECT=successes=100;early_terminations=0"
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/check_committed_policy.cmake)
     add_test(NAME "example: the committed discrete-gripper lift policy (seed 2, 300k steps) lifts in 81 of 100 protocol episodes"
              COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_arm_lift>
                      -DFILE=${PROJECT_SOURCE_DIR}/docs/results/policies/lift_discrete_seed2.policy
@@ -216,6 +222,10 @@ if(ODE_FOUND)
     set_tests_properties(
       "example: the committed discrete-gripper lift policy (seed 2, 300k steps) lifts in 81 of 100 protocol episodes"
       PROPERTIES COST 900)
+    # 20k env steps on the arm (about 20 s at -O1).
+    set_tests_properties(
+      "example: the committed hybrid peg-in-hole policy on the Sawyer arm (seed 2) inserts in 100 of 100 protocol episodes"
+      PROPERTIES COST 600)
   endif()
 else()
   message(STATUS "hympo: ODE not found (Debian: libode-dev); the Furuta, arm-lift and peg-in-hole examples skipped")
