@@ -163,11 +163,11 @@ if(ODE_FOUND)
     hympo_example_test(test_peg_in_hole ode/peg_in_hole.test.cpp PREFIX peg LIBS hympo_ode_arm)
     hympo_example_test(test_ode_arm ode/arm.test.cpp PREFIX ode_arm LIBS hympo_ode_arm)
     foreach(p arm_lift peg_in_hole furuta)
-      set(extra_arm_lift "--experiments both --jobs 1")
+      set(extra_arm_lift "--experiments both --jobs 1 --robot flange")
       set(extra_peg_in_hole "--experiments hybrid --jobs 1")
       set(extra_furuta "--task furuta-shaped --experiments repeat --jobs 1")
       set(sub_arm_lift arm-lift)
-      set(sub_peg_in_hole peg-in-hole)
+      set(sub_peg_in_hole peg-in-hole-sawyer)
       set(sub_furuta furuta-shaped)
       add_test(NAME "example: hympo_${p} runs, writes --out, ends with a JSON line"
                COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_${p}> -DCONFIG=${data}/pendulum_tiny.json
@@ -177,14 +177,15 @@ if(ODE_FOUND)
     # --evaluate FILE reproduces the evaluation protocol from the policy file a run exported.
     set(eval_run_args "--steps 600 --eval-every 0 --eval-episodes 1 --jobs 1 --config ${data}/pendulum_tiny.json")
     add_test(NAME "example: hympo_peg_in_hole --evaluate reproduces the 100-episode protocol from the policy file"
-             COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_peg_in_hole> "-DARGS=${eval_run_args}"
+             COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_peg_in_hole> "-DARGS=${eval_run_args} --robot flange"
                      -DVARIANT=hybrid_stiff -DSEED=2 -DSUBDIR=peg-in-hole -DWORK=${CMAKE_CURRENT_BINARY_DIR}/peg_evaluate
+                     "-DEVAL_ARGS=--robot flange"
                      "-DKEYS=successes=successes;early_terminations=early_terminations;mean_return_200=eval_return;steps_to_insert=steps_to_insert"
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/check_evaluate.cmake)
     add_test(NAME "example: hympo_arm_lift --evaluate reproduces the lift protocol from the policy file"
-             COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_arm_lift> "-DARGS=${eval_run_args} --protocol-episodes 5"
+             COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_arm_lift> "-DARGS=${eval_run_args} --protocol-episodes 5 --robot flange"
                      -DVARIANT=both -DSEED=2 -DSUBDIR=arm-lift -DWORK=${CMAKE_CURRENT_BINARY_DIR}/lift_evaluate
-                     "-DEVAL_ARGS=--protocol-episodes 5"
+                     "-DEVAL_ARGS=--protocol-episodes 5 --robot flange"
                      "-DKEYS=successes=successes;force_limit_terminations=force_limit_terminations;mean_return_protocol=eval_return"
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/check_evaluate.cmake)
     add_test(NAME "example: hympo_arm_lift --task arm-lift-sawyer (the articulated arm) --evaluate reproduces the protocol"
@@ -194,18 +195,23 @@ if(ODE_FOUND)
                      "-DEVAL_ARGS=--task arm-lift-sawyer --protocol-episodes 3"
                      "-DKEYS=successes=successes;force_limit_terminations=force_limit_terminations;mean_return_protocol=eval_return"
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/check_evaluate.cmake)
-    add_test(NAME "example: hympo_peg_in_hole --task peg-in-hole-sawyer (the articulated arm) --evaluate reproduces the protocol"
+    add_test(NAME "example: hympo_peg_in_hole --robot arm (the articulated arm) --evaluate reproduces the protocol"
              COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_peg_in_hole>
-                     "-DARGS=--task peg-in-hole-sawyer ${eval_run_args} --protocol-episodes 3"
+                     "-DARGS=--robot arm ${eval_run_args} --protocol-episodes 3"
                      -DVARIANT=hybrid -DSEED=2 -DSUBDIR=peg-in-hole-sawyer -DWORK=${CMAKE_CURRENT_BINARY_DIR}/peg_sawyer_evaluate
-                     "-DEVAL_ARGS=--task peg-in-hole-sawyer --protocol-episodes 3"
+                     "-DEVAL_ARGS=--robot arm --protocol-episodes 3"
                      "-DKEYS=successes=successes;early_terminations=early_terminations;mean_return_200=eval_return"
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/check_evaluate.cmake)
+    # --robot and a task named for the other robot contradict each other: a clear error.
+    add_test(NAME "example: hympo_peg_in_hole --task peg-in-hole-sawyer --robot flange is refused, naming both"
+             COMMAND hympo_peg_in_hole --task peg-in-hole-sawyer --robot flange --steps 10)
+    set_tests_properties("example: hympo_peg_in_hole --task peg-in-hole-sawyer --robot flange is refused, naming both"
+                         PROPERTIES PASS_REGULAR_EXPRESSION "peg-in-hole-sawyer is the task on the arm; --robot flange")
     # The committed hybrid peg-in-hole policy shows the successes docs/results-robotics.md reports.
     add_test(NAME "example: the committed hybrid peg-in-hole policy (seed 1) inserts in 100 of 100 protocol episodes"
              COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_peg_in_hole>
                      -DFILE=${PROJECT_SOURCE_DIR}/docs/results/policies/peg_hybrid_seed1.policy
-                     "-DARGS=--experiments hybrid --seed 1" "-DEXPECT=successes=100;early_terminations=0"
+                     "-DARGS=--robot flange --experiments hybrid --seed 1" "-DEXPECT=successes=100;early_terminations=0"
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/check_committed_policy.cmake)
     add_test(NAME "example: the committed hybrid peg-in-hole policy on the Sawyer arm (seed 2) inserts in 100 of 100 protocol episodes"
              COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_peg_in_hole>
@@ -216,7 +222,7 @@ if(ODE_FOUND)
     add_test(NAME "example: the committed discrete-gripper lift policy (seed 2, 300k steps) lifts in 81 of 100 protocol episodes"
              COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_arm_lift>
                      -DFILE=${PROJECT_SOURCE_DIR}/docs/results/policies/lift_discrete_seed2.policy
-                     "-DARGS=--experiments discrete --seed 2" "-DEXPECT=successes=81;force_limit_terminations=10"
+                     "-DARGS=--robot flange --experiments discrete --seed 2" "-DEXPECT=successes=81;force_limit_terminations=10"
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/check_committed_policy.cmake)
     # 60k env steps (27 s at -O1): start it first, so that it does not end the ctest run alone.
     set_tests_properties(

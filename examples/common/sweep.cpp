@@ -47,6 +47,21 @@ std::uint64_t parse_seed(const std::string& s) {
 }
 }  // namespace
 
+std::string robot_task(const SweepSpec& spec, const std::string& task, const std::string& robot) {
+  if (spec.robots.empty()) return task;
+  for (const auto& r : spec.robots)
+    if (!r.task_suffix.empty() && task.ends_with(r.task_suffix)) {
+      if (!robot.empty() && robot != r.name)
+        throw hympo::ConfigError("--task " + task + " is the task on the " + r.name + "; --robot " + robot +
+                                 " contradicts it (give the task without \"" + r.task_suffix + "\")");
+      return task;
+    }
+  const std::string& name = robot.empty() ? spec.robots.front().name : robot;
+  for (const auto& r : spec.robots)
+    if (r.name == name) return task + r.task_suffix;
+  throw hympo::ConfigError("--robot " + robot + " is not a robot of " + spec.program);
+}
+
 int run_sweep(int argc, char** argv, const SweepSpec& spec) {
   return guarded_main([&]() -> int {
     CLI::App app{spec.program + ": " + spec.description};
@@ -63,6 +78,17 @@ int run_sweep(int argc, char** argv, const SweepSpec& spec) {
     for (const auto& t : spec.tasks) task_list += (task_list.empty() ? "" : ", ") + t;
     add_shared_flags(app, o, /*single_run=*/false);
     app.add_option("--task", task, task_list)->check(CLI::IsMember(spec.tasks))->capture_default_str();
+    std::string robot;
+    if (!spec.robots.empty()) {
+      std::vector<std::string> names;
+      std::string help = "the robot behind the task:";
+      for (const auto& r : spec.robots) {
+        names.push_back(r.name);
+        help += " " + r.name + " (" + r.help + ")" + (names.size() == 1 ? ", the default;" : ";");
+      }
+      help.pop_back();
+      app.add_option("--robot", robot, help)->check(CLI::IsMember(names));
+    }
     app.add_option("--experiments", experiments, "comma list of groups (" + spec.groups_help + ") and variants")
         ->capture_default_str();
     app.add_option("--seeds", seeds_arg, "comma list of seeds")->capture_default_str();
@@ -95,6 +121,8 @@ int run_sweep(int argc, char** argv, const SweepSpec& spec) {
     } catch (const CLI::ParseError& e) {
       return app.exit(e);
     }
+    if (o.quick && app.count("--task") == 0 && !spec.quick_task.empty()) task = spec.quick_task;
+    task = robot_task(spec, task, robot);
     if (!evaluate.empty()) {
       // The variant and seed from the file's name unless given.
       const std::string stem = fs::path(evaluate).stem().string();
@@ -114,7 +142,16 @@ int run_sweep(int argc, char** argv, const SweepSpec& spec) {
         throw hympo::ConfigError("--evaluate: variant \"" + variant + "\" is not one of " + task + "'s");
       if (spec.before_threads) spec.before_threads();
       const auto t0 = std::chrono::steady_clock::now();
-      const std::map<std::string, double> m = spec.evaluate(evaluate, task, variant, s, protocol_episodes);
+      std::map<std::string, double> m;
+      try {
+        m = spec.evaluate(evaluate, task, variant, s, protocol_episodes);
+      } catch (const hympo::DimensionError& e) {
+        if (spec.robots.empty()) throw;
+        std::string names;
+        for (const auto& r : spec.robots) names += (names.empty() ? "" : ", ") + r.name;
+        throw hympo::DimensionError(std::string(e.what()) + " (" + evaluate + " does not fit task " + task +
+                                    ": was it trained on another robot? --robot " + names + ")");
+      }
       nlohmann::json j;
       j["program"] = spec.program;
       j["task"] = task;
@@ -131,7 +168,6 @@ int run_sweep(int argc, char** argv, const SweepSpec& spec) {
     if (o.quick) {
       if (app.count("--steps") == 0) o.steps = spec.quick_steps;
       if (app.count("--experiments") == 0 && !spec.quick_experiments.empty()) experiments = spec.quick_experiments;
-      if (app.count("--task") == 0 && !spec.quick_task.empty()) task = spec.quick_task;
       if (app.count("--seeds") == 0 && app.count("--seed") == 0) seeds_arg = "1";
       if (app.count("--eval-every") == 0) o.eval_every = spec.quick_eval_every;
       if (app.count("--eval-episodes") == 0) o.eval_episodes = 5;

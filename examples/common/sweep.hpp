@@ -45,7 +45,18 @@ struct SweepSpec {
                                               const std::string& variant, std::uint64_t seed, int episodes)>
       evaluate;
   bool has_protocol = false;  ///< the program has its own evaluation protocol (--protocol-episodes)
+  /// --robot NAME: the robots a task runs on, the first the default; each names the suffix its
+  /// tasks carry in `tasks` (e.g. {"arm", "-sawyer"}, {"flange", ""}: --task peg-in-hole
+  /// --robot flange is "peg-in-hole", with the arm "peg-in-hole-sawyer"). A task given with a
+  /// robot's suffix keeps it. Empty: no --robot flag.
+  struct Robot {
+    std::string name, task_suffix, help;
+  };
+  std::vector<Robot> robots;
 };
+
+/// The task that --task `task` and --robot `robot` (empty: not given) name in `spec`.
+std::string robot_task(const SweepSpec& spec, const std::string& task, const std::string& robot);
 
 /// Splits "a,b,c" (empty items dropped).
 std::vector<std::string> split_list(const std::string& s);

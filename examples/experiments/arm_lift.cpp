@@ -5,9 +5,10 @@
 //
 //   hympo_arm_lift --seeds 1,2,3 --steps 300000 --jobs 2
 //   hympo_arm_lift --quick     (continuous vs discrete gripper, seed 1, 20k steps)
-//   hympo_arm_lift --evaluate out/arm_lift/arm-lift/runs/discrete_seed1.policy
-//   hympo_arm_lift --task arm-lift-sawyer ...   (the same task with the articulated Sawyer arm
-//                                                behind the hand, examples/ode/arm.hpp)
+//   hympo_arm_lift --evaluate out/arm_lift/arm-lift-sawyer/runs/discrete_seed1.policy
+//   hympo_arm_lift --robot flange ...   (the Cartesian flange instead of the articulated Sawyer
+//                                        arm, examples/ode/arm.hpp: task "arm-lift"; the arm's
+//                                        task is "arm-lift-sawyer", as --task also takes)
 //
 // After training each agent runs the lift protocol: 100 evaluation episodes with the policy
 // mean; success = the cube's bottom at least 5 cm above the basket floor at the end of an
@@ -154,5 +155,7 @@ int main(int argc, char** argv) {
   spec.before_threads = [] { ode_support::init(); };
   spec.evaluate = evaluate;
   spec.has_protocol = true;
+  spec.robots = {{"arm", "-sawyer", "the articulated Sawyer arm, examples/ode/arm.hpp"},
+                 {"flange", "", "the Cartesian flange with no arm behind it, about 4x faster to simulate"}};
   return hympo_examples::run_sweep(argc, argv, spec);
 }

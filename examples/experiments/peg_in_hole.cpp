@@ -8,9 +8,11 @@
 //
 //   hympo_peg_in_hole --seeds 1,2,3 --steps 200000 --jobs 2
 //   hympo_peg_in_hole --quick     (the three agents, seed 1, 20k steps)
-//   hympo_peg_in_hole --evaluate out/peg_in_hole/peg-in-hole/runs/hybrid_seed1.policy
+//   hympo_peg_in_hole --evaluate out/peg_in_hole/peg-in-hole-sawyer/runs/hybrid_seed1.policy
 //                                 (the same 100-episode protocol from an exported policy file)
-//   hympo_peg_in_hole --task peg-in-hole-sawyer ...   (the articulated Sawyer arm behind the peg)
+//   hympo_peg_in_hole --robot flange ...   (the Cartesian flange instead of the articulated
+//                                           Sawyer arm: task "peg-in-hole"; the arm's task is
+//                                           "peg-in-hole-sawyer", as --task also takes)
 #include <map>
 #include <string>
 #include <vector>
@@ -131,5 +133,7 @@ int main(int argc, char** argv) {
   spec.before_threads = [] { ode_support::init(); };
   spec.evaluate = evaluate;
   spec.has_protocol = true;
+  spec.robots = {{"arm", "-sawyer", "the articulated Sawyer arm, examples/ode/arm.hpp"},
+                 {"flange", "", "the Cartesian flange with no arm behind it, about 4x faster to simulate"}};
   return hympo_examples::run_sweep(argc, argv, spec);
 }
