@@ -18,6 +18,12 @@ else()
   hympo_add_python_module(hympo_python MODULE hympo)
 endif()
 hympo_target_defaults(hympo_python NATIVE)
+# HYMPO_PYTHON_OPT: an optimisation flag for the module alone (CI builds everything else at -O1
+# and the module at -O2: its solve test trains three 30k-step runs).
+set(HYMPO_PYTHON_OPT "" CACHE STRING "Optimisation flag of the Python module (e.g. -O2), after the build type's")
+if(HYMPO_PYTHON_OPT)
+  target_compile_options(hympo_python PRIVATE ${HYMPO_PYTHON_OPT})
+endif()
 # hympo's task environments in hympo.envs, when their engines are found: the lander (Box2D)
 # and peg-in-hole on the flange and on the Sawyer arm (ODE; the arm compiled with the module).
 find_package(box2d CONFIG QUIET)
@@ -68,4 +74,8 @@ if(HYMPO_BUILD_TESTS)
                          ENVIRONMENT "${py_env}"
                          TIMEOUT 300)
   endforeach()
+  # Three 30k-step training runs (issue 17's acceptance): the longest Python test, started first.
+  if(TEST "python: test_solve")
+    set_tests_properties("python: test_solve" PROPERTIES TIMEOUT 1200 COST 3000)
+  endif()
 endif()
