@@ -68,7 +68,7 @@ int main(int argc, char** argv) {
   auto run = [&](const std::string& name, auto env, const char* engine, double rate_hz) {
     long episodes = 0;
     const double sps = measure(std::move(env), seconds, episodes);
-    std::fprintf(stderr, "[env_bench] %-22s %-6s %5.0f Hz control: %9.0f steps/s (%.0fx real time), %ld episodes\n",
+    std::fprintf(stderr, "[env_bench] %-24s %-6s %5.0f Hz control: %9.0f steps/s (%.0fx real time), %ld episodes\n",
                  name.c_str(), engine, rate_hz, sps, sps / rate_hz, episodes);
     models[name] = sps;
   };
@@ -86,6 +86,11 @@ int main(int argc, char** argv) {
     run("arm-lift (Sawyer arm)", arm_lift::ArmLift{p}, "ODE", 20);
   }
   run("peg-in-hole", peg_in_hole::PegInHole{}, "ODE", 20);
+  {
+    peg_in_hole::Params p;
+    p.arm = true;
+    run("peg-in-hole (Sawyer arm)", peg_in_hole::PegInHole{p}, "ODE", 20);
+  }
   std::cout << nlohmann::json{{"example", "hympo_env_bench"}, {"seconds_per_model", seconds}, {"models", models}}.dump()
             << std::endl;
   return 0;
