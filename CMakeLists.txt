@@ -47,6 +47,9 @@ endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(hympo_warnings)
+if(HYMPO_BUILD_EXAMPLES OR HYMPO_BUILD_PYTHON)
+  include(hympo_engines)  # Box2D, ODE and the Sawyer arm's library, for both
+endif()
 
 if(HYMPO_BUILD_TESTS)
   enable_testing()

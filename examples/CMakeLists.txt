@@ -76,8 +76,8 @@ set(check_resume ${CMAKE_CURRENT_SOURCE_DIR}/check_resume.cmake)
 
 hympo_example(hympo_pendulum pendulum/main.cpp pendulum/train_gears.cpp pendulum/train_bins.cpp)
 
-# Box2D tasks (Debian: libbox2d-dev) and the validation experiments.
-find_package(box2d CONFIG QUIET)
+# Box2D tasks (Debian: libbox2d-dev, found by cmake/hympo_engines.cmake) and the validation
+# experiments.
 # The Box2D experiment program is the slowest example to build.
 option(HYMPO_BUILD_VALIDATE "Build hympo_validate (the paper's validation experiments)" ON)
 if(box2d_FOUND)
@@ -141,18 +141,10 @@ else()
   message(STATUS "hympo: Box2D not found (Debian: libbox2d-dev); hympo_validate skipped")
 endif()
 
-# ODE robot tasks (Debian: libode-dev; no CMake config, so pkg-config). -ffp-contract=off keeps
-# ODE examples reproducible across -march (FMA contraction in our code changed grasp results).
-find_package(PkgConfig QUIET)
-if(PKG_CONFIG_FOUND)
-  pkg_check_modules(ODE QUIET IMPORTED_TARGET ode)
-endif()
+# ODE robot tasks (Debian: libode-dev, found by cmake/hympo_engines.cmake with the Sawyer arm's
+# library hympo_ode_arm). -ffp-contract=off keeps ODE examples reproducible across -march (FMA
+# contraction in our code changed grasp results).
 if(ODE_FOUND)
-  # The Sawyer arm behind the lift and peg tasks (sawyer::ArmHand), compiled once: the tasks'
-  # headers declare it only (examples/ode/arm_hand.hpp).
-  add_library(hympo_ode_arm STATIC ode/arm_hand.cpp)
-  target_link_libraries(hympo_ode_arm PUBLIC hympo::hympo PkgConfig::ODE)
-  hympo_target_defaults(hympo_ode_arm NATIVE)
   foreach(p furuta arm_lift peg_in_hole)
     hympo_example(hympo_${p} SWEEP experiments/${p}.cpp)
     target_link_libraries(hympo_${p} PRIVATE PkgConfig::ODE hympo_ode_arm)

@@ -24,20 +24,14 @@ set(HYMPO_PYTHON_OPT "" CACHE STRING "Optimisation flag of the Python module (e.
 if(HYMPO_PYTHON_OPT)
   target_compile_options(hympo_python PRIVATE ${HYMPO_PYTHON_OPT})
 endif()
-# hympo's task environments in hympo.envs, when their engines are found: the lander (Box2D)
-# and peg-in-hole on the flange and on the Sawyer arm (ODE; the arm compiled with the module).
-find_package(box2d CONFIG QUIET)
+# hympo's task environments in hympo.envs, when their engines are found (cmake/hympo_engines.cmake):
+# the lander (Box2D) and peg-in-hole on the flange and on the Sawyer arm (ODE, hympo_ode_arm).
 if(box2d_FOUND)
   target_link_libraries(hympo_python PRIVATE box2d::box2d)
   target_compile_definitions(hympo_python PRIVATE HYMPO_PYTHON_BOX2D)
 endif()
-find_package(PkgConfig QUIET)
-if(PKG_CONFIG_FOUND)
-  pkg_check_modules(ODE QUIET IMPORTED_TARGET ode)
-endif()
 if(ODE_FOUND)
-  target_sources(hympo_python PRIVATE ${PROJECT_SOURCE_DIR}/examples/ode/arm_hand.cpp)
-  target_link_libraries(hympo_python PRIVATE PkgConfig::ODE)
+  target_link_libraries(hympo_python PRIVATE hympo_ode_arm)
   target_compile_definitions(hympo_python PRIVATE HYMPO_PYTHON_ODE)
 endif()
 

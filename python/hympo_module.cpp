@@ -13,15 +13,16 @@
 
 namespace {
 // The paper's peg-in-hole with its coarse (0.07 m/s) and fine (0.01 m/s) modes, as
-// hympo_peg_in_hole's hybrid variant: on the Cartesian flange, or on the Sawyer arm.
+// hympo_peg_in_hole's hybrid variant (peg_in_hole::with_modes), default-constructible for
+// bind_native: on the Cartesian flange, or on the Sawyer arm.
 template <bool Arm>
-struct PegInHoleModes : hympo::ModeSelect<peg_in_hole::PegInHole, 2> {
+struct PegInHoleModes : peg_in_hole::Modes {
   static peg_in_hole::Params params() {
     peg_in_hole::Params p;
     p.arm = Arm;
     return p;
   }
-  PegInHoleModes() : ModeSelect(peg_in_hole::PegInHole{params()}, {1.0, 1.0 / 7.0}) {}
+  PegInHoleModes() : peg_in_hole::Modes(peg_in_hole::with_modes(params())) {}
 };
 }  // namespace
 #endif

@@ -84,8 +84,8 @@ struct PendulumProtocol {
 #ifdef HYMPO_EXAMPLE_ODE
 /// Peg-in-hole with the coarse/fine mode choice (hympo_peg_in_hole's "hybrid" agent): the
 /// paper's protocol (200-step episodes, successes, early terminations), its own seed stream.
-using PegHybrid = hympo::ModeSelect<peg_in_hole::PegInHole, 2>;
-PegHybrid peg_env() { return PegHybrid(peg_in_hole::PegInHole{peg_in_hole::Params{}}, {1.0, 1.0 / 7.0}); }
+using PegHybrid = peg_in_hole::Modes;
+PegHybrid peg_env() { return peg_in_hole::with_modes(); }
 struct PegProtocol {
   template <class Runner>
   std::map<std::string, double> operator()(Runner& runner, std::uint64_t seed, int episodes) const {

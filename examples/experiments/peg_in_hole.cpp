@@ -73,8 +73,8 @@ std::string base_variant(const std::string& variant) {
   return variant.ends_with("_stiff") ? variant.substr(0, variant.size() - 6) : variant;
 }
 
-using Hybrid = hympo::ModeSelect<PegInHole, 2>;
-Hybrid hybrid_env(peg_in_hole::Params p) { return Hybrid(PegInHole{p}, {1.0, 1.0 / 7.0}); }
+using Hybrid = peg_in_hole::Modes;
+Hybrid hybrid_env(peg_in_hole::Params p) { return peg_in_hole::with_modes(p); }
 PegInHole fine_env(peg_in_hole::Params p) {
   p.max_speed = 0.01;
   return PegInHole{p};

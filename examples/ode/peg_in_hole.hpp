@@ -28,6 +28,7 @@
 
 #include <hympo/hympo.hpp>
 
+#include <array>
 #include <cmath>
 #include <string>
 
@@ -230,6 +231,12 @@ class PegInHole {
   dBodyID peg_ = nullptr;
   int t_ = 0;
 };
+
+/// The paper's two Cartesian speeds as ModeSelect's scales of max_speed: coarse 0.07 m/s, fine
+/// 0.01 m/s (hympo_peg_in_hole's hybrid agent, hympo_mpi_train's peg task, hympo.envs.PegInHole).
+inline constexpr std::array<double, 2> mode_scales{1.0, 1.0 / 7.0};
+using Modes = hympo::ModeSelect<PegInHole, 2>;
+inline Modes with_modes(const Params& p = {}) { return Modes(PegInHole{p}, mode_scales); }
 
 /// The paper's evaluation protocol on any environment over PegInHole (plain or ModeSelect):
 /// `episodes` episodes of `steps` steps with the policy mode; success = reward 1 at least once.
