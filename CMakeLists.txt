@@ -15,6 +15,8 @@ option(HYMPO_INSTALL "Generate the install target" ${HYMPO_TOP_LEVEL})
 option(HYMPO_BUILD_PYTHON "Build the Python module (pybind11; docs/python.md)" OFF)
 option(HYMPO_WARNINGS_AS_ERRORS "Treat warnings as errors on hympo's own targets" OFF)
 option(HYMPO_NATIVE "Compile hympo's own targets with -march=native" ON)
+option(HYMPO_OWN_KERNELS "Link hympo's own tests, examples and benchmarks with the compiled kernels (hympo::kernels)" ON)
+set(HYMPO_KERNELS_OPT "-O2" CACHE STRING "Optimisation flag of the compiled kernels, after the build type's (empty: the build type's)")
 option(HYMPO_WITH_MPI "Distributed training (include/hympo/dist, hympo_mpi_train) when MPI is found" ON)
 set(HYMPO_SANITIZE "" CACHE STRING "Sanitizers for hympo's own targets, e.g. address,undefined")
 
@@ -28,6 +30,27 @@ target_include_directories(hympo INTERFACE
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(hympo INTERFACE cxx_std_20)
 target_link_libraries(hympo INTERFACE Eigen3::Eigen)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(hympo_warnings)
+
+# hympo::kernels (optional): what every network-training translation unit would otherwise
+# compile again (the blocked GEMM and GEMV kernels), compiled once. Linking it defines
+# HYMPO_COMPILED_KERNELS for the consumer, whose files then declare those instantiations
+# `extern template`. Compile it with the consumer's -march: a mismatch fails to link, naming
+# the instruction set (include/hympo/nn/gemm.hpp). Built only when something links it, unless
+# it is installed.
+if(HYMPO_INSTALL)
+  add_library(hympo_kernels STATIC src/hympo_kernels.cpp)
+else()
+  add_library(hympo_kernels STATIC EXCLUDE_FROM_ALL src/hympo_kernels.cpp)
+endif()
+add_library(hympo::kernels ALIAS hympo_kernels)
+target_link_libraries(hympo_kernels PUBLIC hympo)
+target_compile_definitions(hympo_kernels PUBLIC HYMPO_COMPILED_KERNELS)
+set_target_properties(hympo_kernels PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME kernels)
+hympo_target_flags(hympo_kernels FALSE)
+hympo_kernels_opt(hympo_kernels)
 
 # hympo::dist: the headers of include/hympo/dist that need MPI (Debian: libopenmpi-dev), with
 # MPI's C++ target. Without MPI everything else builds and tests as before.
@@ -45,8 +68,6 @@ if(HYMPO_WITH_MPI)
   endif()
 endif()
 
-list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
-include(hympo_warnings)
 if(HYMPO_BUILD_EXAMPLES OR HYMPO_BUILD_PYTHON)
   include(hympo_engines)  # Box2D, ODE and the Sawyer arm's library, for both
 endif()
@@ -70,7 +91,7 @@ endif()
 if(HYMPO_INSTALL)
   include(CMakePackageConfigHelpers)
   install(DIRECTORY include/hympo DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-  install(TARGETS hympo EXPORT hympoTargets)
+  install(TARGETS hympo hympo_kernels EXPORT hympoTargets)
   install(EXPORT hympoTargets NAMESPACE hympo:: DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/hympo)
   configure_package_config_file(cmake/hympoConfig.cmake.in
     ${CMAKE_CURRENT_BINARY_DIR}/hympoConfig.cmake

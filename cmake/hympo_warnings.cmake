@@ -1,9 +1,34 @@
-# hympo_target_defaults(<target> [NATIVE]): warnings, -Werror (when asked), sanitizers and tuning
-# flags for hympo's own tests, examples and benchmarks. Never applied to the INTERFACE target, so
-# projects that consume hympo keep their own flags. NATIVE (examples, benchmarks) adds
-# -march=native when HYMPO_NATIVE is ON; unit tests build for the baseline ISA.
+# hympo_target_defaults(<target> [NATIVE] [HEADER_ONLY]): warnings, -Werror (when asked),
+# sanitizers and tuning flags for hympo's own tests, examples and benchmarks. Never applied to the
+# INTERFACE target, so projects that consume hympo keep their own flags. NATIVE (examples,
+# benchmarks) adds -march=native when HYMPO_NATIVE is ON; unit tests build for the baseline ISA.
+# With HYMPO_OWN_KERNELS (default ON) the target also links the compiled kernels built with its
+# own flags (hympo_kernels, or hympo_kernels_native for NATIVE targets; src/hympo_kernels.cpp),
+# unless HEADER_ONLY: the header surrogates check that every header compiles alone.
 function(hympo_target_defaults target)
-  cmake_parse_arguments(ARG "NATIVE" "" "" ${ARGN})
+  cmake_parse_arguments(ARG "NATIVE;HEADER_ONLY" "" "" ${ARGN})
+  hympo_target_flags(${target} ${ARG_NATIVE})
+  get_target_property(type ${target} TYPE)
+  if(HYMPO_OWN_KERNELS AND NOT ARG_HEADER_ONLY AND NOT type STREQUAL "INTERFACE_LIBRARY")
+    set(kernels hympo_kernels)
+    if(ARG_NATIVE AND HYMPO_NATIVE)
+      set(kernels hympo_kernels_native)
+      if(NOT TARGET hympo_kernels_native)
+        add_library(hympo_kernels_native STATIC ${hympo_SOURCE_DIR}/src/hympo_kernels.cpp)
+        target_link_libraries(hympo_kernels_native PUBLIC hympo)
+        target_compile_definitions(hympo_kernels_native PUBLIC HYMPO_COMPILED_KERNELS)
+        set_target_properties(hympo_kernels_native PROPERTIES POSITION_INDEPENDENT_CODE ON)
+        hympo_target_flags(hympo_kernels_native TRUE)
+        hympo_kernels_opt(hympo_kernels_native)
+      endif()
+    endif()
+    target_link_libraries(${target} PRIVATE ${kernels})
+  endif()
+endfunction()
+
+# The flags of hympo_target_defaults, without the kernels.
+function(hympo_target_flags target native)
+  set(ARG_NATIVE ${native})
   # -ffp-contract=off: no compiler-fused multiply-adds, so results do not change with -march.
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -ffp-contract=off)
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
@@ -49,5 +74,15 @@ function(hympo_target_defaults target)
       # builds keep the warning as an error.
       target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized)
     endif()
+  endif()
+endfunction()
+
+# The kernels compile at HYMPO_KERNELS_OPT (default -O2) whatever the build type: most of a
+# training run's time is in them, and they are Eigen's code, not a place to step through in a
+# debugger. -O1 to -O3 give the same bits (no fast-math, -ffp-contract=off): the learner's
+# arithmetic does not change with it.
+function(hympo_kernels_opt target)
+  if(HYMPO_KERNELS_OPT)
+    target_compile_options(${target} PRIVATE ${HYMPO_KERNELS_OPT})
   endif()
 endfunction()

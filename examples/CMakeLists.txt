@@ -15,18 +15,6 @@ if(NOT CLI11_FOUND OR NOT nlohmann_json_FOUND)
 endif()
 find_package(Threads REQUIRED)
 
-# What the programs share and is not a template (the flags and the reporting: CSV, gnuplot,
-# markdown, JSON; the sweep driver apart, for the experiment programs), compiled once at -O1
-# (none of it is on a hot path): the programs' own files parse neither CLI11 nor nlohmann-json.
-add_library(hympo_examples_common STATIC common/cli.cpp common/report.cpp)
-target_link_libraries(hympo_examples_common PUBLIC hympo::hympo CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
-hympo_target_defaults(hympo_examples_common NATIVE)
-target_compile_options(hympo_examples_common PRIVATE -O1)
-add_library(hympo_examples_sweep STATIC common/sweep.cpp)
-target_link_libraries(hympo_examples_sweep PUBLIC hympo_examples_common)
-hympo_target_defaults(hympo_examples_sweep NATIVE)
-target_compile_options(hympo_examples_sweep PRIVATE -O1)
-
 # The programs share one precompiled header (Eigen and hympo: about 3 s of every program
 # translation unit), built with their flags. It pays off over many programs; scripts/demo,
 # which builds one, turns it off (building it would be on that build's critical path).
@@ -75,6 +63,22 @@ set(check ${CMAKE_CURRENT_SOURCE_DIR}/check_example.cmake)
 set(check_resume ${CMAKE_CURRENT_SOURCE_DIR}/check_resume.cmake)
 
 hympo_example(hympo_pendulum pendulum/main.cpp pendulum/train_gears.cpp pendulum/train_bins.cpp)
+
+# Defined after hympo_pendulum: Ninja starts ready files in the order of the build file, so the
+# quick-start program's two long translation units (the agent stacks) start first and the
+# shared files fill the other core (scripts/demo: docs/benchmarks.md, "Build times").
+# What the programs share and is not a template (the flags and the reporting: CSV, gnuplot,
+# markdown, JSON; the sweep driver apart, for the experiment programs), compiled once at -O1
+# (none of it is on a hot path): the programs' own files parse neither CLI11 nor nlohmann-json.
+add_library(hympo_examples_common STATIC common/cli.cpp common/report.cpp)
+target_link_libraries(hympo_examples_common PUBLIC hympo::hympo CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
+hympo_target_defaults(hympo_examples_common NATIVE)
+target_compile_options(hympo_examples_common PRIVATE -O1)
+add_library(hympo_examples_sweep STATIC common/sweep.cpp)
+target_link_libraries(hympo_examples_sweep PUBLIC hympo_examples_common)
+hympo_target_defaults(hympo_examples_sweep NATIVE)
+target_compile_options(hympo_examples_sweep PRIVATE -O1)
+
 
 # Box2D tasks (Debian: libbox2d-dev, found by cmake/hympo_engines.cmake) and the validation
 # experiments.

@@ -83,7 +83,7 @@ if(HYMPO_SURROGATE_TUS)
   endforeach()
   add_library(hympo_surrogates STATIC ${surrogate_sources})
   target_link_libraries(hympo_surrogates PRIVATE hympo::hympo $<$<BOOL:${HYMPO_MPI_FOUND}>:MPI::MPI_CXX>)
-  hympo_target_defaults(hympo_surrogates)
+  hympo_target_defaults(hympo_surrogates HEADER_ONLY)
   target_compile_options(hympo_surrogates PRIVATE -O0)  # a header must compile alone: parsing is the test
 endif()
 
@@ -123,6 +123,12 @@ if(HYMPO_CONSUMER_TESTS)
                    -DBINARY=${consumer_dir}/add_subdirectory -DHYMPO_DIR=${PROJECT_SOURCE_DIR}
                    -DCXX=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/build_and_run.cmake)
   list(GET eigen_includes 0 eigen_include)
+  if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+    add_test(NAME "consumer: kernels compiled for another -march than the program fail to link, naming it"
+             COMMAND ${CMAKE_COMMAND} -DHYMPO_SOURCE=${PROJECT_SOURCE_DIR} -DEIGEN_INCLUDE=${eigen_include}
+                     -DWORK=${consumer_dir}/kernels_mismatch -DCXX=${CMAKE_CXX_COMPILER}
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/kernels_mismatch.cmake)
+  endif()
   add_test(NAME "consumer: copy include/ and compile with -I only"
            COMMAND ${CMAKE_COMMAND} -DHYMPO_INCLUDE=${PROJECT_SOURCE_DIR}/include -DEIGEN_INCLUDE=${eigen_include}
                    -DWORK=${consumer_dir}/copy -DCXX=${CMAKE_CXX_COMPILER}

@@ -7,7 +7,7 @@
 
 #include "cli_detail.hpp"
 #include "config_json.hpp"
-#include "experiment.hpp"
+#include "run_result.hpp"
 
 namespace hympo_examples {
 

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "cli.hpp"
-#include "experiment.hpp"
+#include "run_result.hpp"
 
 namespace hympo_examples {
 

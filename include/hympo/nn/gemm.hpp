@@ -3,6 +3,15 @@
 /// kernel, with the packing buffers held in a caller-owned `GemmWorkspace`. Eigen's operator*
 /// allocates (and frees) its packing buffers on the heap on every large product; with a
 /// workspace, a product of a size seen before allocates nothing.
+///
+/// Header-only by default. With `HYMPO_COMPILED_KERNELS` defined (CMake: link
+/// `hympo::kernels`), `gemm<float>` and with it all of Eigen's blocked GEMM and GEMV kernels
+/// are compiled once in `src/hympo_kernels.cpp` instead of in every translation unit that
+/// trains a network: about a sixth of a one-agent program's compile (docs/benchmarks.md,
+/// "Build times"). Everything here lives in an inline namespace named after the SIMD
+/// instruction set Eigen compiles for, so a program whose files were compiled for another
+/// `-march` than the kernels library fails to link, naming the instruction set, instead of
+/// mixing two blockings of one buffer.
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
@@ -10,7 +19,30 @@
 
 #include "hympo/core/types.hpp"
 
+// The instruction set of Eigen's packets in this translation unit (Eigen/Core defines the
+// EIGEN_VECTORIZE_* macros from the compiler's -m flags).
+#if defined(EIGEN_DONT_VECTORIZE) || !defined(EIGEN_VECTORIZE)
+#define HYMPO_KERNELS_ISA isa_scalar
+#elif defined(EIGEN_VECTORIZE_AVX512) && defined(EIGEN_VECTORIZE_FMA)
+#define HYMPO_KERNELS_ISA isa_avx512_fma
+#elif defined(EIGEN_VECTORIZE_AVX512)
+#define HYMPO_KERNELS_ISA isa_avx512
+#elif defined(EIGEN_VECTORIZE_AVX2) && defined(EIGEN_VECTORIZE_FMA)
+#define HYMPO_KERNELS_ISA isa_avx2_fma
+#elif defined(EIGEN_VECTORIZE_AVX)
+#define HYMPO_KERNELS_ISA isa_avx
+#elif defined(EIGEN_VECTORIZE_SSE4_2)
+#define HYMPO_KERNELS_ISA isa_sse4_2
+#elif defined(EIGEN_VECTORIZE_SSE)
+#define HYMPO_KERNELS_ISA isa_sse2
+#elif defined(EIGEN_VECTORIZE_NEON)
+#define HYMPO_KERNELS_ISA isa_neon
+#else
+#define HYMPO_KERNELS_ISA isa_other
+#endif
+
 namespace hympo::nn {
+inline namespace HYMPO_KERNELS_ISA {
 
 /// Packing buffers for gemm(); grows to the largest product it has served, then never allocates.
 template <class S>
@@ -42,7 +74,7 @@ class GemmWorkspace : public Eigen::internal::level3_blocking<S, S> {
   VectorXT<S> a_, b_;
 };
 
-namespace detail {
+namespace gemm_detail {
 template <class S, int LhsOrder, int RhsOrder>
 void gemm_run(Index m, Index n, Index k, const S* a, Index lda, const S* b, Index ldb, S* c, Index ldc, S alpha,
               GemmWorkspace<S>& ws) {
@@ -76,7 +108,7 @@ void gemv(bool trans_a, bool trans_b, Index m, Index n, Index k, S alpha, const 
       cv.noalias() += alpha * (Mat(a, k, m, Eigen::OuterStride<>(lda)).transpose() * bv);
   }
 }
-}  // namespace detail
+}  // namespace gemm_detail
 
 /// C (m x n) += alpha * op(A) * op(B), where op(X) is X or X^T. A, B and C are column-major
 /// with leading dimensions lda, ldb, ldc; op(A) is m x k and op(B) is k x n.
@@ -85,19 +117,19 @@ void gemm(bool trans_a, bool trans_b, Index m, Index n, Index k, S alpha, const 
           S* c, Index ldc, GemmWorkspace<S>& ws) {
   if (m == 0 || n == 0 || k == 0) return;
   if (m == 1 || n == 1) {  // a matrix-vector product: Eigen's GEMV reads the matrix once, no packing
-    detail::gemv(trans_a, trans_b, m, n, k, alpha, a, lda, b, ldb, c, ldc);
+    gemm_detail::gemv(trans_a, trans_b, m, n, k, alpha, a, lda, b, ldb, c, ldc);
     return;
   }
   ws.prepare(m, n, k);
   constexpr int C = Eigen::ColMajor, R = Eigen::RowMajor;
   if (!trans_a && !trans_b)
-    detail::gemm_run<S, C, C>(m, n, k, a, lda, b, ldb, c, ldc, alpha, ws);
+    gemm_detail::gemm_run<S, C, C>(m, n, k, a, lda, b, ldb, c, ldc, alpha, ws);
   else if (trans_a && !trans_b)
-    detail::gemm_run<S, R, C>(m, n, k, a, lda, b, ldb, c, ldc, alpha, ws);
+    gemm_detail::gemm_run<S, R, C>(m, n, k, a, lda, b, ldb, c, ldc, alpha, ws);
   else if (!trans_a && trans_b)
-    detail::gemm_run<S, C, R>(m, n, k, a, lda, b, ldb, c, ldc, alpha, ws);
+    gemm_detail::gemm_run<S, C, R>(m, n, k, a, lda, b, ldb, c, ldc, alpha, ws);
   else
-    detail::gemm_run<S, R, R>(m, n, k, a, lda, b, ldb, c, ldc, alpha, ws);
+    gemm_detail::gemm_run<S, R, R>(m, n, k, a, lda, b, ldb, c, ldc, alpha, ws);
 }
 
 /// Eigen-object form: c += alpha * op(a) * op(b). Operands are plain matrices, Maps or blocks
@@ -124,4 +156,11 @@ void gemm(MC& c, const MA& a, bool trans_a, const MB& b, bool trans_b, S alpha, 
        b.data(), b.outerStride(), c.data(), ldc, ws);
 }
 
+#if defined(HYMPO_COMPILED_KERNELS)
+// Compiled once, in the kernels library (src/hympo_kernels.cpp).
+extern template void gemm<float>(bool, bool, Index, Index, Index, float, const float*, Index, const float*, Index,
+                                 float*, Index, GemmWorkspace<float>&);
+#endif
+
+}  // namespace HYMPO_KERNELS_ISA
 }  // namespace hympo::nn
