@@ -9,7 +9,8 @@ libeigen3-dev, python3-setuptools):
 One translation unit: about 90 CPU-s and 2 GB of memory to compile (docs/python.md).
 Environment knobs: HYMPO_PYTHON_SPACES="1,2;0,3" builds those action spaces instead of the
 default set (as CMake's option of that name), HYMPO_OPT="-O1" the optimisation level, and
-HYMPO_NATIVE=0 a portable build (CI's packaging test uses all three to keep it short).
+HYMPO_NATIVE=0 a portable build (CI's packaging test uses all three to keep it short), and
+HYMPO_DEBUG_INFO=1 keeps Python's -g (left out by default).
 hympo.envs gets the lander when pkg-config finds Box2D (libbox2d-dev) and peg-in-hole when it
 finds ODE (libode-dev); HYMPO_PYTHON_ENVS=0 leaves both out."""
 import os
@@ -29,6 +30,10 @@ except ImportError:
     pass
 
 flags = ["-std=c++20", os.environ.get("HYMPO_OPT", "-O2"), "-DNDEBUG", "-fvisibility=hidden", "-ffp-contract=off"]
+# Python's own CFLAGS carry -g: debug information for Eigen's templates makes the module many
+# times larger and its build slower. HYMPO_DEBUG_INFO=1 keeps it.
+if os.environ.get("HYMPO_DEBUG_INFO", "0") != "1":
+    flags.append("-g0")
 macros = []
 spaces = os.environ.get("HYMPO_PYTHON_SPACES", "").strip()
 if spaces:  # "1,2;0,3" -> Space<1, 2>, Space<0, 3>

@@ -18,8 +18,8 @@ else()
   hympo_add_python_module(hympo_python MODULE hympo)
 endif()
 hympo_target_defaults(hympo_python NATIVE)
-# HYMPO_PYTHON_OPT: an optimisation flag for the module alone (CI builds everything else at -O1
-# and the module at -O2: its solve test trains three 30k-step runs).
+# HYMPO_PYTHON_OPT: an optimisation flag for the module alone, e.g. -O2 in a -O1 build (the
+# GEMM kernels it links, hympo::kernels, build at -O2 in any case).
 set(HYMPO_PYTHON_OPT "" CACHE STRING "Optimisation flag of the Python module (e.g. -O2), after the build type's")
 if(HYMPO_PYTHON_OPT)
   target_compile_options(hympo_python PRIVATE ${HYMPO_PYTHON_OPT})
