@@ -55,46 +55,7 @@ class LayerNorm {
   /// when the mean is far from zero compared with the spread). Lets a caller fuse building the
   /// input, the normalisation and the activation into one pass while the columns are in cache.
   template <bool Tanh, bool KeepXhat>
-  void forward_block(const Parameters<S>& p, S* x, Index ldx, S* y, Index ldy, Index nc, S* inv_std) const {
-    eigen_assert(nc >= 1 && nc <= block_columns);
-    S mean[block_columns], is[block_columns];
-    column_statistics(x, ldx, nc, mean, is);
-    // A packet of features at a time through fixed-size expressions, the last partial packet
-    // through a zero-padded copy: every entry takes the same (SIMD) path wherever its column
-    // sits in memory, so Q(s, a) does not depend on the batch it is computed in.
-    constexpr Index w = block_columns;
-    using A = Eigen::Array<S, w, 1>;
-    const S* gp = p.value.data() + g_off_;
-    const S* bp = p.value.data() + b_off_;
-    const Index full = (n_ / w) * w;
-    for (Index j = 0; j < nc; ++j) {
-      S* xj = x + j * ldx;
-      S* yj = y + j * ldy;
-      const S m = mean[j], s = is[j];
-      auto apply = [m, s](const S* xin, const S* gin, const S* bin, [[maybe_unused]] S* xout, S* yout) {
-        const Eigen::Map<const A> xv(xin), gv(gin), bv(bin);
-        const A xh = (xv - m) * s;
-        if constexpr (KeepXhat) Eigen::Map<A>{xout} = xh;
-        Eigen::Map<A> yv(yout);
-        if constexpr (Tanh)
-          yv = (gv * xh + bv).tanh();
-        else
-          yv = gv * xh + bv;
-      };
-      for (Index i = 0; i < full; i += w) apply(xj + i, gp + i, bp + i, xj + i, yj + i);
-      if (full < n_) {
-        const Index r = n_ - full;
-        S tx[w] = {}, tg[w] = {}, tb[w] = {}, ty[w];
-        std::copy(xj + full, xj + n_, tx);
-        std::copy(gp + full, gp + n_, tg);
-        std::copy(bp + full, bp + n_, tb);
-        apply(tx, tg, tb, tx, ty);
-        if constexpr (KeepXhat) std::copy(tx, tx + r, xj + full);
-        std::copy(ty, ty + r, yj + full);
-      }
-      if (inv_std) inv_std[j] = s;
-    }
-  }
+  void forward_block(const Parameters<S>& p, S* x, Index ldx, S* y, Index ldy, Index nc, S* inv_std) const;
 
   /// Given dL/dy in `d` (overwritten with dL/dx) and the forward's x_hat and inv_std, adds
   /// dL/dgain and dL/dbias to p.grad.
@@ -206,5 +167,59 @@ class LayerNorm {
   Index n_ = 0, g_off_ = 0, b_off_ = 0;
   S eps_ = S(1e-5);
 };
+
+// Defined outside the class, so that HYMPO_COMPILED_KERNELS can declare its instantiations
+// extern (an in-class definition is inline and would be instantiated in every file again).
+template <class S>
+template <bool Tanh, bool KeepXhat>
+void LayerNorm<S>::forward_block(const Parameters<S>& p, S* x, Index ldx, S* y, Index ldy, Index nc, S* inv_std) const {
+  eigen_assert(nc >= 1 && nc <= block_columns);
+  S mean[block_columns], is[block_columns];
+  column_statistics(x, ldx, nc, mean, is);
+  // A packet of features at a time through fixed-size expressions, the last partial packet
+  // through a zero-padded copy: every entry takes the same (SIMD) path wherever its column
+  // sits in memory, so Q(s, a) does not depend on the batch it is computed in.
+  constexpr Index w = block_columns;
+  using A = Eigen::Array<S, w, 1>;
+  const S* gp = p.value.data() + g_off_;
+  const S* bp = p.value.data() + b_off_;
+  const Index full = (n_ / w) * w;
+  for (Index j = 0; j < nc; ++j) {
+    S* xj = x + j * ldx;
+    S* yj = y + j * ldy;
+    const S m = mean[j], s = is[j];
+    auto apply = [m, s](const S* xin, const S* gin, const S* bin, [[maybe_unused]] S* xout, S* yout) {
+      const Eigen::Map<const A> xv(xin), gv(gin), bv(bin);
+      const A xh = (xv - m) * s;
+      if constexpr (KeepXhat) Eigen::Map<A>{xout} = xh;
+      Eigen::Map<A> yv(yout);
+      if constexpr (Tanh)
+        yv = (gv * xh + bv).tanh();
+      else
+        yv = gv * xh + bv;
+    };
+    for (Index i = 0; i < full; i += w) apply(xj + i, gp + i, bp + i, xj + i, yj + i);
+    if (full < n_) {
+      const Index r = n_ - full;
+      S tx[w] = {}, tg[w] = {}, tb[w] = {}, ty[w];
+      std::copy(xj + full, xj + n_, tx);
+      std::copy(gp + full, gp + n_, tg);
+      std::copy(bp + full, bp + n_, tb);
+      apply(tx, tg, tb, tx, ty);
+      if constexpr (KeepXhat) std::copy(tx, tx + r, xj + full);
+      std::copy(ty, ty + r, yj + full);
+    }
+    if (inv_std) inv_std[j] = s;
+  }
+}
+
+#if defined(HYMPO_COMPILED_KERNELS)
+// Compiled once, in the kernels library (src/hympo_kernels.cpp).
+extern template class LayerNorm<float>;
+extern template void LayerNorm<float>::forward_block<true, true>(const Parameters<float>&, float*, Index, float*, Index,
+                                                                 Index, float*) const;
+extern template void LayerNorm<float>::forward_block<true, false>(const Parameters<float>&, float*, Index, float*,
+                                                                  Index, Index, float*) const;
+#endif
 
 }  // namespace hympo::nn

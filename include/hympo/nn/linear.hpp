@@ -36,13 +36,7 @@ class Linear {
   BiasMap bias(VectorXT<S>& flat) const { return {flat.data() + b_off_, out_}; }
 
   /// W ~ U(-scale/sqrt(in), scale/sqrt(in)) (scale 1: the usual fan-in rule), b = 0.
-  void init(Parameters<S>& p, Rng& rng, double scale = 1.0) const {
-    const double bound = scale / std::sqrt(static_cast<double>(in_));
-    auto w = weight(p.value);
-    for (Index j = 0; j < w.cols(); ++j)
-      for (Index i = 0; i < w.rows(); ++i) w(i, j) = static_cast<S>(rng.uniform(-bound, bound));
-    bias(p.value).setZero();
-  }
+  void init(Parameters<S>& p, Rng& rng, double scale = 1.0) const;
 
   /// y = W x + b; y is resized to out x M (no allocation when the size is unchanged).
   template <class X>
@@ -83,28 +77,7 @@ class Linear {
   /// order without one); ws holds one workspace per worker.
   template <class X, class DY>
   void backward(Parameters<S>& p, const X& x, const DY& dy, MatrixXT<S>* dx, ThreadPool* pool,
-                GemmWorkspace<S>* ws) const {
-    auto dw = weight(p.grad);
-    auto db = bias(p.grad);
-    const Blocks rows = row_blocks(out_);
-    const Blocks cols{dx ? dy.cols() : 0, column_block};
-    if (dx) dx->resize(in_, dy.cols());
-    const auto w = weight(p.value);
-    parallel_for(pool, rows.count() + cols.count(), [&](Index t, int worker) {
-      if (t < rows.count()) {
-        const Index r0 = rows.begin(t), nr = rows.size(t);
-        auto dwr = dw.middleRows(r0, nr);
-        gemm(dwr, dy.middleRows(r0, nr), false, x, true, S(1), ws[worker]);
-        auto dbr = db.segment(r0, nr);
-        for (Index c = 0; c < dy.cols(); ++c) dbr += dy.col(c).segment(r0, nr);
-      } else {
-        const Index c0 = cols.begin(t - rows.count()), nc = cols.size(t - rows.count());
-        auto dxc = dx->middleCols(c0, nc);
-        dxc.setZero();
-        gemm(dxc, w, true, dy.middleCols(c0, nc), false, S(1), ws[worker]);
-      }
-    });
-  }
+                GemmWorkspace<S>* ws) const;
 
   /// Columns per task of dx in the parallel backward.
   static constexpr Index column_block = 256;
@@ -112,5 +85,56 @@ class Linear {
  private:
   Index in_ = 0, out_ = 0, w_off_ = 0, b_off_ = 0;
 };
+
+// Defined outside the class, so that HYMPO_COMPILED_KERNELS can declare these instantiations
+// extern (in-class definitions are inline and would be instantiated in every file again).
+template <class S>
+void Linear<S>::init(Parameters<S>& p, Rng& rng, double scale) const {
+  const double bound = scale / std::sqrt(static_cast<double>(in_));
+  auto w = weight(p.value);
+  for (Index j = 0; j < w.cols(); ++j)
+    for (Index i = 0; i < w.rows(); ++i) w(i, j) = static_cast<S>(rng.uniform(-bound, bound));
+  bias(p.value).setZero();
+}
+
+template <class S>
+template <class X, class DY>
+void Linear<S>::backward(Parameters<S>& p, const X& x, const DY& dy, MatrixXT<S>* dx, ThreadPool* pool,
+                         GemmWorkspace<S>* ws) const {
+  auto dw = weight(p.grad);
+  auto db = bias(p.grad);
+  const Blocks rows = row_blocks(out_);
+  const Blocks cols{dx ? dy.cols() : 0, column_block};
+  if (dx) dx->resize(in_, dy.cols());
+  const auto w = weight(p.value);
+  parallel_for(pool, rows.count() + cols.count(), [&](Index t, int worker) {
+    if (t < rows.count()) {
+      const Index r0 = rows.begin(t), nr = rows.size(t);
+      auto dwr = dw.middleRows(r0, nr);
+      gemm(dwr, dy.middleRows(r0, nr), false, x, true, S(1), ws[worker]);
+      auto dbr = db.segment(r0, nr);
+      for (Index c = 0; c < dy.cols(); ++c) dbr += dy.col(c).segment(r0, nr);
+    } else {
+      const Index c0 = cols.begin(t - rows.count()), nc = cols.size(t - rows.count());
+      auto dxc = dx->middleCols(c0, nc);
+      dxc.setZero();
+      gemm(dxc, w, true, dy.middleCols(c0, nc), false, S(1), ws[worker]);
+    }
+  });
+}
+
+#if defined(HYMPO_COMPILED_KERNELS)
+// Compiled once, in the kernels library (src/hympo_kernels.cpp): the class and the backward
+// passes of the networks' inputs (a batch, or a block of columns of one).
+extern template class Linear<float>;
+extern template void Linear<float>::backward<MatrixXT<float>, MatrixXT<float>>(Parameters<float>&,
+                                                                               const MatrixXT<float>&,
+                                                                               const MatrixXT<float>&, MatrixXT<float>*,
+                                                                               ThreadPool*,
+                                                                               GemmWorkspace<float>*) const;
+extern template void Linear<float>::backward<Eigen::Block<const MatrixXT<float>, -1, -1, true>, MatrixXT<float>>(
+    Parameters<float>&, const Eigen::Block<const MatrixXT<float>, -1, -1, true>&, const MatrixXT<float>&,
+    MatrixXT<float>*, ThreadPool*, GemmWorkspace<float>*) const;
+#endif
 
 }  // namespace hympo::nn

@@ -39,36 +39,14 @@ template <class S>
 class Mlp {
  public:
   Mlp() = default;
-  Mlp(ParamLayout& layout, const MlpConfig& cfg) : cfg_(cfg) {
-    if (cfg.hidden.empty()) throw ConfigError("MlpConfig::hidden: needs at least one layer, got none");
-    for (Index h : cfg.hidden)
-      if (h <= 0) throw ConfigError("MlpConfig::hidden: every width must be >= 1, got " + std::to_string(h));
-    if (!cfg.external_first && cfg.input <= 0)
-      throw ConfigError("MlpConfig::input: must be >= 1, got " + std::to_string(cfg.input));
-    Index in = cfg.input;
-    for (std::size_t l = 0; l < cfg.hidden.size(); ++l) {
-      if (l == 0 && cfg.external_first) {
-        linear_.emplace_back();  // placeholder: the owner holds layer 0's weights
-      } else {
-        linear_.emplace_back(layout, in, cfg.hidden[l]);
-      }
-      if (l == 0 && cfg.layer_norm_first) norm_ = LayerNorm<S>(layout, cfg.hidden[0]);
-      in = cfg.hidden[l];
-    }
-    h_.resize(cfg.hidden.size());
-    dh_.resize(cfg.hidden.size());
-  }
+  Mlp(ParamLayout& layout, const MlpConfig& cfg);
 
   Index input() const { return cfg_.input; }
   Index output() const { return cfg_.hidden.back(); }
   std::size_t layers() const { return cfg_.hidden.size(); }
   const MlpConfig& config() const { return cfg_; }
 
-  void init(Parameters<S>& p, Rng& rng) const {
-    for (std::size_t l = 0; l < linear_.size(); ++l)
-      if (!(l == 0 && cfg_.external_first)) linear_[l].init(p, rng);
-    if (cfg_.layer_norm_first) norm_.init(p);
-  }
+  void init(Parameters<S>& p, Rng& rng) const;
 
   /// The default prologue of forward_fused_first(): nothing (fill writes each column whole).
   struct NoPrologue {
@@ -159,57 +137,12 @@ class Mlp {
   /// Backward down to layer 0's pre-activation; returns dL/dz0 (width0 x M). Adds the gradients
   /// of every parameter the Mlp owns. Each layer has its own gradient buffer, so no buffer
   /// changes size between calls.
-  const MatrixXT<S>& backward_to_first(Parameters<S>& p) {
-    if (!training_)
-      throw Error(
-          "Mlp::backward: the network is in inference mode (its forward kept no LayerNorm state); "
-          "call set_training(true) before a forward that will be back-propagated");
-    const Index m = h_.back().cols();
-    const Blocks cols{m, Linear<S>::column_block};
-    auto elu_back = [&](std::size_t l) {
-      parallel_for(pool_.pool, cols.count(), [&](Index t, int) {
-        auto d = dh_[l].middleCols(cols.begin(t), cols.size(t));
-        Elu::backward(h_[l].middleCols(cols.begin(t), cols.size(t)), d);
-      });
-    };
-    for (std::size_t l = linear_.size() - 1; l >= 1; --l) {
-      elu_back(l);
-      linear_[l].backward(p, h_[l - 1], dh_[l], &dh_[l - 1], pool_.pool, ws_.data());
-    }
-    if (cfg_.layer_norm_first) {
-      // Per column block: tanh' and LayerNorm backward, with its own partial gain and bias sums,
-      // added in block order.
-      const Index n = cfg_.hidden[0];
-      ln_partial_.resize(2 * n, cols.count());
-      parallel_for(pool_.pool, cols.count(), [&](Index t, int) {
-        const Index c0 = cols.begin(t), nc = cols.size(t);
-        auto d = dh_[0].middleCols(c0, nc);
-        Tanh::backward(h_[0].middleCols(c0, nc), d);
-        ln_partial_.col(t).setZero();
-        norm_.backward_columns(p, z0_, inv_std_, dh_[0], c0, nc, ln_partial_.col(t).data(),
-                               ln_partial_.col(t).data() + n);
-      });
-      auto dg = p.grad.segment(norm_.gain_offset(), n);
-      auto db = p.grad.segment(norm_.bias_offset(), n);
-      for (Index t = 0; t < cols.count(); ++t) {
-        dg += ln_partial_.col(t).head(n);
-        db += ln_partial_.col(t).tail(n);
-      }
-    } else {
-      elu_back(0);
-    }
-    share_workspace_sizes();
-    return dh_[0];
-  }
+  const MatrixXT<S>& backward_to_first(Parameters<S>& p);
 
   /// Grows every worker's workspace to the largest any of them has: called after each parallel
   /// region (also by the owning network after its own), so a later call at the same shapes
   /// allocates nothing on whichever worker runs a task.
-  void share_workspace_sizes() {
-    if (ws_.size() < 2) return;
-    for (std::size_t i = 1; i < ws_.size(); ++i) ws_[0].grow_to(ws_[i]);
-    for (std::size_t i = 1; i < ws_.size(); ++i) ws_[i].grow_to(ws_[0]);
-  }
+  void share_workspace_sizes();
 
   /// Worker w's GEMM workspace (one per pool thread; 0 is the calling thread's).
   GemmWorkspace<S>& workspace(int w = 0) { return ws_[static_cast<std::size_t>(w)]; }
@@ -298,5 +231,90 @@ class Mlp {
   } pool_;
   bool training_ = true;
 };
+
+// Defined outside the class, so that HYMPO_COMPILED_KERNELS can declare Mlp<float> extern
+// (in-class definitions are inline and would be instantiated in every file again).
+template <class S>
+Mlp<S>::Mlp(ParamLayout& layout, const MlpConfig& cfg) : cfg_(cfg) {
+  if (cfg.hidden.empty()) throw ConfigError("MlpConfig::hidden: needs at least one layer, got none");
+  for (Index h : cfg.hidden)
+    if (h <= 0) throw ConfigError("MlpConfig::hidden: every width must be >= 1, got " + std::to_string(h));
+  if (!cfg.external_first && cfg.input <= 0)
+    throw ConfigError("MlpConfig::input: must be >= 1, got " + std::to_string(cfg.input));
+  Index in = cfg.input;
+  for (std::size_t l = 0; l < cfg.hidden.size(); ++l) {
+    if (l == 0 && cfg.external_first) {
+      linear_.emplace_back();  // placeholder: the owner holds layer 0's weights
+    } else {
+      linear_.emplace_back(layout, in, cfg.hidden[l]);
+    }
+    if (l == 0 && cfg.layer_norm_first) norm_ = LayerNorm<S>(layout, cfg.hidden[0]);
+    in = cfg.hidden[l];
+  }
+  h_.resize(cfg.hidden.size());
+  dh_.resize(cfg.hidden.size());
+}
+
+template <class S>
+void Mlp<S>::init(Parameters<S>& p, Rng& rng) const {
+  for (std::size_t l = 0; l < linear_.size(); ++l)
+    if (!(l == 0 && cfg_.external_first)) linear_[l].init(p, rng);
+  if (cfg_.layer_norm_first) norm_.init(p);
+}
+
+template <class S>
+const MatrixXT<S>& Mlp<S>::backward_to_first(Parameters<S>& p) {
+  if (!training_)
+    throw Error(
+        "Mlp::backward: the network is in inference mode (its forward kept no LayerNorm state); "
+        "call set_training(true) before a forward that will be back-propagated");
+  const Index m = h_.back().cols();
+  const Blocks cols{m, Linear<S>::column_block};
+  auto elu_back = [&](std::size_t l) {
+    parallel_for(pool_.pool, cols.count(), [&](Index t, int) {
+      auto d = dh_[l].middleCols(cols.begin(t), cols.size(t));
+      Elu::backward(h_[l].middleCols(cols.begin(t), cols.size(t)), d);
+    });
+  };
+  for (std::size_t l = linear_.size() - 1; l >= 1; --l) {
+    elu_back(l);
+    linear_[l].backward(p, h_[l - 1], dh_[l], &dh_[l - 1], pool_.pool, ws_.data());
+  }
+  if (cfg_.layer_norm_first) {
+    // Per column block: tanh' and LayerNorm backward, with its own partial gain and bias sums,
+    // added in block order.
+    const Index n = cfg_.hidden[0];
+    ln_partial_.resize(2 * n, cols.count());
+    parallel_for(pool_.pool, cols.count(), [&](Index t, int) {
+      const Index c0 = cols.begin(t), nc = cols.size(t);
+      auto d = dh_[0].middleCols(c0, nc);
+      Tanh::backward(h_[0].middleCols(c0, nc), d);
+      ln_partial_.col(t).setZero();
+      norm_.backward_columns(p, z0_, inv_std_, dh_[0], c0, nc, ln_partial_.col(t).data(),
+                             ln_partial_.col(t).data() + n);
+    });
+    auto dg = p.grad.segment(norm_.gain_offset(), n);
+    auto db = p.grad.segment(norm_.bias_offset(), n);
+    for (Index t = 0; t < cols.count(); ++t) {
+      dg += ln_partial_.col(t).head(n);
+      db += ln_partial_.col(t).tail(n);
+    }
+  } else {
+    elu_back(0);
+  }
+  share_workspace_sizes();
+  return dh_[0];
+}
+
+template <class S>
+void Mlp<S>::share_workspace_sizes() {
+  if (ws_.size() < 2) return;
+  for (std::size_t i = 1; i < ws_.size(); ++i) ws_[0].grow_to(ws_[i]);
+  for (std::size_t i = 1; i < ws_.size(); ++i) ws_[i].grow_to(ws_[0]);
+}
+
+#if defined(HYMPO_COMPILED_KERNELS)
+extern template class Mlp<float>;  // compiled once, in the kernels library (src/hympo_kernels.cpp)
+#endif
 
 }  // namespace hympo::nn
