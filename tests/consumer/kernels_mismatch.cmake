@@ -4,7 +4,7 @@
 #   cmake -DHYMPO_SOURCE=<root> -DEIGEN_INCLUDE=<dir> -DWORK=<dir> -DCXX=<compiler> -P kernels_mismatch.cmake
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
-set(flags -std=c++20 -O1 -I ${HYMPO_SOURCE}/include -I ${EIGEN_INCLUDE})
+set(flags -std=c++20 -O0 -I ${HYMPO_SOURCE}/include -I ${EIGEN_INCLUDE})
 function(compile out)
   execute_process(COMMAND ${CXX} ${flags} ${ARGN} -c -o ${WORK}/${out} RESULT_VARIABLE rc ERROR_VARIABLE err)
   if(rc)
