@@ -35,22 +35,18 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(hympo_warnings)
 
 # hympo::kernels (optional): what every network-training translation unit would otherwise
-# compile again (the blocked GEMM and GEMV kernels), compiled once. Linking it defines
-# HYMPO_COMPILED_KERNELS for the consumer, whose files then declare those instantiations
-# `extern template`. Compile it with the consumer's -march: a mismatch fails to link, naming
-# the instruction set (include/hympo/nn/gemm.hpp). Built only when something links it, unless
-# it is installed.
+# compile again (the blocked GEMM, the layers, the torso's construction and backward pass, the
+# E-step), compiled once. Linking it defines HYMPO_COMPILED_KERNELS for the consumer, whose
+# files then declare those instantiations `extern template`. Compile it with the consumer's
+# -march: a mismatch fails to link, naming the instruction set (include/hympo/nn/gemm.hpp).
+# Built only when something links it, unless it is installed.
 if(HYMPO_INSTALL)
-  add_library(hympo_kernels STATIC src/hympo_kernels.cpp)
+  hympo_add_kernels(hympo_kernels FALSE)
 else()
-  add_library(hympo_kernels STATIC EXCLUDE_FROM_ALL src/hympo_kernels.cpp)
+  hympo_add_kernels(hympo_kernels FALSE EXCLUDE_FROM_ALL)
 endif()
 add_library(hympo::kernels ALIAS hympo_kernels)
-target_link_libraries(hympo_kernels PUBLIC hympo)
-target_compile_definitions(hympo_kernels PUBLIC HYMPO_COMPILED_KERNELS)
-set_target_properties(hympo_kernels PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME kernels)
-hympo_target_flags(hympo_kernels FALSE)
-hympo_kernels_opt(hympo_kernels)
+set_target_properties(hympo_kernels PROPERTIES EXPORT_NAME kernels)
 
 # hympo::dist: the headers of include/hympo/dist that need MPI (Debian: libopenmpi-dev), with
 # MPI's C++ target. Without MPI everything else builds and tests as before.

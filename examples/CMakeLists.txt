@@ -79,7 +79,6 @@ target_link_libraries(hympo_examples_sweep PUBLIC hympo_examples_common)
 hympo_target_defaults(hympo_examples_sweep NATIVE)
 target_compile_options(hympo_examples_sweep PRIVATE -O1)
 
-
 # Box2D tasks (Debian: libbox2d-dev, found by cmake/hympo_engines.cmake) and the validation
 # experiments.
 # The Box2D experiment program is the slowest example to build.

@@ -82,12 +82,11 @@ if(HYMPO_SURROGATE_TUS)
     list(APPEND surrogate_sources ${src})
   endforeach()
   # An object library nobody links, checked with -fsyntax-only (cmake/syntax_only.sh): a header
-  # must compile alone, and parsing is the test. Generating -O0 code for Eigen's inline
-  # functions as well made up about 40% of the 169 CPU-s these 80 files took.
+  # must compile alone, and parsing is the test. Without code generation the 79 files take 150
+  # CPU-s instead of 172 at -O0 (docs/benchmarks.md, "Build times").
   add_library(hympo_surrogates OBJECT ${surrogate_sources})
   target_link_libraries(hympo_surrogates PRIVATE hympo::hympo $<$<BOOL:${HYMPO_MPI_FOUND}>:MPI::MPI_CXX>)
   hympo_target_defaults(hympo_surrogates HEADER_ONLY)
-  target_compile_options(hympo_surrogates PRIVATE -O0)
   set_target_properties(hympo_surrogates PROPERTIES CXX_COMPILER_LAUNCHER ${PROJECT_SOURCE_DIR}/cmake/syntax_only.sh)
 endif()
 

@@ -7,11 +7,10 @@
 /// Header-only by default. With `HYMPO_COMPILED_KERNELS` defined (CMake: link
 /// `hympo::kernels`), `gemm<float>` and with it all of Eigen's blocked GEMM and GEMV kernels
 /// are compiled once in `src/hympo_kernels.cpp` instead of in every translation unit that
-/// trains a network: about a sixth of a one-agent program's compile (docs/benchmarks.md,
-/// "Build times"). Everything here lives in an inline namespace named after the SIMD
-/// instruction set Eigen compiles for, so a program whose files were compiled for another
-/// `-march` than the kernels library fails to link, naming the instruction set, instead of
-/// mixing two blockings of one buffer.
+/// trains a network (docs/benchmarks.md, "Build times"). Everything here lives in an inline
+/// namespace named after the SIMD instruction set Eigen compiles for, so a program whose files
+/// were compiled for another `-march` than the kernels library fails to link, naming the
+/// instruction set, instead of mixing two blockings of one buffer.
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
@@ -29,6 +28,8 @@
 #define HYMPO_KERNELS_ISA isa_avx512
 #elif defined(EIGEN_VECTORIZE_AVX2) && defined(EIGEN_VECTORIZE_FMA)
 #define HYMPO_KERNELS_ISA isa_avx2_fma
+#elif defined(EIGEN_VECTORIZE_AVX2)
+#define HYMPO_KERNELS_ISA isa_avx2
 #elif defined(EIGEN_VECTORIZE_AVX)
 #define HYMPO_KERNELS_ISA isa_avx
 #elif defined(EIGEN_VECTORIZE_SSE4_2)

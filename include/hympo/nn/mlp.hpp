@@ -244,7 +244,7 @@ Mlp<S>::Mlp(ParamLayout& layout, const MlpConfig& cfg) : cfg_(cfg) {
   Index in = cfg.input;
   for (std::size_t l = 0; l < cfg.hidden.size(); ++l) {
     if (l == 0 && cfg.external_first) {
-      linear_.emplace_back();  // placeholder: the owner holds layer 0's weights
+      linear_.emplace_back();  // an empty layer 0: the owner holds its weights
     } else {
       linear_.emplace_back(layout, in, cfg.hidden[l]);
     }
