@@ -20,6 +20,7 @@
 
 #include "hympo/agent/train_result.hpp"
 #include "hympo/core/error.hpp"
+#include "hympo/core/linkage.hpp"
 #include "hympo/core/rng.hpp"
 #include "hympo/core/types.hpp"
 #include "hympo/distributions/hybrid.hpp"
@@ -34,14 +35,20 @@ struct AbortGuard {
   int limit = 10, in_a_row = 0;
   std::int64_t total = 0;
   std::string last;
-  void aborted(const EpisodeAborted& e, const std::string& where) {
-    ++total;
-    last = e.what();
-    if (++in_a_row >= limit)
-      throw HardwareError(where + ": " + std::to_string(in_a_row) + " episodes aborted in a row; the last: " + last);
-  }
+  void aborted(const EpisodeAborted& e, const std::string& where);
   void ok() { in_a_row = 0; }
 };
+
+#if HYMPO_HEADER_DEFINITIONS  // inline header-only, else compiled once in src/hympo_kernels.cpp (core/linkage.hpp)
+
+HYMPO_DEF void AbortGuard::aborted(const EpisodeAborted& e, const std::string& where) {
+  ++total;
+  last = e.what();
+  if (++in_a_row >= limit)
+    throw HardwareError(where + ": " + std::to_string(in_a_row) + " episodes aborted in a row; the last: " + last);
+}
+
+#endif  // HYMPO_HEADER_DEFINITIONS
 
 template <class Env>
 class Actor {

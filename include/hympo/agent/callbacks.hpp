@@ -25,6 +25,7 @@
 
 #include "hympo/agent/train_result.hpp"
 #include "hympo/core/error.hpp"
+#include "hympo/core/linkage.hpp"
 #include "hympo/core/serialize.hpp"
 #include "hympo/mpo/stats.hpp"
 
@@ -141,31 +142,37 @@ class ProgressLine {
 
  private:
   using Clock = std::chrono::steady_clock;
-  void print(const RunStatus& s, Clock::time_point now) {
-    const double dt = std::chrono::duration<double>(now - last_).count();
-    const double ups = dt > 0 ? static_cast<double>(s.call_learner_steps - last_updates_) / dt : 0.0;
-    const double eta_s = s.call_env_steps > 0 ? s.wall_s * static_cast<double>(s.call_target - s.call_env_steps) /
-                                                    static_cast<double>(s.call_env_steps)
-                                              : 0.0;
-    const auto& t = s.last_stats;
-    std::fprintf(stderr,
-                 "[hympo] step %lld/%lld  ep %lld  return %.1f  eval %.1f  upd %lld (%.0f/s)  eta %.3g  "
-                 "kl/eps q %.2f mean %.2f std %.2f disc %.2f  sigma [%.3g, %.3g]  ETA %.0fs",
-                 static_cast<long long>(s.call_env_steps), static_cast<long long>(s.call_target),
-                 static_cast<long long>(s.episodes), s.train_return, s.eval_return,
-                 static_cast<long long>(s.learner_steps), ups, t.temperature, t.kl_q_rel, t.kl_mean_rel, t.kl_std_rel,
-                 t.kl_discrete_rel, t.std_min, t.std_max, eta_s);
-    if (s.policy_lag_max >= 0)
-      std::fprintf(stderr, "  lag max %lld mean %.1f  dropped %lld", static_cast<long long>(s.policy_lag_max),
-                   s.policy_lag_mean, static_cast<long long>(s.dropped_messages));
-    std::fputc('\n', stderr);
-    last_ = now;
-    last_updates_ = s.call_learner_steps;
-  }
+  void print(const RunStatus& s, Clock::time_point now);
   double every_;
   Clock::time_point last_ = Clock::now();
   std::int64_t last_updates_ = 0;
 };
+
+#if HYMPO_HEADER_DEFINITIONS  // inline header-only, else compiled once in src/hympo_kernels.cpp (core/linkage.hpp)
+
+HYMPO_DEF void ProgressLine::print(const RunStatus& s, Clock::time_point now) {
+  const double dt = std::chrono::duration<double>(now - last_).count();
+  const double ups = dt > 0 ? static_cast<double>(s.call_learner_steps - last_updates_) / dt : 0.0;
+  const double eta_s = s.call_env_steps > 0 ? s.wall_s * static_cast<double>(s.call_target - s.call_env_steps) /
+                                                  static_cast<double>(s.call_env_steps)
+                                            : 0.0;
+  const auto& t = s.last_stats;
+  std::fprintf(stderr,
+               "[hympo] step %lld/%lld  ep %lld  return %.1f  eval %.1f  upd %lld (%.0f/s)  eta %.3g  "
+               "kl/eps q %.2f mean %.2f std %.2f disc %.2f  sigma [%.3g, %.3g]  ETA %.0fs",
+               static_cast<long long>(s.call_env_steps), static_cast<long long>(s.call_target),
+               static_cast<long long>(s.episodes), s.train_return, s.eval_return,
+               static_cast<long long>(s.learner_steps), ups, t.temperature, t.kl_q_rel, t.kl_mean_rel, t.kl_std_rel,
+               t.kl_discrete_rel, t.std_min, t.std_max, eta_s);
+  if (s.policy_lag_max >= 0)
+    std::fprintf(stderr, "  lag max %lld mean %.1f  dropped %lld", static_cast<long long>(s.policy_lag_max),
+                 s.policy_lag_mean, static_cast<long long>(s.dropped_messages));
+  std::fputc('\n', stderr);
+  last_ = now;
+  last_updates_ = s.call_learner_steps;
+}
+
+#endif  // HYMPO_HEADER_DEFINITIONS
 
 /// The learning curve as CSV: a row per periodic evaluation and one at the end of train().
 /// `append` continues an existing file (a resumed run) instead of starting it anew. Every
@@ -176,14 +183,7 @@ class CsvCurve {
       "env_steps,learner_steps,episodes,wall_s,train_return,eval_return,critic_loss,temperature,"
       "kl_q_rel,kl_mean_rel,kl_std_rel,kl_discrete_rel,std_min,std_max,q_mean";
 
-  explicit CsvCurve(std::string path, bool append = false) : path_(std::move(path)) {
-    std::ifstream probe(path_);
-    const bool has_rows = append && probe && probe.peek() != std::ifstream::traits_type::eof();
-    f_.open(path_, append ? std::ios::app : std::ios::trunc);
-    if (!f_) throw IoError("cannot write the learning curve to " + path_);
-    if (!has_rows) f_ << header << '\n';
-    flush();
-  }
+  explicit CsvCurve(std::string path, bool append = false);
   void on_status(const RunStatus& s) { last_ = s; }
   void on_eval(const EvalInfo& e) {
     RunStatus s = last_;
@@ -195,21 +195,37 @@ class CsvCurve {
   void on_end(const RunStatus& s) { row(s, s.eval_return); }
 
  private:
-  void row(const RunStatus& s, double eval_return) {
-    const auto& t = s.last_stats;
-    f_ << s.env_steps << ',' << s.learner_steps << ',' << s.episodes << ',' << s.wall_s << ',' << s.train_return << ','
-       << eval_return << ',' << t.critic_loss << ',' << t.temperature << ',' << t.kl_q_rel << ',' << t.kl_mean_rel
-       << ',' << t.kl_std_rel << ',' << t.kl_discrete_rel << ',' << t.std_min << ',' << t.std_max << ',' << t.q_mean
-       << '\n';
-    flush();
-  }
-  void flush() {
-    f_.flush();
-    if (!f_) throw IoError("writing the learning curve " + path_ + " failed (disk full?)");
-  }
+  void row(const RunStatus& s, double eval_return);
+  void flush();
   std::string path_;
   std::ofstream f_;
   RunStatus last_{};
 };
+
+#if HYMPO_HEADER_DEFINITIONS  // inline header-only, else compiled once in src/hympo_kernels.cpp (core/linkage.hpp)
+
+HYMPO_DEF CsvCurve::CsvCurve(std::string path, bool append) : path_(std::move(path)) {
+  std::ifstream probe(path_);
+  const bool has_rows = append && probe && probe.peek() != std::ifstream::traits_type::eof();
+  f_.open(path_, append ? std::ios::app : std::ios::trunc);
+  if (!f_) throw IoError("cannot write the learning curve to " + path_);
+  if (!has_rows) f_ << header << '\n';
+  flush();
+}
+
+HYMPO_DEF void CsvCurve::row(const RunStatus& s, double eval_return) {
+  const auto& t = s.last_stats;
+  f_ << s.env_steps << ',' << s.learner_steps << ',' << s.episodes << ',' << s.wall_s << ',' << s.train_return << ','
+     << eval_return << ',' << t.critic_loss << ',' << t.temperature << ',' << t.kl_q_rel << ',' << t.kl_mean_rel << ','
+     << t.kl_std_rel << ',' << t.kl_discrete_rel << ',' << t.std_min << ',' << t.std_max << ',' << t.q_mean << '\n';
+  flush();
+}
+
+HYMPO_DEF void CsvCurve::flush() {
+  f_.flush();
+  if (!f_) throw IoError("writing the learning curve " + path_ + " failed (disk full?)");
+}
+
+#endif  // HYMPO_HEADER_DEFINITIONS
 
 }  // namespace hympo

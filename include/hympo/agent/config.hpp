@@ -15,6 +15,7 @@
 #include <type_traits>
 
 #include "hympo/core/error.hpp"
+#include "hympo/core/linkage.hpp"
 #include "hympo/core/serialize.hpp"
 #include "hympo/core/types.hpp"
 #include "hympo/mpo/config.hpp"
@@ -65,39 +66,44 @@ struct AgentConfig {
   }
 
   /// Throws ConfigError naming the first invalid field (e.g. "AgentConfig.batch_size = 0 ...").
-  void validate() const {
-    const std::string p = "AgentConfig";
-    auto fail = [&](const std::string& f, double v, const char* range) {
-      throw ConfigError(p + "." + f + " = " + std::to_string(v) + " is invalid; allowed: " + range);
-    };
-    mpo.validate(p + ".mpo");
-    auto layers = [&](const std::string& f, const std::vector<Index>& hidden) {
-      if (hidden.empty()) throw ConfigError(p + "." + f + " is empty; allowed: at least one layer");
-      for (Index h : hidden)
-        if (h < 1 || h > (1 << 16)) fail(f + "[]", static_cast<double>(h), "[1, 65536]");
-    };
-    layers("policy.hidden", policy.hidden);
-    layers("critic.hidden", critic.hidden);
-    if (!(policy.init_std > policy.min_std && std::isfinite(policy.init_std)))
-      fail("policy.init_std", policy.init_std, "(policy.min_std, inf)");
-    if (!(policy.min_std >= 0)) fail("policy.min_std", policy.min_std, "[0, inf)");
-    if (!(policy.head_init_scale >= 0 && std::isfinite(policy.head_init_scale)))
-      fail("policy.head_init_scale", policy.head_init_scale, "[0, inf)");
-    if (replay.sequence_length < 1 || replay.sequence_length > 10'000)
-      fail("replay.sequence_length", static_cast<double>(replay.sequence_length), "[1, 10000]");
-    if (replay.capacity < replay.sequence_length + 1 || replay.capacity > (Index{1} << 40))
-      fail("replay.capacity", static_cast<double>(replay.capacity), "[replay.sequence_length + 1, 2^40]");
-    if (!(replay.max_transition_use >= 0 && std::isfinite(replay.max_transition_use)))
-      fail("replay.max_transition_use", replay.max_transition_use, "[0, inf) (0: no cap)");
-    if (batch_size < 1 || batch_size > (Index{1} << 24))
-      fail("batch_size", static_cast<double>(batch_size), "[1, 2^24]");
-    if (warmup_steps < 0) fail("warmup_steps", static_cast<double>(warmup_steps), ">= 0");
-    if (!(updates_per_step > 0 && updates_per_step <= 1000)) fail("updates_per_step", updates_per_step, "(0, 1000]");
-    if (actor_update_period < 1) fail("actor_update_period", static_cast<double>(actor_update_period), ">= 1");
-    if (!(normalization_clip > 0 && std::isfinite(normalization_clip)))
-      fail("normalization_clip", normalization_clip, "(0, inf)");
-  }
+  void validate() const;
 };
+
+#if HYMPO_HEADER_DEFINITIONS  // inline header-only, else compiled once in src/hympo_kernels.cpp (core/linkage.hpp)
+
+HYMPO_DEF void AgentConfig::validate() const {
+  const std::string p = "AgentConfig";
+  auto fail = [&](const std::string& f, double v, const char* range) {
+    throw ConfigError(p + "." + f + " = " + std::to_string(v) + " is invalid; allowed: " + range);
+  };
+  mpo.validate(p + ".mpo");
+  auto layers = [&](const std::string& f, const std::vector<Index>& hidden) {
+    if (hidden.empty()) throw ConfigError(p + "." + f + " is empty; allowed: at least one layer");
+    for (Index h : hidden)
+      if (h < 1 || h > (1 << 16)) fail(f + "[]", static_cast<double>(h), "[1, 65536]");
+  };
+  layers("policy.hidden", policy.hidden);
+  layers("critic.hidden", critic.hidden);
+  if (!(policy.init_std > policy.min_std && std::isfinite(policy.init_std)))
+    fail("policy.init_std", policy.init_std, "(policy.min_std, inf)");
+  if (!(policy.min_std >= 0)) fail("policy.min_std", policy.min_std, "[0, inf)");
+  if (!(policy.head_init_scale >= 0 && std::isfinite(policy.head_init_scale)))
+    fail("policy.head_init_scale", policy.head_init_scale, "[0, inf)");
+  if (replay.sequence_length < 1 || replay.sequence_length > 10'000)
+    fail("replay.sequence_length", static_cast<double>(replay.sequence_length), "[1, 10000]");
+  if (replay.capacity < replay.sequence_length + 1 || replay.capacity > (Index{1} << 40))
+    fail("replay.capacity", static_cast<double>(replay.capacity), "[replay.sequence_length + 1, 2^40]");
+  if (!(replay.max_transition_use >= 0 && std::isfinite(replay.max_transition_use)))
+    fail("replay.max_transition_use", replay.max_transition_use, "[0, inf) (0: no cap)");
+  if (batch_size < 1 || batch_size > (Index{1} << 24)) fail("batch_size", static_cast<double>(batch_size), "[1, 2^24]");
+  if (warmup_steps < 0) fail("warmup_steps", static_cast<double>(warmup_steps), ">= 0");
+  if (!(updates_per_step > 0 && updates_per_step <= 1000)) fail("updates_per_step", updates_per_step, "(0, 1000]");
+  if (actor_update_period < 1) fail("actor_update_period", static_cast<double>(actor_update_period), ">= 1");
+  if (!(normalization_clip > 0 && std::isfinite(normalization_clip)))
+    fail("normalization_clip", normalization_clip, "(0, inf)");
+}
+
+#endif  // HYMPO_HEADER_DEFINITIONS
 
 /// Calls v(name, field) for every AgentConfig field, in the checkpoint's order; names are
 /// dotted paths ("mpo.epsilon", "policy.hidden", "batch_size").
@@ -152,14 +158,24 @@ void visit_fields(C& c, V&& v) {
 }
 
 namespace io {
-inline void put_config(Writer& w, const AgentConfig& c) {
+HYMPO_DEF void put_config(Writer& w, const AgentConfig& c);
+
+HYMPO_DEF AgentConfig get_config(Reader& r);
+}  // namespace io
+
+/// The name of the first field in which `a` and `b` differ (bit for bit), or "" when none.
+HYMPO_DEF std::string first_difference(const AgentConfig& a, const AgentConfig& b);
+
+#if HYMPO_HEADER_DEFINITIONS  // inline header-only, else compiled once in src/hympo_kernels.cpp (core/linkage.hpp)
+
+HYMPO_DEF void io::put_config(Writer& w, const AgentConfig& c) {
   visit_fields(c, [&](const std::string& name, const auto& x) {
     w.str(name);
     detail::put_value(w, x);
   });
 }
 
-inline AgentConfig get_config(Reader& r) {
+HYMPO_DEF AgentConfig io::get_config(Reader& r) {
   AgentConfig c;
   visit_fields(c, [&](const std::string& name, auto& x) {
     const std::string got = r.str("configuration field name", 256);
@@ -169,10 +185,8 @@ inline AgentConfig get_config(Reader& r) {
   });
   return c;
 }
-}  // namespace io
 
-/// The name of the first field in which `a` and `b` differ (bit for bit), or "" when none.
-inline std::string first_difference(const AgentConfig& a, const AgentConfig& b) {
+HYMPO_DEF std::string first_difference(const AgentConfig& a, const AgentConfig& b) {
   std::vector<std::string> va;
   visit_fields(a, [&](const std::string&, const auto& x) {
     io::Writer one;
@@ -189,5 +203,7 @@ inline std::string first_difference(const AgentConfig& a, const AgentConfig& b) 
   });
   return name;
 }
+
+#endif  // HYMPO_HEADER_DEFINITIONS
 
 }  // namespace hympo

@@ -11,6 +11,7 @@
 #include <type_traits>
 
 #include "hympo/core/error.hpp"
+#include "hympo/core/linkage.hpp"
 
 namespace hympo {
 
@@ -38,24 +39,29 @@ struct TrainOptions {
   std::string checkpoint_path{};
 
   /// Throws ConfigError naming the first invalid field.
-  void validate() const {
-    const std::string p = "TrainOptions";
-    auto fail = [&](const std::string& f, double v, const char* range) {
-      throw ConfigError(p + "." + f + " = " + std::to_string(v) + " is invalid; allowed: " + range);
-    };
-    if (eval_every < 0) fail("eval_every", static_cast<double>(eval_every), ">= 0 (0: no periodic evaluation)");
-    if (actor_lead < 1) fail("actor_lead", static_cast<double>(actor_lead), ">= 1");
-    if (eval_episodes < 1) fail("eval_episodes", eval_episodes, ">= 1");
-    if (learner_threads < 0 || learner_threads > 256)
-      fail("learner_threads", learner_threads, "0 (automatic) or [1, 256]");
-    if (!(progress_seconds >= 0 && std::isfinite(progress_seconds)))
-      fail("progress_seconds", progress_seconds, ">= 0 (0: silent)");
-    if (checkpoint_every < 0)
-      fail("checkpoint_every", static_cast<double>(checkpoint_every), ">= 0 (0: no checkpoints)");
-    if (checkpoint_every > 0 && checkpoint_path.empty())
-      throw ConfigError(p + ".checkpoint_path is empty while checkpoint_every = " + std::to_string(checkpoint_every));
-  }
+  void validate() const;
 };
+
+#if HYMPO_HEADER_DEFINITIONS  // inline header-only, else compiled once in src/hympo_kernels.cpp (core/linkage.hpp)
+
+HYMPO_DEF void TrainOptions::validate() const {
+  const std::string p = "TrainOptions";
+  auto fail = [&](const std::string& f, double v, const char* range) {
+    throw ConfigError(p + "." + f + " = " + std::to_string(v) + " is invalid; allowed: " + range);
+  };
+  if (eval_every < 0) fail("eval_every", static_cast<double>(eval_every), ">= 0 (0: no periodic evaluation)");
+  if (actor_lead < 1) fail("actor_lead", static_cast<double>(actor_lead), ">= 1");
+  if (eval_episodes < 1) fail("eval_episodes", eval_episodes, ">= 1");
+  if (learner_threads < 0 || learner_threads > 256)
+    fail("learner_threads", learner_threads, "0 (automatic) or [1, 256]");
+  if (!(progress_seconds >= 0 && std::isfinite(progress_seconds)))
+    fail("progress_seconds", progress_seconds, ">= 0 (0: silent)");
+  if (checkpoint_every < 0) fail("checkpoint_every", static_cast<double>(checkpoint_every), ">= 0 (0: no checkpoints)");
+  if (checkpoint_every > 0 && checkpoint_path.empty())
+    throw ConfigError(p + ".checkpoint_path is empty while checkpoint_every = " + std::to_string(checkpoint_every));
+}
+
+#endif  // HYMPO_HEADER_DEFINITIONS
 
 /// Calls v(name, field) for the options a configuration file may set (the paths and the
 /// checkpoint cadence come from a program's flags).

@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "hympo/core/linkage.hpp"
+
 namespace hympo {
 
 /// Base class of all hympo errors.
@@ -59,13 +61,18 @@ class NumericalError : public Error {
 };
 
 namespace detail {
+/// Throws DimensionError("<where>: <what> has <got>, expected <want>").
+[[noreturn]] HYMPO_DEF void throw_dim(const char* where, const char* what, long got, long want);
 /// Throws DimensionError("<where>: <what> has <got>, expected <want>") when got != want.
 inline void check_dim(const char* where, const char* what, long got, long want) {
-  if (got != want) {
-    throw DimensionError(std::string(where) + ": " + what + " has " + std::to_string(got) + ", expected " +
-                         std::to_string(want));
-  }
+  if (got != want) throw_dim(where, what, got, want);
 }
+#if HYMPO_HEADER_DEFINITIONS  // inline header-only, else compiled once in src/hympo_kernels.cpp (core/linkage.hpp)
+[[noreturn]] HYMPO_DEF void throw_dim(const char* where, const char* what, long got, long want) {
+  throw DimensionError(std::string(where) + ": " + what + " has " + std::to_string(got) + ", expected " +
+                       std::to_string(want));
+}
+#endif
 }  // namespace detail
 
 }  // namespace hympo

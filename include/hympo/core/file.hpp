@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "hympo/core/error.hpp"
+#include "hympo/core/linkage.hpp"
 #include "hympo/core/serialize.hpp"
 #include "hympo/core/types.hpp"
 
@@ -43,20 +44,7 @@ inline constexpr std::size_t kHeaderBytes = 40;
 /// checkpoint and policy are files; chunk and params are the messages of distributed training
 /// (dist/message.hpp), sealed the same way so that a corrupt or foreign message is refused.
 enum class Kind : std::uint32_t { checkpoint = 1, policy = 2, chunk = 3, params = 4 };
-inline const char* kind_name(std::uint32_t k) {
-  switch (k) {
-    case 1:
-      return "checkpoint";
-    case 2:
-      return "policy";
-    case 3:
-      return "chunk";
-    case 4:
-      return "params";
-    default:
-      return "unknown";
-  }
-}
+HYMPO_DEF const char* kind_name(std::uint32_t k);
 /// Each kind has its own format version. Checkpoints: 1 = hympo 0.1 up to 12963dc; 2 = the run
 /// state (episode count, the last returns, the update budget) and the learned configuration
 /// only (the run options are not stored); 3 = padded replay sequences (every stored transition
@@ -71,7 +59,50 @@ inline constexpr std::uint32_t oldest_readable_version(Kind k) { return k == Kin
 
 /// Header + payload, in the kind's current format version (or `version`, to write an older
 /// one whose payload the caller built, e.g. in compatibility tests).
-inline std::string seal(Kind kind, const std::string& payload, std::uint32_t version = 0) {
+HYMPO_DEF std::string seal(Kind kind, const std::string& payload, std::uint32_t version = 0);
+
+/// A lower bound on the parameters of an MLP in -> hidden... -> out (its weights alone).
+HYMPO_DEF double mlp_weight_count(double in, const std::vector<Index>& hidden, double out);
+
+/// The payload of a sealed file, after checking magic, version, kind, size and checksum;
+/// `version` (optional) receives the file's format version.
+HYMPO_DEF std::string_view unseal(std::string_view file, Kind kind, const std::string& path,
+                                  std::uint32_t* version_out = nullptr);
+
+/// Removes the temporary files `<dir>/<prefix><pid>` of earlier saves whose process no longer
+/// exists (a save killed mid-way leaves its temporary file behind; the target is intact).
+HYMPO_DEF void remove_stale_temporaries(const std::filesystem::path& dir, const std::string& prefix);
+
+/// Writes `bytes` to `path` atomically: a temporary file in the same directory, fsync, rename
+/// over `path`, fsync of the directory. On any failure the temporary file is removed, `path`
+/// is untouched and IoError names the step that failed.
+HYMPO_DEF void atomic_write(const std::string& path, const std::string& bytes);
+
+/// The file's bytes; IoError when it cannot be read. A directory is refused by name, and a
+/// hympo file is read up to the size its header states (plus one byte, so that unseal() sees
+/// a file that was appended to): a path such as /dev/zero cannot make it read for ever.
+HYMPO_DEF std::string read_file(const std::string& path);
+
+#if HYMPO_HEADER_DEFINITIONS
+// Definitions: inline in a header-only build, else compiled once in src/hympo_kernels.cpp
+// (core/linkage.hpp).
+
+HYMPO_DEF const char* kind_name(std::uint32_t k) {
+  switch (k) {
+    case 1:
+      return "checkpoint";
+    case 2:
+      return "policy";
+    case 3:
+      return "chunk";
+    case 4:
+      return "params";
+    default:
+      return "unknown";
+  }
+}
+
+HYMPO_DEF std::string seal(Kind kind, const std::string& payload, std::uint32_t version) {
   Writer w;
   w.bytes(kMagic, sizeof kMagic);
   w.put<std::uint32_t>(version ? version : format_version(kind));
@@ -84,8 +115,7 @@ inline std::string seal(Kind kind, const std::string& payload, std::uint32_t ver
   return std::move(w.data());
 }
 
-/// A lower bound on the parameters of an MLP in -> hidden... -> out (its weights alone).
-inline double mlp_weight_count(double in, const std::vector<Index>& hidden, double out) {
+HYMPO_DEF double mlp_weight_count(double in, const std::vector<Index>& hidden, double out) {
   double n = 0, prev = in;
   for (Index h : hidden) {
     n += prev * static_cast<double>(h);
@@ -94,10 +124,8 @@ inline double mlp_weight_count(double in, const std::vector<Index>& hidden, doub
   return n + prev * out;
 }
 
-/// The payload of a sealed file, after checking magic, version, kind, size and checksum;
-/// `version` (optional) receives the file's format version.
-inline std::string_view unseal(std::string_view file, Kind kind, const std::string& path,
-                               std::uint32_t* version_out = nullptr) {
+HYMPO_DEF std::string_view unseal(std::string_view file, Kind kind, const std::string& path,
+                                  std::uint32_t* version_out) {
   const std::string ctx = "hympo file " + path;
   if (file.size() < kHeaderBytes)
     throw CheckpointError(ctx + ": " + std::to_string(file.size()) + " bytes, shorter than the " +
@@ -130,9 +158,7 @@ inline std::string_view unseal(std::string_view file, Kind kind, const std::stri
   return payload;
 }
 
-/// Removes the temporary files `<dir>/<prefix><pid>` of earlier saves whose process no longer
-/// exists (a save killed mid-way leaves its temporary file behind; the target is intact).
-inline void remove_stale_temporaries(const std::filesystem::path& dir, const std::string& prefix) {
+HYMPO_DEF void remove_stale_temporaries(const std::filesystem::path& dir, const std::string& prefix) {
   std::error_code ec;
   for (std::filesystem::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
     const std::string name = it->path().filename().string();
@@ -145,10 +171,7 @@ inline void remove_stale_temporaries(const std::filesystem::path& dir, const std
   }
 }
 
-/// Writes `bytes` to `path` atomically: a temporary file in the same directory, fsync, rename
-/// over `path`, fsync of the directory. On any failure the temporary file is removed, `path`
-/// is untouched and IoError names the step that failed.
-inline void atomic_write(const std::string& path, const std::string& bytes) {
+HYMPO_DEF void atomic_write(const std::string& path, const std::string& bytes) {
   namespace fs = std::filesystem;
   const fs::path target(path);
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
@@ -186,10 +209,7 @@ inline void atomic_write(const std::string& path, const std::string& bytes) {
   }
 }
 
-/// The file's bytes; IoError when it cannot be read. A directory is refused by name, and a
-/// hympo file is read up to the size its header states (plus one byte, so that unseal() sees
-/// a file that was appended to): a path such as /dev/zero cannot make it read for ever.
-inline std::string read_file(const std::string& path) {
+HYMPO_DEF std::string read_file(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw IoError("cannot read " + path + ": it is a directory, not a file");
   std::ifstream f(path, std::ios::binary);
@@ -218,5 +238,7 @@ inline std::string read_file(const std::string& path) {
   bytes.resize(done);
   return bytes;
 }
+
+#endif  // HYMPO_HEADER_DEFINITIONS
 
 }  // namespace hympo::io

@@ -134,4 +134,24 @@ void kl_full(const MatrixXT<S>& mu_old, const MatrixXT<S>& sigma_old, const Matr
             .matrix();
 }
 
+#if defined(HYMPO_COMPILED_KERNELS)
+// Compiled once, in the kernels library (src/hympo_kernels.cpp): float, and the action types of
+// spaces with 1 to 4 continuous dimensions.
+extern template void standard_normals<float>(Rng&, float*, Index);
+extern template void kl_mean<float>(const MatrixXT<float>&, const MatrixXT<float>&, const MatrixXT<float>&,
+                                    MatrixXT<float>&);
+extern template void kl_std<float>(const MatrixXT<float>&, const MatrixXT<float>&, MatrixXT<float>&);
+#define HYMPO_GAUSSIAN_EXTERN(D)                                                                            \
+  extern template void sample<float, Eigen::Matrix<float, D, Eigen::Dynamic>>(                              \
+      const MatrixXT<float>&, const MatrixXT<float>&, int, Rng&, Eigen::Matrix<float, D, Eigen::Dynamic>&); \
+  extern template void log_prob<float, Eigen::Matrix<float, D, Eigen::Dynamic>>(                            \
+      const MatrixXT<float>&, const MatrixXT<float>&, const Eigen::Matrix<float, D, Eigen::Dynamic>&, int,  \
+      RowVectorXT<float>&, bool);
+HYMPO_GAUSSIAN_EXTERN(1)
+HYMPO_GAUSSIAN_EXTERN(2)
+HYMPO_GAUSSIAN_EXTERN(3)
+HYMPO_GAUSSIAN_EXTERN(4)
+#undef HYMPO_GAUSSIAN_EXTERN
+#endif
+
 }  // namespace hympo::gaussian

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "hympo/core/error.hpp"
+#include "hympo/core/linkage.hpp"
 #include "hympo/core/rng.hpp"
 #include "hympo/core/types.hpp"
 #include "hympo/spaces/action.hpp"
@@ -108,7 +109,29 @@ constexpr bool check_environment() {
 /// Throws EnvironmentError when a time step is unusable: wrong observation size, NaN/inf in the
 /// observation or reward, a discount outside [0, 1], or (expect_first) a reset that did not
 /// return StepType::first. `step` is the environment step counter, for the message.
-inline void validate_timestep(const EnvSpec& spec, const TimeStep& ts, std::int64_t step, bool expect_first) {
+HYMPO_DEF void validate_timestep(const EnvSpec& spec, const TimeStep& ts, std::int64_t step, bool expect_first);
+
+/// Throws ConfigError when `got` (an environment's spec) is not the spec an agent was made for
+/// (`want`): another name, observation size or action bounds, e.g. a checkpoint of one task
+/// resumed on another. `who` starts the message.
+HYMPO_DEF void check_same_spec(const SpaceSpec& want, const SpaceSpec& got, const std::string& who);
+
+namespace io {
+inline void put_env_spec(Writer& w, const EnvSpec& s) {
+  put_space_spec(w, s);
+  detail::put_value(w, s.initial_probs);
+}
+inline EnvSpec get_env_spec(Reader& r) {
+  EnvSpec s;
+  get_space_spec(r, s);
+  detail::get_value(r, s.initial_probs, "initial probabilities");
+  return s;
+}
+}  // namespace io
+
+#if HYMPO_HEADER_DEFINITIONS  // inline header-only, else compiled once in src/hympo_kernels.cpp (core/linkage.hpp)
+
+HYMPO_DEF void validate_timestep(const EnvSpec& spec, const TimeStep& ts, std::int64_t step, bool expect_first) {
   auto fail = [&](const std::string& what) {
     throw EnvironmentError(spec.name + " at step " + std::to_string(step) + " (" + to_string(ts.type) + "): " + what);
   };
@@ -125,10 +148,7 @@ inline void validate_timestep(const EnvSpec& spec, const TimeStep& ts, std::int6
     fail("discount is " + std::to_string(ts.discount) + ", allowed [0, 1]");
 }
 
-/// Throws ConfigError when `got` (an environment's spec) is not the spec an agent was made for
-/// (`want`): another name, observation size or action bounds, e.g. a checkpoint of one task
-/// resumed on another. `who` starts the message.
-inline void check_same_spec(const SpaceSpec& want, const SpaceSpec& got, const std::string& who) {
+HYMPO_DEF void check_same_spec(const SpaceSpec& want, const SpaceSpec& got, const std::string& who) {
   auto fail = [&](const std::string& what) {
     throw ConfigError(who + " \"" + got.name + "\" does not match the agent's (made for \"" + want.name +
                       "\"): " + what);
@@ -142,17 +162,6 @@ inline void check_same_spec(const SpaceSpec& want, const SpaceSpec& got, const s
     fail("other continuous action bounds");
 }
 
-namespace io {
-inline void put_env_spec(Writer& w, const EnvSpec& s) {
-  put_space_spec(w, s);
-  detail::put_value(w, s.initial_probs);
-}
-inline EnvSpec get_env_spec(Reader& r) {
-  EnvSpec s;
-  get_space_spec(r, s);
-  detail::get_value(r, s.initial_probs, "initial probabilities");
-  return s;
-}
-}  // namespace io
+#endif  // HYMPO_HEADER_DEFINITIONS
 
 }  // namespace hympo

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "hympo/core/error.hpp"
+#include "hympo/core/linkage.hpp"
 #include "hympo/nn/adam.hpp"
 
 namespace hympo::mpo {
@@ -44,35 +45,41 @@ struct MpoConfig {
   nn::AdamConfig dual_optimizer{1e-2};  ///< duals: Adam 1e-2 (acme, tonic)
 
   /// Throws ConfigError("MpoConfig.<field> = <value> is invalid; allowed: <range>").
-  void validate(const std::string& prefix = "MpoConfig") const {
-    auto fail = [&](const char* f, double v, const char* range) {
-      throw ConfigError(prefix + "." + f + " = " + std::to_string(v) + " is invalid; allowed: " + range);
-    };
-    auto positive = [&](const char* f, double v) {
-      if (!(v > 0 && std::isfinite(v))) fail(f, v, "(0, inf)");
-    };
-    positive("epsilon", epsilon);
-    positive("epsilon_mean", epsilon_mean);
-    positive("epsilon_std", epsilon_std);
-    positive("epsilon_discrete", epsilon_discrete);
-    if (action_samples < 1) fail("action_samples", action_samples, ">= 1");
-    if (!(discount >= 0 && discount <= 1)) fail("discount", discount, "[0, 1]");
-    if (!(retrace_lambda >= 0 && retrace_lambda <= 1)) fail("retrace_lambda", retrace_lambda, "[0, 1]");
-    if (target_update_period < 1) fail("target_update_period", target_update_period, ">= 1");
-    positive("init_temperature", init_temperature);
-    positive("init_alpha_mean", init_alpha_mean);
-    positive("init_alpha_std", init_alpha_std);
-    positive("init_alpha_discrete", init_alpha_discrete);
-    if (!(dual_raw_min < 0 && std::isfinite(dual_raw_min))) fail("dual_raw_min", dual_raw_min, "(-inf, 0)");
-    if (!(grad_clip >= 0 && std::isfinite(grad_clip))) fail("grad_clip", grad_clip, "[0, inf) (0: off)");
-    positive("epsilon_penalty", epsilon_penalty);
-    if (exact_discrete_limit < 0 || exact_discrete_limit > 4096)
-      fail("exact_discrete_limit", exact_discrete_limit, "[0, 4096] (0: off)");
-    policy_optimizer.validate(prefix + ".policy_optimizer");
-    critic_optimizer.validate(prefix + ".critic_optimizer");
-    dual_optimizer.validate(prefix + ".dual_optimizer");
-  }
+  void validate(const std::string& prefix = "MpoConfig") const;
 };
+
+#if HYMPO_HEADER_DEFINITIONS  // inline header-only, else compiled once in src/hympo_kernels.cpp (core/linkage.hpp)
+
+HYMPO_DEF void MpoConfig::validate(const std::string& prefix) const {
+  auto fail = [&](const char* f, double v, const char* range) {
+    throw ConfigError(prefix + "." + f + " = " + std::to_string(v) + " is invalid; allowed: " + range);
+  };
+  auto positive = [&](const char* f, double v) {
+    if (!(v > 0 && std::isfinite(v))) fail(f, v, "(0, inf)");
+  };
+  positive("epsilon", epsilon);
+  positive("epsilon_mean", epsilon_mean);
+  positive("epsilon_std", epsilon_std);
+  positive("epsilon_discrete", epsilon_discrete);
+  if (action_samples < 1) fail("action_samples", action_samples, ">= 1");
+  if (!(discount >= 0 && discount <= 1)) fail("discount", discount, "[0, 1]");
+  if (!(retrace_lambda >= 0 && retrace_lambda <= 1)) fail("retrace_lambda", retrace_lambda, "[0, 1]");
+  if (target_update_period < 1) fail("target_update_period", target_update_period, ">= 1");
+  positive("init_temperature", init_temperature);
+  positive("init_alpha_mean", init_alpha_mean);
+  positive("init_alpha_std", init_alpha_std);
+  positive("init_alpha_discrete", init_alpha_discrete);
+  if (!(dual_raw_min < 0 && std::isfinite(dual_raw_min))) fail("dual_raw_min", dual_raw_min, "(-inf, 0)");
+  if (!(grad_clip >= 0 && std::isfinite(grad_clip))) fail("grad_clip", grad_clip, "[0, inf) (0: off)");
+  positive("epsilon_penalty", epsilon_penalty);
+  if (exact_discrete_limit < 0 || exact_discrete_limit > 4096)
+    fail("exact_discrete_limit", exact_discrete_limit, "[0, 4096] (0: off)");
+  policy_optimizer.validate(prefix + ".policy_optimizer");
+  critic_optimizer.validate(prefix + ".critic_optimizer");
+  dual_optimizer.validate(prefix + ".dual_optimizer");
+}
+
+#endif  // HYMPO_HEADER_DEFINITIONS
 
 }  // namespace hympo::mpo
 

@@ -55,6 +55,14 @@ void retrace_targets(Index batch, Index length, const A& q_target, const A& v_ne
   retrace_targets(batch, length, q_target, v_next, rewards, discounts, log_pi, log_b, all, gamma, lambda, out);
 }
 
+#if defined(HYMPO_COMPILED_KERNELS)
+// Compiled once, in the kernels library (src/hympo_kernels.cpp): the learner's instantiation.
+extern template void retrace_targets<float, RowVectorXT<float>, RowVectorXT<float>, RowVectorXT<float>>(
+    Index, Index, const RowVectorXT<float>&, const RowVectorXT<float>&, const RowVectorXT<float>&,
+    const RowVectorXT<float>&, const RowVectorXT<float>&, const RowVectorXT<float>&, const RowVectorXT<float>&, float,
+    float, RowVectorXT<float>&);
+#endif
+
 }  // namespace hympo::mpo
 
 namespace hympo {

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "hympo/core/error.hpp"
+#include "hympo/core/linkage.hpp"
 #include "hympo/nn/thread_pool.hpp"
 
 namespace hympo::mpo {
@@ -35,17 +36,7 @@ class StepThreads {
 
   /// 0: automatic (at most `max_auto` threads when > 0, e.g. the cores left beside an actor
   /// thread); else a fixed count in [1, ThreadPool::max_threads].
-  void request(int threads, int max_auto = 0) {
-    max_auto_ = max_auto;
-    if (threads < 0 || threads > nn::ThreadPool::max_threads)
-      throw ConfigError("learner_threads = " + std::to_string(threads) + " is invalid; allowed: 0 (automatic) or [1, " +
-                        std::to_string(nn::ThreadPool::max_threads) + "]");
-    requested_ = threads;
-    if (threads != 0)
-      use(threads);
-    else
-      chosen_ = false;  // the next step's size decides
-  }
+  void request(int threads, int max_auto = 0);
   /// True while an automatic count waits for its first step's size.
   bool pending() const { return requested_ == 0 && !chosen_; }
   /// Fixes an automatic count for steps of `flops` operations.
@@ -58,14 +49,32 @@ class StepThreads {
   nn::ThreadPool* pool() const { return pool_.get(); }
 
  private:
-  void use(int n) {
-    chosen_ = true;
-    if (size() == n) return;
-    pool_ = n > 1 ? std::make_unique<nn::ThreadPool>(n) : nullptr;
-  }
+  void use(int n);
   int requested_ = 1, max_auto_ = 0;
   bool chosen_ = true;
   std::unique_ptr<nn::ThreadPool> pool_;
 };
+
+#if HYMPO_HEADER_DEFINITIONS  // inline header-only, else compiled once in src/hympo_kernels.cpp (core/linkage.hpp)
+
+HYMPO_DEF void StepThreads::request(int threads, int max_auto) {
+  max_auto_ = max_auto;
+  if (threads < 0 || threads > nn::ThreadPool::max_threads)
+    throw ConfigError("learner_threads = " + std::to_string(threads) + " is invalid; allowed: 0 (automatic) or [1, " +
+                      std::to_string(nn::ThreadPool::max_threads) + "]");
+  requested_ = threads;
+  if (threads != 0)
+    use(threads);
+  else
+    chosen_ = false;  // the next step's size decides
+}
+
+HYMPO_DEF void StepThreads::use(int n) {
+  chosen_ = true;
+  if (size() == n) return;
+  pool_ = n > 1 ? std::make_unique<nn::ThreadPool>(n) : nullptr;
+}
+
+#endif  // HYMPO_HEADER_DEFINITIONS
 
 }  // namespace hympo::mpo

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "hympo/core/error.hpp"
+#include "hympo/core/linkage.hpp"
 #include "hympo/core/types.hpp"
 
 namespace hympo::nn {
@@ -20,41 +21,32 @@ struct AdamConfig {
   double epsilon = 1e-8;
 
   /// Throws ConfigError naming `<prefix>.<field>`, its value and the allowed range.
-  void validate(const std::string& prefix = "AdamConfig") const {
-    auto fail = [&](const char* f, double v, const char* range) {
-      throw ConfigError(prefix + "." + f + " = " + std::to_string(v) + " is invalid; allowed: " + range);
-    };
-    if (!(learning_rate > 0 && std::isfinite(learning_rate))) fail("learning_rate", learning_rate, "(0, inf)");
-    if (!(beta1 >= 0 && beta1 < 1)) fail("beta1", beta1, "[0, 1)");
-    if (!(beta2 >= 0 && beta2 < 1)) fail("beta2", beta2, "[0, 1)");
-    if (!(epsilon > 0 && std::isfinite(epsilon))) fail("epsilon", epsilon, "(0, inf)");
-  }
+  void validate(const std::string& prefix = "AdamConfig") const;
 };
+
+#if HYMPO_HEADER_DEFINITIONS  // inline header-only, else compiled once in src/hympo_kernels.cpp (core/linkage.hpp)
+
+HYMPO_DEF void AdamConfig::validate(const std::string& prefix) const {
+  auto fail = [&](const char* f, double v, const char* range) {
+    throw ConfigError(prefix + "." + f + " = " + std::to_string(v) + " is invalid; allowed: " + range);
+  };
+  if (!(learning_rate > 0 && std::isfinite(learning_rate))) fail("learning_rate", learning_rate, "(0, inf)");
+  if (!(beta1 >= 0 && beta1 < 1)) fail("beta1", beta1, "[0, 1)");
+  if (!(beta2 >= 0 && beta2 < 1)) fail("beta2", beta2, "[0, 1)");
+  if (!(epsilon > 0 && std::isfinite(epsilon))) fail("epsilon", epsilon, "(0, inf)");
+}
+
+#endif  // HYMPO_HEADER_DEFINITIONS
 
 template <class S>
 class Adam {
  public:
   Adam() = default;
-  Adam(Index n, const AdamConfig& cfg) : cfg_(cfg), m_(VectorXT<S>::Zero(n)), v_(VectorXT<S>::Zero(n)) {
-    cfg.validate();
-  }
+  Adam(Index n, const AdamConfig& cfg);
 
   /// value -= lr * m_hat / (sqrt(v_hat) + eps), with bias-corrected moments.
   template <class V, class G>
-  void step(V&& value, const G& grad) {
-    hympo::detail::check_dim("Adam::step", "gradient (size)", grad.size(), m_.size());
-    hympo::detail::check_dim("Adam::step", "parameters (size)", value.size(), m_.size());
-    ++t_;
-    const S b1 = static_cast<S>(cfg_.beta1), b2 = static_cast<S>(cfg_.beta2);
-    const double c1 = 1.0 - std::pow(cfg_.beta1, static_cast<double>(t_));
-    const double c2 = 1.0 - std::pow(cfg_.beta2, static_cast<double>(t_));
-    const S step_size = static_cast<S>(cfg_.learning_rate / c1);
-    const S inv_sqrt_c2 = static_cast<S>(1.0 / std::sqrt(c2));
-    const S eps = static_cast<S>(cfg_.epsilon);
-    m_.array() = b1 * m_.array() + (S(1) - b1) * grad.array();
-    v_.array() = b2 * v_.array() + (S(1) - b2) * grad.array().square();
-    value.array() -= step_size * m_.array() / (v_.array().sqrt() * inv_sqrt_c2 + eps);
-  }
+  void step(V&& value, const G& grad);
 
   const AdamConfig& config() const { return cfg_; }
   void set_learning_rate(double lr) {
@@ -80,5 +72,33 @@ class Adam {
   VectorXT<S> m_, v_;
   std::int64_t t_ = 0;
 };
+
+template <class S>
+Adam<S>::Adam(Index n, const AdamConfig& cfg) : cfg_(cfg), m_(VectorXT<S>::Zero(n)), v_(VectorXT<S>::Zero(n)) {
+  cfg.validate();
+}
+
+template <class S>
+template <class V, class G>
+void Adam<S>::step(V&& value, const G& grad) {
+  hympo::detail::check_dim("Adam::step", "gradient (size)", grad.size(), m_.size());
+  hympo::detail::check_dim("Adam::step", "parameters (size)", value.size(), m_.size());
+  ++t_;
+  const S b1 = static_cast<S>(cfg_.beta1), b2 = static_cast<S>(cfg_.beta2);
+  const double c1 = 1.0 - std::pow(cfg_.beta1, static_cast<double>(t_));
+  const double c2 = 1.0 - std::pow(cfg_.beta2, static_cast<double>(t_));
+  const S step_size = static_cast<S>(cfg_.learning_rate / c1);
+  const S inv_sqrt_c2 = static_cast<S>(1.0 / std::sqrt(c2));
+  const S eps = static_cast<S>(cfg_.epsilon);
+  m_.array() = b1 * m_.array() + (S(1) - b1) * grad.array();
+  v_.array() = b2 * v_.array() + (S(1) - b2) * grad.array().square();
+  value.array() -= step_size * m_.array() / (v_.array().sqrt() * inv_sqrt_c2 + eps);
+}
+
+#if defined(HYMPO_COMPILED_KERNELS)
+// Compiled once, in the kernels library (src/hympo_kernels.cpp).
+extern template class Adam<float>;
+extern template void Adam<float>::step<VectorXT<float>&, VectorXT<float>>(VectorXT<float>&, const VectorXT<float>&);
+#endif
 
 }  // namespace hympo::nn

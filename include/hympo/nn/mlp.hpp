@@ -74,16 +74,7 @@ class Mlp {
   /// Full forward pass; returns the last layer's output (valid until the next call). Runs a
   /// chunk of columns through every layer at a time (see forward_fused_first()).
   template <class X>
-  const MatrixXT<S>& forward(const Parameters<S>& p, const X& x) {
-    eigen_assert(!cfg_.external_first);
-    hympo::detail::check_dim("Mlp::forward", "input (rows)", x.rows(), cfg_.input);
-    z0_.resize(cfg_.hidden[0], x.cols());
-    auto prologue = [&](Index c0, Index nc, GemmWorkspace<S>& ws) {
-      linear_[0].forward_into(p, x.middleCols(c0, nc), z0_.middleCols(c0, nc), ws);
-    };
-    return run(
-        p, x.cols(), prologue, [](Index, auto&) {}, NoEpilogue{});
-  }
+  const MatrixXT<S>& forward(const Parameters<S>& p, const X& x);
 
   /// Forward where the owner writes layer 0's pre-activation one column at a time:
   /// fill(c, column) is called for each column c < m. The batch runs through all layers a chunk
@@ -127,12 +118,7 @@ class Mlp {
   /// Backward from output_grad(); adds parameter gradients to p.grad. When dx is non-null,
   /// writes dL/dx into it. Needs the forward's input x again.
   template <class X>
-  void backward(Parameters<S>& p, const X& x, MatrixXT<S>* dx) {
-    eigen_assert(!cfg_.external_first);
-    const MatrixXT<S>& dz0 = backward_to_first(p);
-    linear_[0].backward(p, x, dz0, dx, pool_.pool, ws_.data());
-    share_workspace_sizes();
-  }
+  void backward(Parameters<S>& p, const X& x, MatrixXT<S>* dx);
 
   /// Backward down to layer 0's pre-activation; returns dL/dz0 (width0 x M). Adds the gradients
   /// of every parameter the Mlp owns. Each layer has its own gradient buffer, so no buffer
@@ -307,6 +293,28 @@ const MatrixXT<S>& Mlp<S>::backward_to_first(Parameters<S>& p) {
 }
 
 template <class S>
+template <class X>
+const MatrixXT<S>& Mlp<S>::forward(const Parameters<S>& p, const X& x) {
+  eigen_assert(!cfg_.external_first);
+  hympo::detail::check_dim("Mlp::forward", "input (rows)", x.rows(), cfg_.input);
+  z0_.resize(cfg_.hidden[0], x.cols());
+  auto prologue = [&](Index c0, Index nc, GemmWorkspace<S>& ws) {
+    linear_[0].forward_into(p, x.middleCols(c0, nc), z0_.middleCols(c0, nc), ws);
+  };
+  return run(
+      p, x.cols(), prologue, [](Index, auto&) {}, NoEpilogue{});
+}
+
+template <class S>
+template <class X>
+void Mlp<S>::backward(Parameters<S>& p, const X& x, MatrixXT<S>* dx) {
+  eigen_assert(!cfg_.external_first);
+  const MatrixXT<S>& dz0 = backward_to_first(p);
+  linear_[0].backward(p, x, dz0, dx, pool_.pool, ws_.data());
+  share_workspace_sizes();
+}
+
+template <class S>
 void Mlp<S>::share_workspace_sizes() {
   if (ws_.size() < 2) return;
   for (std::size_t i = 1; i < ws_.size(); ++i) ws_[0].grow_to(ws_[i]);
@@ -314,7 +322,17 @@ void Mlp<S>::share_workspace_sizes() {
 }
 
 #if defined(HYMPO_COMPILED_KERNELS)
-extern template class Mlp<float>;  // compiled once, in the kernels library (src/hympo_kernels.cpp)
+// Compiled once, in the kernels library (src/hympo_kernels.cpp): the class, and the forward and
+// backward passes on a matrix and on a block of one (the networks' inputs).
+extern template class Mlp<float>;
+extern template const MatrixXT<float>& Mlp<float>::forward<MatrixXT<float>>(const Parameters<float>&,
+                                                                            const MatrixXT<float>&);
+extern template const MatrixXT<float>& Mlp<float>::forward<Eigen::Block<const MatrixXT<float>, -1, -1, true>>(
+    const Parameters<float>&, const Eigen::Block<const MatrixXT<float>, -1, -1, true>&);
+extern template void Mlp<float>::backward<MatrixXT<float>>(Parameters<float>&, const MatrixXT<float>&,
+                                                           MatrixXT<float>*);
+extern template void Mlp<float>::backward<Eigen::Block<const MatrixXT<float>, -1, -1, true>>(
+    Parameters<float>&, const Eigen::Block<const MatrixXT<float>, -1, -1, true>&, MatrixXT<float>*);
 #endif
 
 }  // namespace hympo::nn

@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "hympo/core/error.hpp"
+#include "hympo/core/linkage.hpp"
 #include "hympo/core/types.hpp"
 
 namespace hympo::nn {
@@ -43,23 +44,10 @@ class ThreadPool {
   static constexpr std::chrono::microseconds spin_time{200};
 
   /// `threads` in total, the calling thread included (1: no thread is started).
-  explicit ThreadPool(int threads = 1) {
-    if (threads < 1 || threads > max_threads)
-      throw ConfigError("ThreadPool: threads = " + std::to_string(threads) + " is invalid; allowed: [1, " +
-                        std::to_string(max_threads) + "]");
-    size_ = threads;
-    workers_.reserve(static_cast<std::size_t>(threads - 1));
-    for (int w = 1; w < threads; ++w) workers_.emplace_back([this, w] { loop(w); });
-  }
+  explicit ThreadPool(int threads = 1);
   ThreadPool(const ThreadPool&) = delete;
   ThreadPool& operator=(const ThreadPool&) = delete;
-  ~ThreadPool() {
-    stop_.store(true);
-    generation_.fetch_add(1);
-    { std::lock_guard<std::mutex> lock(mutex_); }
-    wake_.notify_all();
-    for (auto& t : workers_) t.join();
-  }
+  ~ThreadPool();
 
   int size() const { return size_; }
 
@@ -143,26 +131,7 @@ class ThreadPool {
       }
     }
   }
-  void loop(int w) {
-    std::uint64_t seen = 0;
-    for (;;) {
-      if (!spin_until([&] { return generation_.load() != seen; })) {
-        std::unique_lock<std::mutex> lock(mutex_);
-        sleepers_.fetch_add(1);
-        wake_.wait(lock, [&] { return generation_.load() != seen; });
-        sleepers_.fetch_sub(1);
-      }
-      seen = generation_.load();
-      if (stop_.load()) return;
-      in_task_ = true;
-      work(w);
-      in_task_ = false;
-      if (busy_.fetch_sub(1) == 1 && caller_sleeping_.load()) {
-        { std::lock_guard<std::mutex> lock(mutex_); }
-        done_.notify_one();
-      }
-    }
-  }
+  void loop(int w);
 
   int size_ = 1;
   std::vector<std::thread> workers_;
@@ -178,6 +147,48 @@ class ThreadPool {
   std::exception_ptr error_;
   static inline thread_local bool in_task_ = false;
 };
+
+#if HYMPO_HEADER_DEFINITIONS  // inline header-only, else compiled once in src/hympo_kernels.cpp (core/linkage.hpp)
+
+HYMPO_DEF ThreadPool::ThreadPool(int threads) {
+  if (threads < 1 || threads > max_threads)
+    throw ConfigError("ThreadPool: threads = " + std::to_string(threads) + " is invalid; allowed: [1, " +
+                      std::to_string(max_threads) + "]");
+  size_ = threads;
+  workers_.reserve(static_cast<std::size_t>(threads - 1));
+  for (int w = 1; w < threads; ++w) workers_.emplace_back([this, w] { loop(w); });
+}
+
+HYMPO_DEF ThreadPool::~ThreadPool() {
+  stop_.store(true);
+  generation_.fetch_add(1);
+  { std::lock_guard<std::mutex> lock(mutex_); }
+  wake_.notify_all();
+  for (auto& t : workers_) t.join();
+}
+
+HYMPO_DEF void ThreadPool::loop(int w) {
+  std::uint64_t seen = 0;
+  for (;;) {
+    if (!spin_until([&] { return generation_.load() != seen; })) {
+      std::unique_lock<std::mutex> lock(mutex_);
+      sleepers_.fetch_add(1);
+      wake_.wait(lock, [&] { return generation_.load() != seen; });
+      sleepers_.fetch_sub(1);
+    }
+    seen = generation_.load();
+    if (stop_.load()) return;
+    in_task_ = true;
+    work(w);
+    in_task_ = false;
+    if (busy_.fetch_sub(1) == 1 && caller_sleeping_.load()) {
+      { std::lock_guard<std::mutex> lock(mutex_); }
+      done_.notify_one();
+    }
+  }
+}
+
+#endif  // HYMPO_HEADER_DEFINITIONS
 
 /// f(task, worker) for every task in [0, tasks): on `pool` when there is one, else in order on
 /// this thread (worker 0). The task split is the caller's, so both give the same results.

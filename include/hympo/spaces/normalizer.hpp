@@ -14,6 +14,7 @@
 #include <string>
 
 #include "hympo/core/error.hpp"
+#include "hympo/core/linkage.hpp"
 #include "hympo/core/types.hpp"
 
 namespace hympo {
@@ -24,15 +25,7 @@ class ObservationNormalizer {
 
   ObservationNormalizer() = default;
   /// dims: the observation size; clip: the bound of a normalised entry (> 0).
-  ObservationNormalizer(Index dims, double clip) : clip_(clip) {
-    if (dims < 1) throw ConfigError("ObservationNormalizer: dims = " + std::to_string(dims) + "; allowed >= 1");
-    if (!(clip > 0) || !std::isfinite(clip))
-      throw ConfigError("ObservationNormalizer: clip = " + std::to_string(clip) + "; allowed: finite and > 0");
-    mean_.setZero(dims);
-    m2_.setZero(dims);
-    scale_.setOnes(dims);
-    shift_.setZero(dims);
-  }
+  ObservationNormalizer(Index dims, double clip);
 
   Index dims() const { return mean_.size(); }
   std::int64_t count() const { return count_; }
@@ -126,5 +119,19 @@ class ObservationNormalizer {
   double clip_ = 10.0;
   Eigen::VectorXd mean_, m2_, scale_, shift_;
 };
+
+#if HYMPO_HEADER_DEFINITIONS  // inline header-only, else compiled once in src/hympo_kernels.cpp (core/linkage.hpp)
+
+HYMPO_DEF ObservationNormalizer::ObservationNormalizer(Index dims, double clip) : clip_(clip) {
+  if (dims < 1) throw ConfigError("ObservationNormalizer: dims = " + std::to_string(dims) + "; allowed >= 1");
+  if (!(clip > 0) || !std::isfinite(clip))
+    throw ConfigError("ObservationNormalizer: clip = " + std::to_string(clip) + "; allowed: finite and > 0");
+  mean_.setZero(dims);
+  m2_.setZero(dims);
+  scale_.setOnes(dims);
+  shift_.setZero(dims);
+}
+
+#endif  // HYMPO_HEADER_DEFINITIONS
 
 }  // namespace hympo
