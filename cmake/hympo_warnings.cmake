@@ -37,6 +37,14 @@ function(hympo_target_flags target native)
   endif()
   if(ARG_NATIVE AND HYMPO_NATIVE)
     target_compile_options(${target} PRIVATE -march=native)
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+      # GCC inserts vzeroupper only with -fexpensive-optimizations, which -O2 turns on and -O1 does
+      # not. At -O1 -march=native the AVX registers' upper halves then stay dirty across calls into
+      # Debian's SSE-only libraries (libode, libbox2d), and each of their SSE instructions pays a
+      # merge penalty: the committed Sawyer peg policy's 100 protocol episodes took 32 s at -O1
+      # against 13 s at -O3 (3.0 s against 6.3 s for 20 after a vzeroupper before each dWorldStep).
+      target_compile_options(${target} PRIVATE -fexpensive-optimizations)
+    endif()
     if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
       # GCC 12 reports false (maybe-)uninitialized positives inside its own avx512fintrin.h when
       # Eigen's AVX-512 kernels are inlined (GCC bug 105593, fixed in GCC 13).
