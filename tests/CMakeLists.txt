@@ -132,6 +132,10 @@ if(HYMPO_CONSUMER_TESTS)
                      -DWORK=${consumer_dir}/kernels_mismatch -DCXX=${CMAKE_CXX_COMPILER}
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/kernels_mismatch.cmake)
   endif()
+  add_test(NAME "consumer: with the compiled part a program only references the cold functions, header-only it defines them"
+           COMMAND ${CMAKE_COMMAND} -DHYMPO_SOURCE=${PROJECT_SOURCE_DIR} -DEIGEN_INCLUDE=${eigen_include}
+                   -DWORK=${consumer_dir}/kernels_linkage -DCXX=${CMAKE_CXX_COMPILER} -DNM=${CMAKE_NM}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/kernels_linkage.cmake)
   add_test(NAME "consumer: copy include/ and compile with -I only"
            COMMAND ${CMAKE_COMMAND} -DHYMPO_INCLUDE=${PROJECT_SOURCE_DIR}/include -DEIGEN_INCLUDE=${eigen_include}
                    -DWORK=${consumer_dir}/copy -DCXX=${CMAKE_CXX_COMPILER}
