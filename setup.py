@@ -40,6 +40,11 @@ if spaces:  # "1,2;0,3" -> Space<1, 2>, Space<0, 3>
     macros.append(("HYMPO_PYTHON_SPACES", ", ".join("Space<%s>" % s.strip() for s in spaces.split(";") if s.strip())))
 if sysconfig.get_platform().startswith("linux-x86_64") and os.environ.get("HYMPO_NATIVE", "1") == "1":
     flags.append("-march=native")  # as hympo's C++ programs; HYMPO_NATIVE=0 for a portable build
+    compiler = os.environ.get("CXX") or os.environ.get("CC") or sysconfig.get_config_var("CXX") or ""
+    if "clang" not in compiler:
+        # GCC inserts vzeroupper only with -fexpensive-optimizations (on from -O2): at HYMPO_OPT=-O1
+        # the dirty AVX state slowed the SSE-only libode 2.5x (docs/benchmarks.md, "Build times").
+        flags.append("-fexpensive-optimizations")
 
 sources = [os.path.join("python", "hympo_module.cpp")]
 libraries, library_dirs = [], []
