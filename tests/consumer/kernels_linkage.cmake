@@ -2,15 +2,7 @@
 # a program compiled with HYMPO_COMPILED_KERNELS must only reference them, and link and run
 # with the library; compiled header-only, the same program defines them itself and runs alone.
 #   cmake -DHYMPO_SOURCE=<root> -DEIGEN_INCLUDE=<dir> -DWORK=<dir> -DCXX=<compiler> -DNM=<nm> -P kernels_linkage.cmake
-file(REMOVE_RECURSE ${WORK})
-file(MAKE_DIRECTORY ${WORK})
-set(flags -std=c++20 -O0 -I ${HYMPO_SOURCE}/include -I ${EIGEN_INCLUDE})
-function(compile out)
-  execute_process(COMMAND ${CXX} ${flags} ${ARGN} -c -o ${WORK}/${out} RESULT_VARIABLE rc ERROR_VARIABLE err)
-  if(rc)
-    message(FATAL_ERROR "compiling ${out} failed: ${err}")
-  endif()
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/compile_objects.cmake)
 function(symbols obj kind out)
   execute_process(COMMAND ${NM} -C ${kind} ${WORK}/${obj} RESULT_VARIABLE rc OUTPUT_VARIABLE text ERROR_VARIABLE err)
   if(rc)

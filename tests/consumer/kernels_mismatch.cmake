@@ -2,15 +2,7 @@
 # (include/hympo/nn/gemm.hpp's inline namespace), and the error must name the program's set;
 # compiled for the same set, they link and compute the right product.
 #   cmake -DHYMPO_SOURCE=<root> -DEIGEN_INCLUDE=<dir> -DWORK=<dir> -DCXX=<compiler> -P kernels_mismatch.cmake
-file(REMOVE_RECURSE ${WORK})
-file(MAKE_DIRECTORY ${WORK})
-set(flags -std=c++20 -O0 -I ${HYMPO_SOURCE}/include -I ${EIGEN_INCLUDE})
-function(compile out)
-  execute_process(COMMAND ${CXX} ${flags} ${ARGN} -c -o ${WORK}/${out} RESULT_VARIABLE rc ERROR_VARIABLE err)
-  if(rc)
-    message(FATAL_ERROR "compiling ${out} failed: ${err}")
-  endif()
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/compile_objects.cmake)
 compile(kernels_sse2.o ${HYMPO_SOURCE}/src/hympo_kernels.cpp)
 compile(user_sse2.o -DHYMPO_COMPILED_KERNELS ${HYMPO_SOURCE}/tests/consumer/kernels_user.cpp)
 compile(user_avx2.o -mavx2 -mfma -DHYMPO_COMPILED_KERNELS ${HYMPO_SOURCE}/tests/consumer/kernels_user.cpp)

@@ -73,9 +73,7 @@ struct AgentConfig {
 
 HYMPO_DEF void AgentConfig::validate() const {
   const std::string p = "AgentConfig";
-  auto fail = [&](const std::string& f, double v, const char* range) {
-    throw ConfigError(p + "." + f + " = " + std::to_string(v) + " is invalid; allowed: " + range);
-  };
+  auto fail = [&](const std::string& f, double v, const char* range) { detail::throw_invalid(p, f, v, range); };
   mpo.validate(p + ".mpo");
   auto layers = [&](const std::string& f, const std::vector<Index>& hidden) {
     if (hidden.empty()) throw ConfigError(p + "." + f + " is empty; allowed: at least one layer");

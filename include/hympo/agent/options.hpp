@@ -46,9 +46,7 @@ struct TrainOptions {
 
 HYMPO_DEF void TrainOptions::validate() const {
   const std::string p = "TrainOptions";
-  auto fail = [&](const std::string& f, double v, const char* range) {
-    throw ConfigError(p + "." + f + " = " + std::to_string(v) + " is invalid; allowed: " + range);
-  };
+  auto fail = [&](const std::string& f, double v, const char* range) { detail::throw_invalid(p, f, v, range); };
   if (eval_every < 0) fail("eval_every", static_cast<double>(eval_every), ">= 0 (0: no periodic evaluation)");
   if (actor_lead < 1) fail("actor_lead", static_cast<double>(actor_lead), ">= 1");
   if (eval_episodes < 1) fail("eval_episodes", eval_episodes, ">= 1");

@@ -61,6 +61,10 @@ class NumericalError : public Error {
 };
 
 namespace detail {
+/// Throws ConfigError("<prefix>.<field> = <value> is invalid; allowed: <range>"): the message of
+/// every configuration check.
+[[noreturn]] HYMPO_DEF void throw_invalid(const std::string& prefix, const std::string& field, double value,
+                                          const char* range);
 /// Throws DimensionError("<where>: <what> has <got>, expected <want>").
 [[noreturn]] HYMPO_DEF void throw_dim(const char* where, const char* what, long got, long want);
 /// Throws DimensionError("<where>: <what> has <got>, expected <want>") when got != want.
@@ -68,6 +72,10 @@ inline void check_dim(const char* where, const char* what, long got, long want) 
   if (got != want) throw_dim(where, what, got, want);
 }
 #if HYMPO_HEADER_DEFINITIONS  // inline header-only, else compiled once in src/hympo_kernels.cpp (core/linkage.hpp)
+[[noreturn]] HYMPO_DEF void throw_invalid(const std::string& prefix, const std::string& field, double value,
+                                          const char* range) {
+  throw ConfigError(prefix + "." + field + " = " + std::to_string(value) + " is invalid; allowed: " + range);
+}
 [[noreturn]] HYMPO_DEF void throw_dim(const char* where, const char* what, long got, long want) {
   throw DimensionError(std::string(where) + ": " + what + " has " + std::to_string(got) + ", expected " +
                        std::to_string(want));

@@ -24,3 +24,18 @@
 #else
 #define HYMPO_DEF  ///< a declaration of the library's definition
 #endif
+
+/// The float instantiations the compiled part holds are written once, in their headers, as
+/// `HYMPO_INSTANTIATION template ...;` inside `#if HYMPO_INSTANTIATIONS`: an explicit
+/// instantiation declaration (`extern template`) in a program built with HYMPO_COMPILED_KERNELS,
+/// the definition in the library's source, and nothing header-only.
+#if defined(HYMPO_KERNELS_SOURCE)
+#define HYMPO_INSTANTIATIONS 1
+#define HYMPO_INSTANTIATION
+#elif defined(HYMPO_COMPILED_KERNELS)
+#define HYMPO_INSTANTIATIONS 1
+#define HYMPO_INSTANTIATION extern
+#else
+#define HYMPO_INSTANTIATIONS 0
+#define HYMPO_INSTANTIATION extern
+#endif

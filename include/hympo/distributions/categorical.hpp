@@ -11,6 +11,7 @@
 #include <limits>
 #include <vector>
 
+#include "hympo/core/linkage.hpp"
 #include "hympo/core/rng.hpp"
 #include "hympo/core/types.hpp"
 
@@ -116,28 +117,29 @@ void kl(const MatrixXT<S>& log_probs_old, const MatrixXT<S>& log_probs, const st
   }
 }
 
-#if defined(HYMPO_COMPILED_KERNELS)
-// Compiled once, in the kernels library (src/hympo_kernels.cpp): float, for spaces with 1 to 4
+#if HYMPO_INSTANTIATIONS
+// Compiled once, in the kernels library (core/linkage.hpp, src/hympo_kernels.cpp): float, for spaces with 1 to 4
 // categorical dimensions.
-#define HYMPO_CATEGORICAL_EXTERN(D)                                                                            \
-  extern template void log_softmax<float, D>(const MatrixXT<float>&, const std::array<int, D>&,                \
-                                             const std::array<int, D>&, MatrixXT<float>&);                     \
-  extern template void sample<float, D, Eigen::Matrix<int, D, Eigen::Dynamic>>(                                \
-      const MatrixXT<float>&, const std::array<int, D>&, const std::array<int, D>&, int, Rng&,                 \
-      Eigen::Matrix<int, D, Eigen::Dynamic>&);                                                                 \
-  extern template void log_prob<float, D, Eigen::Matrix<int, D, Eigen::Dynamic>>(                              \
-      const MatrixXT<float>&, const std::array<int, D>&, const Eigen::Matrix<int, D, Eigen::Dynamic>&, int,    \
-      RowVectorXT<float>&, bool);                                                                              \
-  extern template void mode<float, D, Eigen::Matrix<int, D, Eigen::Dynamic>>(                                  \
-      const MatrixXT<float>&, const std::array<int, D>&, const std::array<int, D>&,                            \
-      Eigen::Matrix<int, D, Eigen::Dynamic>&);                                                                 \
-  extern template void kl<float, D>(const MatrixXT<float>&, const MatrixXT<float>&, const std::array<int, D>&, \
-                                    const std::array<int, D>&, MatrixXT<float>&);
-HYMPO_CATEGORICAL_EXTERN(1)
-HYMPO_CATEGORICAL_EXTERN(2)
-HYMPO_CATEGORICAL_EXTERN(3)
-HYMPO_CATEGORICAL_EXTERN(4)
-#undef HYMPO_CATEGORICAL_EXTERN
+#define HYMPO_CATEGORICAL_INSTANTIATE(D)                                                                     \
+  HYMPO_INSTANTIATION template void log_softmax<float, D>(const MatrixXT<float>&, const std::array<int, D>&, \
+                                                          const std::array<int, D>&, MatrixXT<float>&);      \
+  HYMPO_INSTANTIATION template void sample<float, D, Eigen::Matrix<int, D, Eigen::Dynamic>>(                 \
+      const MatrixXT<float>&, const std::array<int, D>&, const std::array<int, D>&, int, Rng&,               \
+      Eigen::Matrix<int, D, Eigen::Dynamic>&);                                                               \
+  HYMPO_INSTANTIATION template void log_prob<float, D, Eigen::Matrix<int, D, Eigen::Dynamic>>(               \
+      const MatrixXT<float>&, const std::array<int, D>&, const Eigen::Matrix<int, D, Eigen::Dynamic>&, int,  \
+      RowVectorXT<float>&, bool);                                                                            \
+  HYMPO_INSTANTIATION template void mode<float, D, Eigen::Matrix<int, D, Eigen::Dynamic>>(                   \
+      const MatrixXT<float>&, const std::array<int, D>&, const std::array<int, D>&,                          \
+      Eigen::Matrix<int, D, Eigen::Dynamic>&);                                                               \
+  HYMPO_INSTANTIATION template void kl<float, D>(const MatrixXT<float>&, const MatrixXT<float>&,             \
+                                                 const std::array<int, D>&, const std::array<int, D>&,       \
+                                                 MatrixXT<float>&);
+HYMPO_CATEGORICAL_INSTANTIATE(1)
+HYMPO_CATEGORICAL_INSTANTIATE(2)
+HYMPO_CATEGORICAL_INSTANTIATE(3)
+HYMPO_CATEGORICAL_INSTANTIATE(4)
+#undef HYMPO_CATEGORICAL_INSTANTIATE
 #endif
 
 }  // namespace hympo::categorical

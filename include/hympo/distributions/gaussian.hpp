@@ -11,6 +11,7 @@
 #include <numbers>
 
 #include "hympo/core/error.hpp"
+#include "hympo/core/linkage.hpp"
 #include "hympo/core/rng.hpp"
 #include "hympo/core/types.hpp"
 
@@ -134,24 +135,24 @@ void kl_full(const MatrixXT<S>& mu_old, const MatrixXT<S>& sigma_old, const Matr
             .matrix();
 }
 
-#if defined(HYMPO_COMPILED_KERNELS)
-// Compiled once, in the kernels library (src/hympo_kernels.cpp): float, and the action types of
+#if HYMPO_INSTANTIATIONS
+// Compiled once, in the kernels library (core/linkage.hpp, src/hympo_kernels.cpp): float, and the action types of
 // spaces with 1 to 4 continuous dimensions.
-extern template void standard_normals<float>(Rng&, float*, Index);
-extern template void kl_mean<float>(const MatrixXT<float>&, const MatrixXT<float>&, const MatrixXT<float>&,
-                                    MatrixXT<float>&);
-extern template void kl_std<float>(const MatrixXT<float>&, const MatrixXT<float>&, MatrixXT<float>&);
-#define HYMPO_GAUSSIAN_EXTERN(D)                                                                            \
-  extern template void sample<float, Eigen::Matrix<float, D, Eigen::Dynamic>>(                              \
+HYMPO_INSTANTIATION template void standard_normals<float>(Rng&, float*, Index);
+HYMPO_INSTANTIATION template void kl_mean<float>(const MatrixXT<float>&, const MatrixXT<float>&, const MatrixXT<float>&,
+                                                 MatrixXT<float>&);
+HYMPO_INSTANTIATION template void kl_std<float>(const MatrixXT<float>&, const MatrixXT<float>&, MatrixXT<float>&);
+#define HYMPO_GAUSSIAN_INSTANTIATE(D)                                                                       \
+  HYMPO_INSTANTIATION template void sample<float, Eigen::Matrix<float, D, Eigen::Dynamic>>(                 \
       const MatrixXT<float>&, const MatrixXT<float>&, int, Rng&, Eigen::Matrix<float, D, Eigen::Dynamic>&); \
-  extern template void log_prob<float, Eigen::Matrix<float, D, Eigen::Dynamic>>(                            \
+  HYMPO_INSTANTIATION template void log_prob<float, Eigen::Matrix<float, D, Eigen::Dynamic>>(               \
       const MatrixXT<float>&, const MatrixXT<float>&, const Eigen::Matrix<float, D, Eigen::Dynamic>&, int,  \
       RowVectorXT<float>&, bool);
-HYMPO_GAUSSIAN_EXTERN(1)
-HYMPO_GAUSSIAN_EXTERN(2)
-HYMPO_GAUSSIAN_EXTERN(3)
-HYMPO_GAUSSIAN_EXTERN(4)
-#undef HYMPO_GAUSSIAN_EXTERN
+HYMPO_GAUSSIAN_INSTANTIATE(1)
+HYMPO_GAUSSIAN_INSTANTIATE(2)
+HYMPO_GAUSSIAN_INSTANTIATE(3)
+HYMPO_GAUSSIAN_INSTANTIATE(4)
+#undef HYMPO_GAUSSIAN_INSTANTIATE
 #endif
 
 }  // namespace hympo::gaussian

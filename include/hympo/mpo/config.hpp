@@ -51,9 +51,7 @@ struct MpoConfig {
 #if HYMPO_HEADER_DEFINITIONS  // inline header-only, else compiled once in src/hympo_kernels.cpp (core/linkage.hpp)
 
 HYMPO_DEF void MpoConfig::validate(const std::string& prefix) const {
-  auto fail = [&](const char* f, double v, const char* range) {
-    throw ConfigError(prefix + "." + f + " = " + std::to_string(v) + " is invalid; allowed: " + range);
-  };
+  auto fail = [&](const char* f, double v, const char* range) { hympo::detail::throw_invalid(prefix, f, v, range); };
   auto positive = [&](const char* f, double v) {
     if (!(v > 0 && std::isfinite(v))) fail(f, v, "(0, inf)");
   };

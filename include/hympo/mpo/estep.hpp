@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "hympo/core/error.hpp"
+#include "hympo/core/linkage.hpp"
 #include "hympo/core/types.hpp"
 #include "hympo/distributions/hybrid.hpp"
 #include "hympo/spaces/action.hpp"
@@ -145,19 +146,17 @@ void expand_discrete(const HybridDistribution<Space, S>& old, const ActionBatch<
 /// The learner's sampled Q values as estep() reads them: the head of a row of its Q matrix.
 using QRow = Eigen::VectorBlock<const Eigen::Block<const MatrixXT<float>, 1, -1, false>, -1>;
 
-#if defined(HYMPO_COMPILED_KERNELS)
-// Compiled once, in the kernels library (src/hympo_kernels.cpp): the E-steps of the learner's
+#if HYMPO_INSTANTIATIONS
+// Compiled once, in the kernels library (core/linkage.hpp, src/hympo_kernels.cpp): the E-steps of the learner's
 // sampled Q values and of the action penalty's.
-extern template EStepResult<float> estep<float, QRow, RowVectorXT<float>>(const QRow&, Index, int, float, float,
-                                                                          RowVectorXT<float>&, const float*);
-extern template EStepResult<float> estep<float, RowVectorXT<float>, RowVectorXT<float>>(const RowVectorXT<float>&,
-                                                                                        Index, int, float, float,
-                                                                                        RowVectorXT<float>&,
-                                                                                        const float*);
-extern template EStepResult<float> estep_with_prior<float, QRow, RowVectorXT<float>>(const QRow&, const float*, Index,
-                                                                                     int, float, float,
-                                                                                     RowVectorXT<float>&, const float*);
-extern template EStepResult<float> estep_with_prior<float, RowVectorXT<float>, RowVectorXT<float>>(
+HYMPO_INSTANTIATION template EStepResult<float> estep<float, QRow, RowVectorXT<float>>(const QRow&, Index, int, float,
+                                                                                       float, RowVectorXT<float>&,
+                                                                                       const float*);
+HYMPO_INSTANTIATION template EStepResult<float> estep<float, RowVectorXT<float>, RowVectorXT<float>>(
+    const RowVectorXT<float>&, Index, int, float, float, RowVectorXT<float>&, const float*);
+HYMPO_INSTANTIATION template EStepResult<float> estep_with_prior<float, QRow, RowVectorXT<float>>(
+    const QRow&, const float*, Index, int, float, float, RowVectorXT<float>&, const float*);
+HYMPO_INSTANTIATION template EStepResult<float> estep_with_prior<float, RowVectorXT<float>, RowVectorXT<float>>(
     const RowVectorXT<float>&, const float*, Index, int, float, float, RowVectorXT<float>&, const float*);
 #endif
 

@@ -13,6 +13,7 @@
 #include <cmath>
 
 #include "hympo/core/error.hpp"
+#include "hympo/core/linkage.hpp"
 #include "hympo/core/types.hpp"
 
 namespace hympo::mpo {
@@ -55,9 +56,9 @@ void retrace_targets(Index batch, Index length, const A& q_target, const A& v_ne
   retrace_targets(batch, length, q_target, v_next, rewards, discounts, log_pi, log_b, all, gamma, lambda, out);
 }
 
-#if defined(HYMPO_COMPILED_KERNELS)
-// Compiled once, in the kernels library (src/hympo_kernels.cpp): the learner's instantiation.
-extern template void retrace_targets<float, RowVectorXT<float>, RowVectorXT<float>, RowVectorXT<float>>(
+#if HYMPO_INSTANTIATIONS
+// Compiled once, in the kernels library (core/linkage.hpp, src/hympo_kernels.cpp): the learner's instantiation.
+HYMPO_INSTANTIATION template void retrace_targets<float, RowVectorXT<float>, RowVectorXT<float>, RowVectorXT<float>>(
     Index, Index, const RowVectorXT<float>&, const RowVectorXT<float>&, const RowVectorXT<float>&,
     const RowVectorXT<float>&, const RowVectorXT<float>&, const RowVectorXT<float>&, const RowVectorXT<float>&, float,
     float, RowVectorXT<float>&);

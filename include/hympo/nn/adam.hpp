@@ -27,9 +27,7 @@ struct AdamConfig {
 #if HYMPO_HEADER_DEFINITIONS  // inline header-only, else compiled once in src/hympo_kernels.cpp (core/linkage.hpp)
 
 HYMPO_DEF void AdamConfig::validate(const std::string& prefix) const {
-  auto fail = [&](const char* f, double v, const char* range) {
-    throw ConfigError(prefix + "." + f + " = " + std::to_string(v) + " is invalid; allowed: " + range);
-  };
+  auto fail = [&](const char* f, double v, const char* range) { hympo::detail::throw_invalid(prefix, f, v, range); };
   if (!(learning_rate > 0 && std::isfinite(learning_rate))) fail("learning_rate", learning_rate, "(0, inf)");
   if (!(beta1 >= 0 && beta1 < 1)) fail("beta1", beta1, "[0, 1)");
   if (!(beta2 >= 0 && beta2 < 1)) fail("beta2", beta2, "[0, 1)");
@@ -95,10 +93,11 @@ void Adam<S>::step(V&& value, const G& grad) {
   value.array() -= step_size * m_.array() / (v_.array().sqrt() * inv_sqrt_c2 + eps);
 }
 
-#if defined(HYMPO_COMPILED_KERNELS)
-// Compiled once, in the kernels library (src/hympo_kernels.cpp).
-extern template class Adam<float>;
-extern template void Adam<float>::step<VectorXT<float>&, VectorXT<float>>(VectorXT<float>&, const VectorXT<float>&);
+#if HYMPO_INSTANTIATIONS
+// Compiled once, in the kernels library (core/linkage.hpp, src/hympo_kernels.cpp).
+HYMPO_INSTANTIATION template class Adam<float>;
+HYMPO_INSTANTIATION template void Adam<float>::step<VectorXT<float>&, VectorXT<float>>(VectorXT<float>&,
+                                                                                       const VectorXT<float>&);
 #endif
 
 }  // namespace hympo::nn

@@ -16,6 +16,7 @@
 
 #include <Eigen/Core>
 
+#include "hympo/core/linkage.hpp"
 #include "hympo/core/types.hpp"
 
 // The instruction set of Eigen's packets in this translation unit (Eigen/Core defines the
@@ -157,10 +158,10 @@ void gemm(MC& c, const MA& a, bool trans_a, const MB& b, bool trans_b, S alpha, 
        b.data(), b.outerStride(), c.data(), ldc, ws);
 }
 
-#if defined(HYMPO_COMPILED_KERNELS)
-// Compiled once, in the kernels library (src/hympo_kernels.cpp).
-extern template void gemm<float>(bool, bool, Index, Index, Index, float, const float*, Index, const float*, Index,
-                                 float*, Index, GemmWorkspace<float>&);
+#if HYMPO_INSTANTIATIONS
+// Compiled once, in the kernels library (core/linkage.hpp, src/hympo_kernels.cpp).
+HYMPO_INSTANTIATION template void gemm<float>(bool, bool, Index, Index, Index, float, const float*, Index, const float*,
+                                              Index, float*, Index, GemmWorkspace<float>&);
 #endif
 
 }  // namespace HYMPO_KERNELS_ISA

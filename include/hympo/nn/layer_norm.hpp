@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include "hympo/core/error.hpp"
+#include "hympo/core/linkage.hpp"
 #include "hympo/core/types.hpp"
 #include "hympo/nn/parameters.hpp"
 
@@ -213,13 +214,13 @@ void LayerNorm<S>::forward_block(const Parameters<S>& p, S* x, Index ldx, S* y, 
   }
 }
 
-#if defined(HYMPO_COMPILED_KERNELS)
-// Compiled once, in the kernels library (src/hympo_kernels.cpp).
-extern template class LayerNorm<float>;
-extern template void LayerNorm<float>::forward_block<true, true>(const Parameters<float>&, float*, Index, float*, Index,
-                                                                 Index, float*) const;
-extern template void LayerNorm<float>::forward_block<true, false>(const Parameters<float>&, float*, Index, float*,
-                                                                  Index, Index, float*) const;
+#if HYMPO_INSTANTIATIONS
+// Compiled once, in the kernels library (core/linkage.hpp, src/hympo_kernels.cpp).
+HYMPO_INSTANTIATION template class LayerNorm<float>;
+HYMPO_INSTANTIATION template void LayerNorm<float>::forward_block<true, true>(const Parameters<float>&, float*, Index,
+                                                                              float*, Index, Index, float*) const;
+HYMPO_INSTANTIATION template void LayerNorm<float>::forward_block<true, false>(const Parameters<float>&, float*, Index,
+                                                                               float*, Index, Index, float*) const;
 #endif
 
 }  // namespace hympo::nn

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "hympo/core/error.hpp"
+#include "hympo/core/linkage.hpp"
 #include "hympo/core/rng.hpp"
 #include "hympo/core/types.hpp"
 #include "hympo/nn/gemm.hpp"
@@ -123,16 +124,15 @@ void Linear<S>::backward(Parameters<S>& p, const X& x, const DY& dy, MatrixXT<S>
   });
 }
 
-#if defined(HYMPO_COMPILED_KERNELS)
-// Compiled once, in the kernels library (src/hympo_kernels.cpp): the class and the backward
+#if HYMPO_INSTANTIATIONS
+// Compiled once, in the kernels library (core/linkage.hpp, src/hympo_kernels.cpp): the class and the backward
 // passes of the networks' inputs (a batch, or a block of columns of one).
-extern template class Linear<float>;
-extern template void Linear<float>::backward<MatrixXT<float>, MatrixXT<float>>(Parameters<float>&,
-                                                                               const MatrixXT<float>&,
-                                                                               const MatrixXT<float>&, MatrixXT<float>*,
-                                                                               ThreadPool*,
-                                                                               GemmWorkspace<float>*) const;
-extern template void Linear<float>::backward<Eigen::Block<const MatrixXT<float>, -1, -1, true>, MatrixXT<float>>(
+HYMPO_INSTANTIATION template class Linear<float>;
+HYMPO_INSTANTIATION template void Linear<float>::backward<MatrixXT<float>, MatrixXT<float>>(
+    Parameters<float>&, const MatrixXT<float>&, const MatrixXT<float>&, MatrixXT<float>*, ThreadPool*,
+    GemmWorkspace<float>*) const;
+HYMPO_INSTANTIATION template void
+Linear<float>::backward<Eigen::Block<const MatrixXT<float>, -1, -1, true>, MatrixXT<float>>(
     Parameters<float>&, const Eigen::Block<const MatrixXT<float>, -1, -1, true>&, const MatrixXT<float>&,
     MatrixXT<float>*, ThreadPool*, GemmWorkspace<float>*) const;
 #endif

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "hympo/core/error.hpp"
+#include "hympo/core/linkage.hpp"
 #include "hympo/core/rng.hpp"
 #include "hympo/core/types.hpp"
 #include "hympo/nn/activations.hpp"
@@ -321,17 +322,18 @@ void Mlp<S>::share_workspace_sizes() {
   for (std::size_t i = 1; i < ws_.size(); ++i) ws_[i].grow_to(ws_[0]);
 }
 
-#if defined(HYMPO_COMPILED_KERNELS)
-// Compiled once, in the kernels library (src/hympo_kernels.cpp): the class, and the forward and
+#if HYMPO_INSTANTIATIONS
+// Compiled once, in the kernels library (core/linkage.hpp, src/hympo_kernels.cpp): the class, and the forward and
 // backward passes on a matrix and on a block of one (the networks' inputs).
-extern template class Mlp<float>;
-extern template const MatrixXT<float>& Mlp<float>::forward<MatrixXT<float>>(const Parameters<float>&,
-                                                                            const MatrixXT<float>&);
-extern template const MatrixXT<float>& Mlp<float>::forward<Eigen::Block<const MatrixXT<float>, -1, -1, true>>(
+HYMPO_INSTANTIATION template class Mlp<float>;
+HYMPO_INSTANTIATION template const MatrixXT<float>& Mlp<float>::forward<MatrixXT<float>>(const Parameters<float>&,
+                                                                                         const MatrixXT<float>&);
+HYMPO_INSTANTIATION template const MatrixXT<float>&
+Mlp<float>::forward<Eigen::Block<const MatrixXT<float>, -1, -1, true>>(
     const Parameters<float>&, const Eigen::Block<const MatrixXT<float>, -1, -1, true>&);
-extern template void Mlp<float>::backward<MatrixXT<float>>(Parameters<float>&, const MatrixXT<float>&,
-                                                           MatrixXT<float>*);
-extern template void Mlp<float>::backward<Eigen::Block<const MatrixXT<float>, -1, -1, true>>(
+HYMPO_INSTANTIATION template void Mlp<float>::backward<MatrixXT<float>>(Parameters<float>&, const MatrixXT<float>&,
+                                                                        MatrixXT<float>*);
+HYMPO_INSTANTIATION template void Mlp<float>::backward<Eigen::Block<const MatrixXT<float>, -1, -1, true>>(
     Parameters<float>&, const Eigen::Block<const MatrixXT<float>, -1, -1, true>&, MatrixXT<float>*);
 #endif
 
