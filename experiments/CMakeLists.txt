@@ -223,6 +223,10 @@ endif()
 hympo_example(hympo_pamdp SWEEP pamdp.cpp pamdp_goal.cpp pamdp_hard_goal.cpp pamdp_moving.cpp pamdp_hard_move_4.cpp pamdp_hard_move_6.cpp pamdp_hard_move_8.cpp
               pamdp_hard_move_10.cpp)
 target_link_libraries(hympo_pamdp PRIVATE hympo::tasks_pamdp)
+# The yardstick for Goal's learned agents: what a search over the simulator scores (no agent).
+add_executable(hympo_goal_search goal_search.cpp)
+target_link_libraries(hympo_goal_search PRIVATE hympo::tasks_pamdp CLI11::CLI11 nlohmann_json::nlohmann_json)
+hympo_target_defaults(hympo_goal_search NATIVE)
 if(hympo_example_tests)
   foreach(v argmax bins5)  # (hybrid: the --evaluate test below)
     add_test(NAME "experiment: hympo_pamdp --experiments ${v} runs, writes the sweep files, ends with a JSON line"
@@ -230,6 +234,25 @@ if(hympo_example_tests)
                      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/pamdp_${v}_out -DSUBDIR=platform
                      "-DFILES=curves.csv;config.json;result.json;results.md" "-DEXTRA=--experiments ${v} --jobs 1" -P ${check})
   endforeach()
+  add_test(NAME "experiment: hympo_goal_search --depth 1 scores and ends with a JSON line"
+           COMMAND hympo_goal_search --depth 1 --episodes 20)
+  set_tests_properties("experiment: hympo_goal_search --depth 1 scores and ends with a JSON line" PROPERTIES
+                       PASS_REGULAR_EXPRESSION "\\{\"depth\":1,\"episodes\":20,\"goal_probability\":0\\.[1-9][^\n]*\\}\n*$")
+  # docs/results-pamdp.md, "What the agent found": the committed 300k policy of seed 2 on its
+  # own protocol's 100 starts scores 25 of the 30 in [-10, 0] and 0.34 in all.
+  add_test(NAME "experiment: hympo_goal_search --policy reports where the committed Goal policy scores"
+           COMMAND hympo_goal_search --policy ${PROJECT_SOURCE_DIR}/docs/results/policies/goal_hybrid_300k_seed2.policy
+                   --episodes 100 --seed 15939)
+  set_tests_properties("experiment: hympo_goal_search --policy reports where the committed Goal policy scores"
+                       PROPERTIES PASS_REGULAR_EXPRESSION
+                       "\"-10 to 0\":\\{\"episodes\":30,\"scored\":25\\}[^\n]*\"goal_probability\":0\\.34,")
+  # CLI11 reads "-1" into a uint64 as 2^64 - 1 unless told otherwise (issue 35).
+  add_test(NAME "experiment: hympo_pamdp refuses a negative --seed" COMMAND hympo_pamdp --seed -1 --steps 10)
+  add_test(NAME "experiment: hympo_goal_search refuses a negative --seed" COMMAND hympo_goal_search --seed -5)
+  set_tests_properties("experiment: hympo_pamdp refuses a negative --seed" PROPERTIES PASS_REGULAR_EXPRESSION
+                       "--seed: a seed is a non-negative integer \\(0 to 2\\^64 - 1\\), not \"-1\"")
+  set_tests_properties("experiment: hympo_goal_search refuses a negative --seed" PROPERTIES PASS_REGULAR_EXPRESSION
+                       "--seed: a seed is a non-negative integer \\(0 to 2\\^64 - 1\\), not \"-5\"")
   add_test(NAME "experiment: hympo_pamdp rejects a seed given twice before any run"
            COMMAND hympo_pamdp --task platform --experiments hybrid --seeds 1,2,1 --steps 600
                    --out ${CMAKE_CURRENT_BINARY_DIR}/pamdp_seed_twice)

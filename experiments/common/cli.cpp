@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include <hympo/json/config.hpp>
+#include "cli_checks.hpp"
 #include "cli_detail.hpp"
 #include "run_result.hpp"
 
@@ -15,7 +16,10 @@ void add_shared_flags(CLI::App& app, Options& o, bool single_run) {
   const auto steps_range = CLI::Range(std::int64_t{0}, std::int64_t{1} << 50);
   // Given twice, the last value wins (scripts/demo passes its defaults before the user's).
   if (single_run)
-    app.add_option("--seed", o.seed, "random seed (same seed + binary = same run)")->capture_default_str()->take_last();
+    app.add_option("--seed", o.seed, "random seed (same seed + binary = same run)")
+        ->capture_default_str()
+        ->check(seed_check())
+        ->take_last();
   app.add_option("--steps", o.steps, "environment steps to train (in total, a resumed run included)")
       ->capture_default_str()
       ->check(steps_range)

@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 #include <hympo/core/error.hpp>
+#include "cli_checks.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -92,7 +93,7 @@ int run_sweep(int argc, char** argv, const SweepSpec& spec) {
     app.add_option("--experiments", experiments, "comma list of groups (" + spec.groups_help + ") and variants")
         ->capture_default_str();
     app.add_option("--seeds", seeds_arg, "comma list of seeds")->capture_default_str();
-    app.add_option("--seed", seed, "a single seed (overrides --seeds)");
+    app.add_option("--seed", seed, "a single seed (overrides --seeds)")->check(seed_check());
     app.add_option("--jobs", jobs, "runs trained at the same time (one thread each)")
         ->capture_default_str()
         ->check(CLI::Range(1, 256));

@@ -32,7 +32,9 @@ struct RobotOptions {
 };
 
 inline void add_robot_options(CLI::App& app, RobotOptions& r) {
-  app.add_option("--port", r.port, "UDP port of a running hympo_robot_bridge (0: start one)")->capture_default_str();
+  app.add_option("--port", r.port, "UDP port of a running hympo_robot_bridge (0: start one)")
+      ->check(CLI::Range(0, 65535))
+      ->capture_default_str();
   app.add_option("--bridge", r.bridge_exe, "the bridge program to start (default: next to this one)");
   app.add_option("--speed", r.speed, "real-time factor of the bridge (1: the pendulum's 20 Hz)")
       ->check(CLI::Range(0.01, 1000.0))

@@ -2,13 +2,15 @@
 // Robot Soccer Goal's two kick-to rules: the benchmark's (the target (x, x), as gym-goal runs it)
 // against our (x, y) variant, noise off and on; MP-DQN's three observation features by hand;
 // determinism under both; and a scripted policy that scores under the benchmark's rule, to show
-// it is solvable as modelled (goal.test.cpp: the dynamics tick by tick).
+// it is solvable as modelled, and a search over the simulator that scores far more often
+// with one kick-to than with none (goal.test.cpp: the dynamics tick by tick).
 #include <catch2/catch.hpp>
 
 #include <algorithm>
 #include <cmath>
 
 #include "goal.hpp"
+#include "goal_search.hpp"
 
 using namespace goal;
 
@@ -157,4 +159,31 @@ TEST_CASE(
     CHECK(goals > 60);
     CHECK(straight == 0);
   }
+}
+
+TEST_CASE(
+    "the benchmark: a search that may kick to (x, x) once before its shot scores far more often than one that may "
+    "not") {
+  // goal_search.hpp's search from the simulator's state. With no kick it can only shoot from
+  // the half-way line, and the keeper has the time for every such shot. Allowed one kick-to,
+  // it sends the ball back along the diagonal, which draws the keeper out, and then shoots:
+  // 0.53 of 100 episodes at seed 4242 in the exploration that preceded this test (two
+  // kick-tos: 0.74, hympo_goal_search). Over 40 episodes the binomial standard error at 0.5 is
+  // 0.08, so 0.3 is 2.9 of them below; the shot-only search scored none of its 40.
+  auto rate = [](int depth) {
+    Search search;
+    search.depth = depth;
+    hympo::Rng rng(4242);
+    int goals = 0;
+    for (int ep = 0; ep < 40; ++ep) {
+      Sim sim;
+      sim.rng = rng.split();
+      sim.reset();
+      goals += search.play(sim) ? 1 : 0;
+    }
+    return goals / 40.0;
+  };
+  const double shot_only = rate(0), one_kick = rate(1);
+  CHECK(shot_only <= 0.05);
+  CHECK(one_kick >= 0.3);
 }

@@ -40,6 +40,12 @@ TEST_CASE("validate_timestep names the environment, the step and the problem", "
   TimeStep inf_reward = ok;
   inf_reward.reward = std::numeric_limits<double>::infinity();
   CHECK_THROWS_WITH(validate_timestep(spec, inf_reward, 8, false), Catch::Contains("reward is inf"));
+  TimeStep huge_reward = ok;  // finite in double, inf in the float replay
+  huge_reward.reward = -1e300;
+  CHECK_THROWS_WITH(validate_timestep(spec, huge_reward, 8, false),
+                    Catch::Contains("reward is -1e+300, beyond the float range that the replay stores"));
+  huge_reward.reward = 1e38;  // within it
+  CHECK_NOTHROW(validate_timestep(spec, huge_reward, 8, false));
   TimeStep wrong = ok;
   wrong.observation = VectorX::Zero(3);
   CHECK_THROWS_WITH(validate_timestep(spec, wrong, 9, false),

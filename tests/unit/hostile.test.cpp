@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <limits>
@@ -92,6 +93,33 @@ TEST_CASE("Run and learner counters at INT64_MAX are refused", "[hostile][checkp
   CHECK_THROWS_WITH(l.load_state(lr), Catch::Contains("impossible rate-limiter counts"));
 }
 
+TEST_CASE("A random generator state that no generator reaches is refused at load", "[hostile][checkpoint]") {
+  // All-zero xoshiro256** state: the generator would emit zeros for ever, and the replay's
+  // uniform_int would reject every draw (a hang that Ctrl-C in Python cannot break).
+  auto forged = [](std::array<std::uint64_t, 4> s, double spare) {
+    io::Writer w;
+    for (auto x : s) w.put<std::uint64_t>(x);
+    w.put<double>(spare);
+    w.put<std::uint8_t>(1);
+    return w.data();
+  };
+  auto read = [](const std::string& b) {
+    Rng g(1);
+    io::Reader r(b, "forged");
+    io::get_rng(r, g);
+    return g;
+  };
+  CHECK_THROWS_WITH(read(forged({0, 0, 0, 0}, 0.0)), Catch::Contains("all four state words are zero"));
+  CHECK_THROWS_WITH(read(forged({1, 2, 3, 4}, std::numeric_limits<double>::infinity())),
+                    Catch::Contains("spare normal is not finite"));
+  // A state that one word makes non-zero loads and draws numbers that are not all zero.
+  Rng g = read(forged({0, 0, 0, 1}, 0.5));
+  CHECK(g.normal() == 0.5);
+  bool nonzero = false;
+  for (int i = 0; i < 8; ++i) nonzero = nonzero || g.next_u64() != 0;
+  CHECK(nonzero);
+}
+
 TEST_CASE("A policy with huge weights gives a finite action or an error, never NaN", "[hostile][policy]") {
   toy::PointMass env;
   PolicyConfig pc;
@@ -109,12 +137,34 @@ TEST_CASE("A policy with huge weights gives a finite action or an error, never N
     finite_or_error = a.continuous.allFinite();
   } catch (const NumericalError& e) {
     finite_or_error = true;
-    CHECK_THAT(e.what(), Catch::Contains("NaN"));
+    CHECK_THAT(e.what(), Catch::Contains("NaN") || Catch::Contains("not finite"));
   }
   CHECK(finite_or_error);
   Eigen::VectorXd huge(2);
   huge << 1e300, 0.0;
   CHECK_THROWS_AS(runner.act(huge), EnvironmentError);
+}
+
+TEST_CASE("A discrete-only policy with NaN logits raises NumericalError instead of acting 0", "[hostile][policy]") {
+  // No continuous dimension, so clip_to_bounds has nothing to refuse: before the logit check
+  // the argmax of NaN logits returned choice 0 and the policy "worked".
+  using Space = HybridSpace<Categorical<3>, Categorical<2>>;
+  SpaceSpec spec;
+  spec.name = "discrete";
+  spec.observation_dims = 2;
+  PolicyConfig pc;
+  pc.hidden = {8};
+  PolicyNetwork<Space> net(2, pc);
+  Rng rng(1);
+  net.init(rng);
+  PolicyRunner<Space> sane(net, spec);
+  VectorX obs(2);
+  obs << 0.3f, -0.2f;
+  CHECK_NOTHROW(sane.act(obs));
+  net.params().value.setConstant(std::numeric_limits<float>::quiet_NaN());  // a learner that diverged
+  PolicyRunner<Space> runner(net, spec);
+  CHECK_THROWS_AS(runner.act(obs), NumericalError);
+  CHECK_THROWS_WITH(runner.act(obs), Catch::Contains("discrete: PolicyRunner: categorical logit[0] is NaN"));
 }
 
 TEST_CASE("Clipping refuses a NaN action", "[hostile]") {

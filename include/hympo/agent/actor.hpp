@@ -139,6 +139,7 @@ class Actor {
     load_observation(spec_, "the acting policy", observation, obs_);
     sink.normalize(obs_);
     policy_.forward(obs_, dist_);
+    dist_.check_logits(spec_.name, "the acting policy");
     dist_.sample(rng_, 1, batch_);
     dist_.log_prob(batch_, 1, logp_batch_);
     sampled_ = batch_.get(0);

@@ -20,6 +20,7 @@ Action<typename Env::action_space, Scalar> act_mode(AgentCore<Env>& a, const Obs
   load_observation(a.spec, "Agent::act", observation, a.obs);
   if (a.normalizing()) a.act_norm.apply(a.obs);
   a.act_policy.forward(a.obs, a.act_dist);
+  a.act_dist.check_logits(a.spec.name, "Agent::act");
   a.act_dist.mode(a.act_batch);
   Action<typename Env::action_space, Scalar> act = a.act_batch.get(0);
   clip_to_bounds(a.spec, act, "Agent::act");

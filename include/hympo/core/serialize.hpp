@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -239,6 +240,11 @@ void get_rng(R& r, G& rng) {
   st.spare = r.template get<double>("rng spare");
   const auto h = r.template get<std::uint8_t>("rng flag");
   if (h > 1) r.fail("corrupt rng state");
+  // xoshiro256** never reaches the all-zero state and emits only zeros from it (uniform_int
+  // would then reject for ever): a file that holds it was not written by a generator.
+  if (st.s[0] == 0 && st.s[1] == 0 && st.s[2] == 0 && st.s[3] == 0)
+    r.fail("corrupt rng state: all four state words are zero, which no generator reaches");
+  if (!std::isfinite(st.spare)) r.fail("corrupt rng state: the spare normal is not finite");
   st.has_spare = h != 0;
   rng.set_state(st);
 }

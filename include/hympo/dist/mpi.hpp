@@ -35,6 +35,18 @@ inline void check_mpi(int rc, const char* call) {
   throw Error(std::string("hympo::dist: ") + call + " failed: " + std::string(msg, static_cast<std::size_t>(len)));
 }
 
+/// Throws ConfigError unless MPI was initialised with at least MPI_THREAD_FUNNELED: the
+/// learner's thread pool runs beside the main thread's MPI calls (MPI_Init_thread's `provided`).
+inline void check_thread_level() {
+  int level = 0;
+  check_mpi(MPI_Query_thread(&level), "MPI_Query_thread");
+  if (level < MPI_THREAD_FUNNELED)
+    throw ConfigError("hympo::dist: MPI provides thread support level " + std::to_string(level) +
+                      ", below MPI_THREAD_FUNNELED (" + std::to_string(MPI_THREAD_FUNNELED) +
+                      "), which distributed training needs: call MPI_Init_thread(..., MPI_THREAD_FUNNELED, "
+                      "&provided) and check provided");
+}
+
 inline int comm_rank(MPI_Comm c) {
   int r = 0;
   check_mpi(MPI_Comm_rank(c, &r), "MPI_Comm_rank");

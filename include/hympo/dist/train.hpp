@@ -1,7 +1,7 @@
 /// @file train.hpp
 /// Distributed training in one call, on every rank of `comm` (docs/design.md section 9):
 ///
-///   MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
+///   MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);  // train() refuses less
 ///   auto make_env = [](int rank) { return MyEnv(/* rank's own simulator or robot */); };
 ///   auto out = hympo::dist::train<MyEnv>(MPI_COMM_WORLD, make_env, cfg, options, 30000, seed);
 ///   if (out.learner) { out.agent->evaluate(...); out.agent->export_policy("policy.hympo"); }
@@ -68,6 +68,7 @@ TrainOutcome<Env> train(MPI_Comm comm, MakeEnv&& make_env, const AgentConfig& cf
                         const std::string& resume_path = {}, Callbacks&&... callbacks) {
   return or_abort(comm, [&]() -> TrainOutcome<Env> {
     TrainOutcome<Env> out;
+    check_thread_level();
     const int rank = comm_rank(comm);
     if (rank < d.learners) {
       out.learner = true;

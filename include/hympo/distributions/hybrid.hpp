@@ -11,6 +11,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <string>
 
 #include "hympo/core/error.hpp"
 #include "hympo/core/rng.hpp"
@@ -84,6 +85,23 @@ class HybridDistribution {
     out.setZero();
     if constexpr (Dc > 0) gaussian::entropy(std, out, true);
     if constexpr (Dd > 0) categorical::entropy(log_probs, out, true);
+  }
+
+  /// Throws NumericalError (naming the environment, `who` and the logit) when a categorical
+  /// logit is not finite: the argmax and the sampler would silently return choice 0. The
+  /// continuous part is checked where the action is formed (clip_to_bounds refuses a NaN
+  /// entry). Allocation-free unless it throws.
+  void check_logits(const std::string& name, const char* who) const {
+    if constexpr (Dd > 0) {
+      for (Index c = 0; c < logits.cols(); ++c)
+        for (Index i = 0; i < L; ++i)
+          if (const double v = static_cast<double>(logits(i, c)); !std::isfinite(v))
+            throw NumericalError(name + ": " + who + ": categorical logit[" + std::to_string(i) + "] is " +
+                                 (std::isnan(v) ? "NaN"
+                                  : v > 0       ? "+inf"
+                                                : "-inf") +
+                                 " (the policy's parameters or its input are not finite)");
+    }
   }
 
   /// The mode of each state's distribution: the mean and the argmax of each categorical.

@@ -18,6 +18,7 @@
 #include <cmath>
 #include <concepts>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -144,6 +145,11 @@ HYMPO_DEF void validate_timestep(const EnvSpec& spec, const TimeStep& ts, std::i
       fail("observation[" + std::to_string(i) + "] is " +
            hympo::detail::number_text(static_cast<double>(ts.observation(i))));
   if (!std::isfinite(ts.reward)) fail("reward is " + hympo::detail::number_text(ts.reward));
+  // The replay stores rewards as float: beyond its range a finite reward would become inf there
+  // and poison the learner (and every checkpoint saved after it).
+  if (std::abs(ts.reward) > static_cast<double>(std::numeric_limits<float>::max()))
+    fail("reward is " + hympo::detail::number_text(ts.reward) +
+         ", beyond the float range that the replay stores (|reward| <= 3.40282e+38)");
   if (!(ts.discount >= 0.0 && ts.discount <= 1.0))
     fail("discount is " + hympo::detail::number_text(ts.discount) + ", allowed [0, 1]");
 }

@@ -185,6 +185,7 @@ class PolicyRunner {
     load_observation(spec_, "PolicyRunner", observation, obs_);
     if (normalizing_) norm_.apply(obs_);
     net_.forward(obs_, dist_);
+    dist_.check_logits(spec_.name, "PolicyRunner");
   }
 
   const action_type& finish() {
