@@ -444,6 +444,16 @@ if(hympo_example_tests)
            COMMAND hympo_pendulum --steps 10 --config ${data}/twice_key.json)
   set_tests_properties("experiment: hympo_pendulum rejects a config key given twice" PROPERTIES
                        PASS_REGULAR_EXPRESSION "config key \"mpo.epsilon\": is given twice")
+  # The parser keeps the last of two equal keys silently, and the key expansion recursed into
+  # any depth (30,000 levels overflowed the stack): both are refused when the file is read.
+  add_test(NAME "experiment: hympo_pendulum rejects the same config key written twice in one object"
+           COMMAND hympo_pendulum --steps 10 --config ${data}/same_key_twice.json)
+  set_tests_properties("experiment: hympo_pendulum rejects the same config key written twice in one object"
+                       PROPERTIES PASS_REGULAR_EXPRESSION "key \"batch_size\" is given twice in one object")
+  add_test(NAME "experiment: hympo_pendulum rejects a config nested deeper than 32 levels"
+           COMMAND hympo_pendulum --steps 10 --config ${data}/deep_nesting.json)
+  set_tests_properties("experiment: hympo_pendulum rejects a config nested deeper than 32 levels" PROPERTIES
+                       PASS_REGULAR_EXPRESSION "nested deeper than 32 levels")
   add_test(NAME "experiment: hympo_pendulum rejects a fractional integer in a config file"
            COMMAND hympo_pendulum --steps 10 --config ${data}/fractional_batch.json)
   set_tests_properties("experiment: hympo_pendulum rejects a fractional integer in a config file" PROPERTIES

@@ -377,6 +377,8 @@ TEST_CASE("protocol: with a key every packet is authenticated, and a forged or r
   }
   CHECK(accepted == 0);
   CHECK_THROWS_WITH(load_key(write_key_file("short.key", 'z')), Catch::Contains("not 64 hex digits"));
+  // An endless device is not read to the end (it ran out of memory before).
+  CHECK_THROWS_WITH(load_key("/dev/zero"), Catch::Contains("longer than 256 bytes, so not a key"));
 }
 
 TEST_CASE("adapter: a state that does not echo the session nonce is dropped", "[hardware][security]") {

@@ -70,7 +70,14 @@ inline Key load_key(const std::string& path) {
 #endif
   std::ifstream f(path, std::ios::binary);
   if (!f) throw std::runtime_error("--key-file " + path + ": cannot be read");
-  std::string b((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  // A key is 32 raw bytes or 64 hex digits: read a little more than that, never the whole of
+  // whatever the path names (/dev/zero would be read until memory runs out).
+  std::string b(257, '\0');
+  f.read(b.data(), static_cast<std::streamsize>(b.size()));
+  b.resize(static_cast<std::size_t>(f.gcount()));
+  if (b.size() > 256)
+    throw std::runtime_error("--key-file " + path +
+                             ": longer than 256 bytes, so not a key (32 raw bytes or 64 hex digits)");
   Key k;
   if (b.size() == 32) {
     std::memcpy(k.bytes.data(), b.data(), 32);

@@ -174,8 +174,23 @@ inline void load_config(const std::string& path, hympo::AgentConfig& cfg, hympo:
   std::ifstream f(path);
   if (!f) throw hympo::ConfigError("--config: cannot open " + path);
   Json in;
+  // Strict beyond the parser: a key given twice in one object (the parser keeps the last one
+  // silently) and nesting deeper than any configuration has are errors, before anything is read.
+  constexpr int max_depth = 32;
+  std::vector<std::set<std::string>> keys;  // the keys of each open object
+  auto check = [&](int depth, Json::parse_event_t event, Json& parsed) {
+    if (depth > max_depth)
+      throw hympo::ConfigError("--config " + path + ": nested deeper than " + std::to_string(max_depth) +
+                               " levels; a configuration needs 3");
+    if (event == Json::parse_event_t::object_start) keys.emplace_back();
+    if (event == Json::parse_event_t::object_end && !keys.empty()) keys.pop_back();
+    if (event == Json::parse_event_t::key && !keys.empty() && !keys.back().insert(parsed.get<std::string>()).second)
+      throw hympo::ConfigError("--config " + path + ": key \"" + parsed.get<std::string>() +
+                               "\" is given twice in one object");
+    return true;
+  };
   try {
-    in = Json::parse(f);
+    in = Json::parse(f, check);
   } catch (const Json::exception& e) {
     throw hympo::ConfigError("--config " + path + ": " + e.what());
   }
