@@ -253,6 +253,13 @@ if(hympo_example_tests)
                        "--seed: a seed is a non-negative integer \\(0 to 2\\^64 - 1\\), not \"-1\"")
   set_tests_properties("experiment: hympo_goal_search refuses a negative --seed" PROPERTIES PASS_REGULAR_EXPRESSION
                        "--seed: a seed is a non-negative integer \\(0 to 2\\^64 - 1\\), not \"-5\"")
+  # A policy file names the environment it was trained on; --evaluate on another task of the
+  # same shape says so (the committed goal-kick-xy policy was trained when the task was "goal").
+  add_test(NAME "experiment: hympo_pamdp --evaluate names the task a policy was trained on when it is another"
+           COMMAND hympo_pamdp --evaluate ${PROJECT_SOURCE_DIR}/docs/results/policies/goal-kick-xy_hybrid_seed1.policy
+                   --episodes 1)
+  set_tests_properties("experiment: hympo_pamdp --evaluate names the task a policy was trained on when it is another"
+                       PROPERTIES PASS_REGULAR_EXPRESSION "the policy was trained on \"goal\", this task is \"goal-kick-xy\"")
   add_test(NAME "experiment: hympo_pamdp rejects a seed given twice before any run"
            COMMAND hympo_pamdp --task platform --experiments hybrid --seeds 1,2,1 --steps 600
                    --out ${CMAKE_CURRENT_BINARY_DIR}/pamdp_seed_twice)

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include <tasks/ode/arm_lift.hpp>
+#include "common/cli.hpp"
 #include "common/sweep.hpp"
 
 namespace {
@@ -114,6 +115,7 @@ hympo_examples::RunResult dispatch(const hympo_examples::RunArgs& a) {
 template <class Env>
 std::map<std::string, double> evaluate_file(const std::string& file, Env env, std::uint64_t seed, int episodes) {
   auto runner = hympo::PolicyRunner<typename Env::action_space>::load(file);
+  hympo_examples::warn_if_other_task(runner.spec(), env.spec(), file);
   const LiftEvaluation e = lift_protocol(runner, env, protocol_seed(seed), episodes);
   return {{"successes", e.successes},
           {"force_limit_terminations", e.force_limit_terminations},

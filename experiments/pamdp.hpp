@@ -13,6 +13,7 @@
 #include <tasks/pamdp/goal.hpp>
 #include <tasks/pamdp/hard_goal.hpp>
 #include <tasks/pamdp/platform.hpp>
+#include "common/cli.hpp"
 #include "common/experiment.hpp"
 
 namespace hympo_pamdp {
@@ -87,6 +88,7 @@ template <class Env>
 std::map<std::string, double> evaluate_file(const std::string& file, Env env, std::uint64_t seed, int episodes,
                                             bool goal) {
   auto runner = hympo::PolicyRunner<typename Env::action_space>::load(file);
+  hympo_examples::warn_if_other_task(runner.spec(), env.spec(), file);
   const Evaluation e = evaluate_protocol(runner, env, protocol_seed(seed), episodes);
   std::map<std::string, double> m = {{"protocol_return", e.mean_return},
                                      {"goal_rate", e.goal_rate},

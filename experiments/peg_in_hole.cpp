@@ -18,6 +18,7 @@
 #include <vector>
 
 #include <tasks/ode/peg_in_hole.hpp>
+#include "common/cli.hpp"
 #include "common/sweep.hpp"
 
 namespace {
@@ -96,6 +97,7 @@ hympo_examples::RunResult dispatch(const hympo_examples::RunArgs& a) {
 template <class Env>
 std::map<std::string, double> evaluate_file(const std::string& file, Env env, std::uint64_t seed, int episodes) {
   auto runner = hympo::PolicyRunner<typename Env::action_space>::load(file);
+  hympo_examples::warn_if_other_task(runner.spec(), env.spec(), file);
   const peg_in_hole::Evaluation e = peg_in_hole::evaluate_protocol(runner, env, protocol_seed(seed), episodes);
   std::map<std::string, double> m{
       {"successes", e.successes},         {"early_terminations", e.early_terminations}, {"episodes", e.episodes},

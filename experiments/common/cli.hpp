@@ -8,6 +8,7 @@
 #pragma once
 
 #include <hympo/agent/config.hpp>
+#include <hympo/spaces/spec.hpp>
 
 #include <cmath>
 #include <cstdint>
@@ -75,6 +76,16 @@ int guarded_main(F&& body) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;
   }
+}
+
+/// --evaluate with a policy file: warns on stderr when the environment the file was trained on
+/// has another name than the task's (its shape is checked when the file loads). A hard error
+/// would refuse policies committed before a task was renamed (goal-kick-xy's was trained as
+/// "goal"), so this names both and goes on.
+inline void warn_if_other_task(const hympo::SpaceSpec& trained, const hympo::SpaceSpec& task, const std::string& file) {
+  if (trained.name != task.name)
+    std::fprintf(stderr, "warning: --evaluate %s: the policy was trained on \"%s\", this task is \"%s\"\n",
+                 file.c_str(), trained.name.c_str(), task.name.c_str());
 }
 
 }  // namespace hympo_examples
