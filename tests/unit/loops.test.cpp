@@ -8,9 +8,11 @@
 #include <hympo/agent/agent.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -215,6 +217,83 @@ TEST_CASE("Threaded mode: an exception on the calling thread reaches the caller,
     Agent<toy::PointMass> agent(env.spec(), cfg(), 9, o);
     CHECK_THROWS_AS(agent.train(env, 1000), IoError);
   }
+}
+
+TEST_CASE("save() from a callback holds a state at rest in both modes, and every file loads", "[loops][checkpoint]") {
+  // In threaded mode the actor thread writes the replay, its random states and its policy
+  // while callbacks run on the calling thread; save() parks it at a step boundary first. At
+  // rest every env step taken is one stored transition: a file that caught the actor between
+  // the two (or mid-write) would hold more or fewer (and ThreadSanitizer reports the race).
+  // The environment takes 200 us a step and the actor may run far ahead, so that it is mostly
+  // stepping, not waiting, when a callback saves.
+  struct Slow : toy::PointMass {
+    hympo::TimeStep step(const hympo::Action<action_space>& a) {
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+      return PointMass::step(a);
+    }
+  };
+  const auto dir = testfiles::temp_dir("loops_save_cb");
+  for (bool threaded : {false, true}) {
+    INFO("threaded " << threaded);
+    Slow env;
+    TrainOptions o = toy::quiet(threaded);
+    o.actor_lead = 100000;
+    Agent<Slow> agent(env.spec(), cfg(), 21, o);
+    struct Saver {
+      Agent<Slow>* agent;
+      std::filesystem::path dir;
+      std::vector<std::string> files;
+      std::int64_t next = 300;
+      void on_status(const RunStatus& r) {
+        if (r.env_steps < next || files.size() >= 6) return;
+        next = r.env_steps + 300;
+        files.push_back((dir / ("cb" + std::to_string(files.size()) + ".hympo")).string());
+        agent->save(files.back());
+      }
+    } saver{&agent, dir, {}};
+    agent.train(env, 2500, saver);
+    REQUIRE(saver.files.size() == 6);
+    std::int64_t last = 0;
+    for (const auto& f : saver.files) {
+      const auto b = Agent<Slow>::load(f);
+      INFO(f << ": env steps " << b.total_env_steps() << ", transitions " << b.replay().transitions_added());
+      CHECK(b.replay().transitions_added() == b.total_env_steps());
+      CHECK(b.total_env_steps() > last);
+      last = b.total_env_steps();
+    }
+    CHECK(agent.train(env, 200).env_steps == 200);  // the actor was let go each time
+  }
+}
+
+TEST_CASE("Threaded mode: after the environment throws, no learner step or callback runs", "[loops][threads]") {
+  // The actor may run up to actor_lead env steps ahead of the learner; the steps the learner
+  // still owes when the environment throws are not paid, and no callback sees a run that has
+  // already failed: at most the loop turn under way when it threw, and one more begun while
+  // the exception unwound to the actor thread's handler. Before, the learner paid the
+  // hundreds of steps it owed, each with its callbacks.
+  struct Throwing : toy::PointMass {
+    std::shared_ptr<std::atomic<bool>> failed = std::make_shared<std::atomic<bool>>(false);
+    int steps = 0;
+    hympo::TimeStep step(const hympo::Action<action_space>& a) {
+      if (++steps == 1500) {
+        failed->store(true);
+        throw EnvironmentError("the robot stopped");
+      }
+      return PointMass::step(a);
+    }
+  } env;
+  TrainOptions o = toy::quiet(true);
+  o.actor_lead = 1000;
+  Agent<Throwing> agent(env.spec(), cfg(), 22, o);
+  struct Late {
+    std::shared_ptr<std::atomic<bool>> failed;
+    int updates_after = 0, statuses_after = 0;
+    void on_update(const UpdateStats&) { updates_after += failed->load() ? 1 : 0; }
+    void on_status(const RunStatus&) { statuses_after += failed->load() ? 1 : 0; }
+  } late{env.failed};
+  CHECK_THROWS_WITH(agent.train(env, 5000, late), Catch::Contains("the robot stopped"));
+  CHECK(late.updates_after <= 2);
+  CHECK(late.statuses_after <= 2);
 }
 
 TEST_CASE("A second train() appends to the CSV curve, a new agent starts it", "[loops][csv]") {

@@ -129,8 +129,13 @@ class Agent {
   /// is thrown and an existing file at `path` is left as it was. Resuming is exact for a
   /// checkpoint written between episodes (between_episodes(); a checkpoint_every save always
   /// is): save, load, train(M) gives the same updates, returns and evaluations as the
-  /// uninterrupted run, single-thread.
-  void save(const std::string& path) const { save_checkpoint(c_, path); }
+  /// uninterrupted run, single-thread. From a callback of a threaded train() it first parks
+  /// the actor thread at a step boundary (threaded_loop.hpp), so the file is a state at rest.
+  /// Not to be called from another thread while train() runs.
+  void save(const std::string& path) const {
+    const ParkedActor parked(c_.park);
+    save_checkpoint(c_, path);
+  }
 
   /// Writes the latest policy for deployment with PolicyRunner<Space> (io/policy.hpp): the
   /// network, the environment's spec and, when normalising observations, the normalizer

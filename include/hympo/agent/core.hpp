@@ -22,6 +22,31 @@
 
 namespace hympo {
 
+/// How Agent::save() reaches a running threaded loop: while `park` is set (by
+/// train_threaded, for the duration of the call), park(ctx, true) stops the actor thread at
+/// a step boundary and returns once it is still, and park(ctx, false) lets it go on. A save
+/// from a callback then reads the replay, the random states and the policies at rest.
+struct ActorPark {
+  void* ctx = nullptr;
+  void (*park)(void*, bool) = nullptr;
+};
+
+/// Parks the actor for its lifetime (nothing when no threaded loop runs).
+class ParkedActor {
+ public:
+  explicit ParkedActor(const ActorPark& p) : p_(p) {
+    if (p_.park) p_.park(p_.ctx, true);
+  }
+  ~ParkedActor() {
+    if (p_.park) p_.park(p_.ctx, false);
+  }
+  ParkedActor(const ParkedActor&) = delete;
+  ParkedActor& operator=(const ParkedActor&) = delete;
+
+ private:
+  ActorPark p_;
+};
+
 template <class Env>
 struct AgentCore {
   using Space = typename Env::action_space;
@@ -104,6 +129,8 @@ struct AgentCore {
   MatrixXT<S> obs;
   HybridDistribution<Space, S> act_dist;
   ActionBatch<Space, S> act_batch;
+  /// Set while a threaded train() runs; not part of the state.
+  ActorPark park;
 };
 
 }  // namespace hympo

@@ -10,6 +10,12 @@
 /// acts with, and a checkpoint request: at an episode end past a checkpoint multiple the actor
 /// waits until the learner has written the checkpoint, so the file holds a consistent state.
 ///
+/// A callback may call Agent::save(): the learner then parks the actor at its next step
+/// boundary (or finds it waiting at one) and saves a state at rest; the file holds the replay
+/// and random states of that step (a mid-episode save, as in the single-thread loop: the
+/// episode is abandoned on resume). After an actor exception the learner stops at once: no
+/// owed learner step and no callback runs before the exception reaches the caller.
+///
 /// Pacing (acme's SampleToInsertRatio): updates_per_step learner steps per env step taken in
 /// this call after warm-up, as in the single-thread loop. The learner waits when it would get
 /// ahead of that ratio; the actor waits when it is more than TrainOptions::actor_lead env
@@ -43,6 +49,7 @@ struct Shared {
   std::atomic<bool> stop{false};
   bool actor_done = false, checkpoint_wanted = false;
   bool actor_waiting = false, learner_waiting = false;  // who sleeps on cv (notify only them)
+  bool park_wanted = false, actor_still = false;        // a save from a callback (ActorPark)
   std::int64_t steps = 0;                               // the actor's total env steps
   std::vector<EpisodeInfo> finished;                    // handed to the learner thread
   std::int64_t published = 0;                           // policy snapshot version
@@ -112,6 +119,37 @@ void train_threaded(AgentCore<Env>& a, Env& env, LoopContext<Env>& loop, TrainRe
   auto wake_actor = [&] { return sh.actor_waiting && !actor_blocked(lead / 2); };
   nn::Parameters<Scalar> snapshot = a.learner.policy().params();
   const bool verbose = a.options.progress_seconds > 0;
+  // The actor's waits between steps: it is still there (a save may read its state), and it
+  // leaves when `go` holds and no save is under way, or when told to stop.
+  auto still_wait = [&](std::unique_lock<std::mutex>& lk, auto go) {
+    sh.actor_still = true;
+    if (sh.park_wanted) sh.cv.notify_all();
+    sh.cv.wait(lk, [&] { return sh.stop.load() || (go() && !sh.park_wanted); });
+    sh.actor_still = false;
+  };
+  // Agent::save() from a callback (on this thread): park the actor, then let it go.
+  struct Park {
+    detail::Shared& sh;
+    AgentCore<Env>& a;
+    static void call(void* self, bool on) {
+      auto& p = *static_cast<Park*>(self);
+      std::unique_lock<std::mutex> lk(p.sh.m);
+      p.sh.park_wanted = on;
+      if (on) {
+        p.sh.cv.notify_all();
+        p.sh.cv.wait(lk, [&] { return p.sh.actor_still || p.sh.actor_done; });
+        p.a.run.env_steps = p.sh.steps;
+      } else {
+        lk.unlock();
+        p.sh.cv.notify_all();
+      }
+    }
+  } park{sh, a};
+  a.park = ActorPark{&park, &Park::call};
+  struct Unpark {
+    AgentCore<Env>& a;
+    ~Unpark() { a.park = ActorPark{}; }
+  } unpark{a};
 
   std::thread actor([&] {
     try {
@@ -121,9 +159,9 @@ void train_threaded(AgentCore<Env>& a, Env& env, LoopContext<Env>& loop, TrainRe
       while (!sh.stop.load() && steps - env0 < target) {
         {
           std::unique_lock<std::mutex> lk(sh.m);
-          if (actor_blocked(lead)) {
+          if (actor_blocked(lead) || sh.park_wanted) {
             sh.actor_waiting = true;
-            sh.cv.wait(lk, [&] { return sh.stop.load() || !actor_blocked(lead / 2); });
+            still_wait(lk, [&] { return !actor_blocked(lead / 2); });
             sh.actor_waiting = false;
           }
           if (sh.published != seen) {
@@ -138,10 +176,11 @@ void train_threaded(AgentCore<Env>& a, Env& env, LoopContext<Env>& loop, TrainRe
         if (loop.checkpoint_due(steps)) {
           sh.checkpoint_wanted = true;
           sh.cv.notify_all();
-          sh.cv.wait(lk, [&] { return !sh.checkpoint_wanted || sh.stop.load(); });
+          still_wait(lk, [&] { return !sh.checkpoint_wanted; });
         }
       }
     } catch (...) {
+      std::lock_guard<std::mutex> lk(sh.m);
       sh.actor_error = std::current_exception();
     }
     {
@@ -174,6 +213,7 @@ void train_threaded(AgentCore<Env>& a, Env& env, LoopContext<Env>& loop, TrainRe
           sh.cv.wait_for(lk, std::chrono::milliseconds(50), ready);
           sh.learner_waiting = false;
         }
+        if (sh.actor_error) break;  // stop at once: the exception is rethrown below
         eps.swap(sh.finished);
         a.run.env_steps = sh.steps;
         a.refresh_eval_statistics();  // for evaluations on this thread
@@ -219,12 +259,12 @@ void train_threaded(AgentCore<Env>& a, Env& env, LoopContext<Env>& loop, TrainRe
   }
   stop_actor();
   a.run.env_steps = sh.steps;
+  if (sh.actor_error) std::rethrow_exception(sh.actor_error);
   for (const auto& e : sh.finished) stop = loop.episode_ended(e, hooks) || stop;
   sh.finished.clear();
   r.stopped_by_callback = stop;
   r.aborted_episodes = a.actor.aborts().total;
   r.last_abort = a.actor.aborts().last;
-  if (sh.actor_error) std::rethrow_exception(sh.actor_error);
 }
 
 }  // namespace hympo
