@@ -5,7 +5,9 @@
 
 #include <memory>
 #include <sstream>
+#include <stdexcept>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -18,14 +20,63 @@ struct PyRunner {
   std::unique_ptr<AnyRunner> r;
 };
 
+/// The Python Agent. One thread at a time: while Agent.train or Agent.evaluate runs (with the
+/// GIL released), every call from another thread raises RuntimeError naming both, and from
+/// the running call's own thread (its callback) a nested train does; act, save, evaluate and
+/// export_policy run there (in threaded mode save parks the actor first). The flags are read
+/// and written with the GIL held.
 class PyAgent {
  public:
   PyAgent(std::unique_ptr<AnyAgent> a) : a_(std::move(a)) {}
-  AnyAgent& get() { return *a_; }
-  const AnyAgent& get() const { return *a_; }
+  /// For `what` (e.g. "Agent.act"): the agent, or RuntimeError when another thread holds it.
+  AnyAgent& get(const char* what) {
+    check(what);
+    return *a_;
+  }
+  const AnyAgent& get(const char* what) const {
+    check(what);
+    return *a_;
+  }
+  /// Immutable facts (space, sizes, config): any thread.
+  const AnyAgent& facts() const { return *a_; }
+
+  /// Holds the agent for a train or evaluate call.
+  class Held {
+   public:
+    Held(PyAgent& a, const char* what) : a_(a) {
+      a.check(what);
+      if (a.busy_ && a.doing_ == std::string("Agent.train") && what == std::string("Agent.train"))
+        throw std::runtime_error(
+            "Agent.train: called from a callback of this agent's Agent.train; train calls "
+            "cannot nest");
+      outer_ = a.busy_;
+      if (!outer_) {
+        a.busy_ = true;
+        a.owner_ = std::this_thread::get_id();
+        a.doing_ = what;
+      }
+    }
+    ~Held() {
+      if (!outer_) a_.busy_ = false;
+    }
+    Held(const Held&) = delete;
+    Held& operator=(const Held&) = delete;
+
+   private:
+    PyAgent& a_;
+    bool outer_ = false;
+  };
 
  private:
+  void check(const char* what) const {
+    if (busy_ && owner_ != std::this_thread::get_id())
+      throw std::runtime_error(std::string(what) + ": this agent is running " + doing_ +
+                               " on another thread; use an agent from one thread at a time");
+  }
   std::unique_ptr<AnyAgent> a_;
+  bool busy_ = false;
+  std::thread::id owner_;
+  const char* doing_ = "";
 };
 
 /// Defines the module over the spaces of `spaces` (copied: the classes refer to it for the
@@ -152,7 +203,8 @@ inline void define_module(py::module_& m, const std::vector<Entry>& spaces) {
             o.threaded = threaded;
             o.learner_threads = learner_threads;
             o.csv_path = std::move(csv_path);
-            return a.get().train(std::move(env), std::move(eval_env), steps, o, std::move(callback));
+            const PyAgent::Held held(a, "Agent.train");
+            return a.get("Agent.train").train(std::move(env), std::move(eval_env), steps, o, std::move(callback));
           },
           py::arg("env"), py::arg("steps"), py::arg("eval_env") = py::none(), py::arg("callback") = py::none(),
           py::arg("eval_every") = 1000, py::arg("eval_episodes") = 10, py::arg("progress_seconds") = 2.0,
@@ -161,15 +213,20 @@ inline void define_module(py::module_& m, const std::vector<Entry>& spaces) {
           "True stops")
       .def(
           "evaluate",
-          [](PyAgent& a, py::object env, int episodes) { return a.get().evaluate(std::move(env), episodes); },
+          [](PyAgent& a, py::object env, int episodes) {
+            const PyAgent::Held held(a, "Agent.evaluate");
+            return a.get("Agent.evaluate").evaluate(std::move(env), episodes);
+          },
           py::arg("env"), py::arg("episodes") = 50, "mean return of the policy mode over `episodes` episodes")
       .def(
-          "act", [](PyAgent& a, const py::object& obs) { return a.get().act(obs); }, py::arg("obs"),
+          "act", [](PyAgent& a, const py::object& obs) { return a.get("Agent.act").act(obs); }, py::arg("obs"),
           "the policy mode: (continuous, discrete) arrays, for one observation or a batch (n, obs_dims)")
       .def(
-          "save", [](const PyAgent& a, const std::string& p) { a.get().save(p); }, py::arg("path"))
+          "save", [](const PyAgent& a, const std::string& p) { a.get("Agent.save").save(p); }, py::arg("path"))
       .def(
-          "export_policy", [](const PyAgent& a, const std::string& p) { a.get().export_policy(p); }, py::arg("path"))
+          "export_policy",
+          [](const PyAgent& a, const std::string& p) { a.get("Agent.export_policy").export_policy(p); },
+          py::arg("path"))
       .def_static(
           "load",
           [](const std::string& path) {
@@ -177,10 +234,11 @@ inline void define_module(py::module_& m, const std::vector<Entry>& spaces) {
                 load_any<std::unique_ptr<AnyAgent>>(registry, path, [&](const Entry& e) { return e.load(path); }));
           },
           py::arg("path"))
-      .def_property_readonly("space", [](const PyAgent& a) { return a.get().space(); })
-      .def_property_readonly("obs_dims", [](const PyAgent& a) { return a.get().spec().observation_dims; })
-      .def_property_readonly("total_env_steps", [](const PyAgent& a) { return a.get().total_env_steps(); })
-      .def_property_readonly("config", [](const PyAgent& a) { return a.get().config(); });
+      .def_property_readonly("space", [](const PyAgent& a) { return a.facts().space(); })
+      .def_property_readonly("obs_dims", [](const PyAgent& a) { return a.facts().spec().observation_dims; })
+      .def_property_readonly("total_env_steps",
+                             [](const PyAgent& a) { return a.get("Agent.total_env_steps").total_env_steps(); })
+      .def_property_readonly("config", [](const PyAgent& a) { return a.facts().config(); });
 
   py::class_<PyRunner>(m, "PolicyRunner", "An exported policy, for inference without training code")
       .def(py::init([](const std::string& path) {

@@ -5,6 +5,7 @@ Python exception (never a crash)."""
 import math
 import os
 import tempfile
+import threading
 import unittest
 
 import numpy as np
@@ -175,6 +176,66 @@ class BadInputTest(unittest.TestCase):
             back.train(PendulumGears(), steps=300, progress_seconds=0)
         r = agent.train(PendulumGears(), steps=300, progress_seconds=0)
         self.assertEqual(r.env_steps, 300)
+
+    def test_an_agent_is_used_by_one_thread_at_a_time(self):
+        # Two threads training one agent crashed (SIGFPE) in 3 of 4 runs: the module releases
+        # the GIL while training. Now every call from another thread raises, naming both.
+        agent = make_agent()
+        started, checked = threading.Event(), threading.Event()
+        errors = []
+
+        def cb(info):
+            started.set()
+            checked.wait(30)
+            return True
+
+        def worker():
+            try:
+                agent.train(PendulumGears(), steps=2000, callback=cb, progress_seconds=0)
+            except Exception as e:  # pragma: no cover - reported below
+                errors.append(e)
+
+        t = threading.Thread(target=worker)
+        t.start()
+        self.assertTrue(started.wait(30))
+        try:
+            for call in (lambda: agent.train(PendulumGears(), steps=100, progress_seconds=0),
+                         lambda: agent.evaluate(PendulumGears(), episodes=1),
+                         lambda: agent.act(np.zeros(3)),
+                         lambda: agent.save(os.path.join(tempfile.gettempdir(), "never.hympo"))):
+                with self.assertRaisesRegex(RuntimeError, "is running Agent.train on another thread"):
+                    call()
+            self.assertEqual(agent.space, "c1;d2")  # immutable facts: any thread
+        finally:
+            checked.set()
+            t.join()
+        self.assertEqual(errors, [])
+        r = agent.train(PendulumGears(), steps=100, progress_seconds=0)  # free again
+        self.assertEqual(r.env_steps, 100)
+
+    def test_a_callback_may_act_and_save_but_not_train_again(self):
+        agent = make_agent()
+        with tempfile.TemporaryDirectory() as d:
+            ck = os.path.join(d, "cb.hympo")
+            done = []
+
+            def cb(info):
+                if info["event"] == "episode":
+                    agent.act(np.zeros(3))
+                    agent.save(ck)
+                    done.append(1)
+                    return True
+                return False
+
+            agent.train(PendulumGears(), steps=2000, callback=cb, progress_seconds=0, threaded=True)
+            self.assertEqual(done, [1])
+            self.assertGreater(hympo.Agent.load(ck).total_env_steps, 0)
+
+            def nested(info):
+                agent.train(PendulumGears(), steps=10, progress_seconds=0)
+
+            with self.assertRaisesRegex(RuntimeError, "train calls cannot nest"):
+                agent.train(PendulumGears(), steps=2000, callback=nested, progress_seconds=0)
 
     def test_bad_observations_name_what_is_wrong(self):
         agent = make_agent()
