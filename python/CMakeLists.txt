@@ -52,10 +52,10 @@ if(HYMPO_BUILD_TESTS)
   execute_process(COMMAND /usr/bin/python3 -c "import venv, ensurepip, setuptools, wheel"
                   RESULT_VARIABLE hympo_pip_missing OUTPUT_QUIET ERROR_QUIET)
   if(hympo_pip_missing EQUAL 0)
-    add_test(NAME "python: pip install --no-build-isolation . into a fresh venv, offline, imports and trains"
+    add_test(NAME "python: pip install --no-build-isolation . into a fresh venv, offline, imports and trains; a second install with other spaces installs them"
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_pip.sh ${PROJECT_SOURCE_DIR})
     # About 50 CPU-s of compiling: start it first.
-    set_tests_properties("python: pip install --no-build-isolation . into a fresh venv, offline, imports and trains"
+    set_tests_properties("python: pip install --no-build-isolation . into a fresh venv, offline, imports and trains; a second install with other spaces installs them"
                          PROPERTIES TIMEOUT 600 COST 2000)
   else()
     message(STATUS "hympo: the pip packaging test is skipped (/usr/bin/python3 lacks venv, ensurepip, setuptools or "

@@ -4,7 +4,9 @@
 # imports, trains a few steps on its C++ pendulum, reports its spaces and has the task
 # environments (the lander, peg-in-hole) that pkg-config found the engines of. Built with one
 # action space at -O0 (setup.py's HYMPO_PYTHON_SPACES / HYMPO_OPT) to keep CI short; the
-# default registry's build is the same code with more spaces.
+# default registry's build is the same code with more spaces. Then a second install from the
+# same tree with another HYMPO_PYTHON_SPACES must install that module, not the first build
+# (setuptools' in-tree build/ once reused a stale module: the new space was "not in this module").
 # SPDX-License-Identifier: Apache-2.0
 set -euo pipefail
 src="$1"
@@ -36,4 +38,14 @@ agent = hympo.Agent.for_env(env, cfg, 1)
 r = agent.train(env, steps=100, progress_seconds=0)
 assert r.env_steps == 100, r
 print("pip-installed hympo trains:", r)
+PY
+# The second install: same tree (and its build/ directory), another space.
+HYMPO_PYTHON_SPACES="0,3" HYMPO_OPT="-O0" HYMPO_NATIVE=0 HYMPO_PYTHON_ENVS=0 \
+  "$work/venv/bin/pip" install --no-build-isolation --no-index --disable-pip-version-check -q "$work"
+"$work/venv/bin/python" - <<'PY'
+import hympo
+assert hympo.supported_spaces() == [(0, [3])], hympo.supported_spaces()
+assert not hasattr(hympo.envs, "PegInHole"), "HYMPO_PYTHON_ENVS=0 left the engine environments in"
+agent = hympo.Agent(obs_dims=2, choices=[3])
+print("second install, another space:", hympo.supported_spaces(), agent.space)
 PY
