@@ -11,12 +11,17 @@
 // as one JSON line on exit (SIGTERM, SIGINT, --max-seconds, or --idle-exit seconds without a
 // packet). The first stdout line is {"port": N}.
 //
-// Session: the first sender of a reset becomes the client, with the session nonce of its
-// reset; while it is active (a packet within --session-timeout seconds), packets from any
-// other address or port, or with another nonce, are dropped and counted (foreign_in), resets
+// Session: a sender's reset without the robot's challenge for it is answered with a challenge
+// packet (protocol.hpp; counted: challenges); the reset again with that challenge makes the
+// sender the client, with its address, port, session nonce and the challenge. While it is
+// active (a packet within --session-timeout seconds), packets from any other address or
+// port, or with another nonce or challenge, are dropped and counted (foreign_in), resets
 // included, so no other host or process can take the robot over once a client holds it.
-// Before the first reset (or after the client went quiet) any sender's reset claims it: on
-// an unkeyed link, start the agent first or use --key-file. Every state echoes the nonce.
+// Before the first session (or after the client went quiet) any sender may open one: on an
+// unkeyed link, start the agent first or use --key-file. Every state echoes the nonce and
+// the challenge. A recorded session, replayed, carries a void challenge: it is answered with
+// a fresh one and runs nothing. Only a packet newer than the client's last (by seq) keeps the
+// session active: old packets sent again do not.
 // With --key-file, every packet must carry the key's MAC (protocol.hpp); others are dropped
 // as bad. Every pending datagram is read each tick; empty, damaged or unauthentic
 // ones are counted (bad_in).
@@ -50,7 +55,7 @@ struct Counters {
   std::int64_t ticks = 0, packets_in = 0, bad_in = 0, foreign_in = 0, dropped_in = 0, commands = 0, unsafe_commands = 0;
   std::int64_t resets = 0, stops = 0, states_out = 0, dropped_out = 0, duplicated = 0, reordered = 0, delayed = 0;
   std::int64_t corrupted = 0, nan_states = 0, stalled_ticks = 0, held_ticks = 0, command_timeouts = 0;
-  std::int64_t running_ticks = 0;
+  std::int64_t running_ticks = 0, challenges = 0;
   double max_abs_command = 0;
 };
 
@@ -122,7 +127,9 @@ int main(int argc, char** argv) {
     Counters c;
     bool holding = true, have_client = false;
     sockaddr_in client{};
-    std::uint64_t session = 0;  // the client's session nonce, echoed in every state
+    std::uint64_t session = 0;    // the client's session nonce, echoed in every state
+    std::uint64_t challenge = 0;  // the session's challenge, echoed in every state
+    bridge::Challenges challenges;
     std::uint32_t last_seq = 0, ack = 0;
     double command = 0;
     bool new_command = false;
@@ -154,6 +161,7 @@ int main(int argc, char** argv) {
       p.time = robot.p.t * bridge::PendulumModel::dt;
       p.aux = static_cast<std::uint64_t>(c.ticks);
       p.session = session;
+      p.challenge = challenge;
       robot.sensors(p.values.data());
       if (chance(f.nan_prob)) {
         p.values[1] = std::numeric_limits<double>::quiet_NaN();
@@ -231,8 +239,9 @@ int main(int argc, char** argv) {
           ++c.bad_in;  // damaged, empty, or (with a key) not authentic
           continue;
         }
-        // The session: the client's address and port and its nonce.
-        const bool new_client = !have_client || !bridge::UdpSocket::same_peer(from, client) || p.session != session;
+        // The session: the client's address and port, its nonce and the robot's challenge.
+        const bool new_client = !have_client || !bridge::UdpSocket::same_peer(from, client) || p.session != session ||
+                                p.challenge != challenge;
         if (new_client) {
           // A new agent starts with a reset, and only when the current client has gone quiet.
           const bool client_active = have_client && now - client_seen < std::chrono::duration<double>(session_timeout);
@@ -240,13 +249,28 @@ int main(int argc, char** argv) {
             ++c.foreign_in;
             continue;
           }
+          const std::uint64_t want = challenges.of(from.sin_addr.s_addr, from.sin_port, p.session);
+          if (p.challenge != want) {  // a first reset, or a void (replayed, stale) challenge
+            bridge::Packet q;
+            q.type = bridge::Type::challenge;
+            q.ack = p.seq;
+            q.session = p.session;
+            q.challenge = want;
+            std::uint8_t out[bridge::kMaxPacket];
+            sock.send_to(out, bridge::encode(q, out, k), from);
+            ++c.challenges;
+            continue;
+          }
+          challenges.opened();
           session = p.session;
+          challenge = want;
+          client = from;
+          have_client = true;
+        } else if (static_cast<std::int32_t>(p.seq - last_seq) <= 0) {
+          continue;  // old or repeated: dropped, and it does not keep the session active
         }
-        client = from;
-        have_client = true;
         client_seen = now;
         last_packet = now;
-        if (!new_client && static_cast<std::int32_t>(p.seq - last_seq) <= 0) continue;  // old or repeated
         last_seq = p.seq;
         switch (p.type) {
           case bridge::Type::reset:
@@ -276,8 +300,9 @@ int main(int argc, char** argv) {
             holding = true;
             break;
           case bridge::Type::state:
+          case bridge::Type::challenge:
             ++c.bad_in;
-            break;  // robots do not take states
+            break;  // robots do not take states or challenges
         }
       }
       if (reset_now) {  // answer a reset at once, from the reset state
@@ -308,6 +333,7 @@ int main(int argc, char** argv) {
     const hympo::hw::LoopStats ls = loop.stats();
     nlohmann::json j{{"ticks", c.ticks},
                      {"running_ticks", c.running_ticks},
+                     {"challenges", c.challenges},
                      {"packets_in", c.packets_in},
                      {"bad_in", c.bad_in},
                      {"foreign_in", c.foreign_in},

@@ -111,6 +111,7 @@ TEST_CASE("protocol: round trip, and every damaged packet is rejected", "[hardwa
   p.ack = 76;
   p.time = 1.25;
   p.aux = 1234567890123ull;
+  p.challenge = 0xfeedfacecafebeefull;
   p.values[0] = 0.5;
   p.values[1] = -8.0;
   p.values[2] = std::nan("");
@@ -122,6 +123,7 @@ TEST_CASE("protocol: round trip, and every damaged packet is rejected", "[hardwa
   CHECK(q.seq == 77);
   CHECK(q.ack == 76);
   CHECK(q.aux == p.aux);
+  CHECK(q.challenge == p.challenge);
   CHECK(q.values[1] == -8.0);
   CHECK(std::isnan(q.values[2]));
   for (std::size_t len = 0; len < n; ++len) CHECK(parse(buf, len, q) != ParseError::ok);  // every truncation
@@ -133,7 +135,7 @@ TEST_CASE("protocol: round trip, and every damaged packet is rejected", "[hardwa
       buf[i] ^= static_cast<std::uint8_t>(1 << bit);
     }
   CHECK(undetected == 0);
-  buf[4] = 1;  // the previous protocol version (no session field)
+  buf[4] = 2;  // the previous protocol version (no challenge field)
   CHECK(parse(buf, n, q) == ParseError::bad_version);
   // CRC-32 check value of "123456789" (IEEE 802.3): 0xCBF43926.
   const std::uint8_t digits[] = {'1', '2', '3', '4', '5', '6', '7', '8', '9'};
@@ -451,4 +453,170 @@ TEST_CASE("bridge with a key: episodes complete, and well-formed packets without
   check_bridge_saw_only_safe_commands(b);
   CHECK(b["bad_in"].get<long>() > 100);  // every forged packet: no tag
   CHECK(b["resets"].get<long>() <= 2 + rig.env.stats().resends);
+}
+
+namespace {
+/// The agent's side written by hand, with the key, keeping every packet it sends (as a
+/// recorder on the path would see them).
+struct HandClient {
+  UdpSocket sock{0};
+  sockaddr_in robot;
+  const Key* key;
+  std::uint64_t session;
+  std::uint64_t challenge = 0;
+  std::uint32_t seq = 0;
+  std::vector<std::vector<std::uint8_t>> sent;
+  HandClient(int port, const Key& k, std::uint64_t nonce)
+      : robot(UdpSocket::address("127.0.0.1", static_cast<std::uint16_t>(port))), key(&k), session(nonce) {}
+  void send(Packet p) {
+    p.session = session;
+    p.challenge = challenge;
+    p.seq = ++seq;
+    std::uint8_t buf[kMaxPacket];
+    const std::size_t n = encode(p, buf, key);
+    sent.emplace_back(buf, buf + n);
+    sock.send_to(buf, n, robot);
+  }
+  /// The next authentic packet of `type` for this session within `ms` milliseconds.
+  std::optional<Packet> receive(Type type, int ms) {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(ms);
+    std::uint8_t buf[kMaxPacket + 16];
+    while (std::chrono::steady_clock::now() < until) {
+      const long n = sock.receive(buf, sizeof buf, std::chrono::milliseconds(10));
+      Packet p;
+      if (n > 0 && parse(buf, static_cast<std::size_t>(n), p, key) == ParseError::ok && p.type == type &&
+          p.session == session)
+        return p;
+    }
+    return std::nullopt;
+  }
+  /// Opens a session: a reset, the robot's challenge, the reset with it, a state that follows it.
+  bool open(int ms) {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(ms);
+    while (std::chrono::steady_clock::now() < until) {
+      Packet r;
+      r.type = Type::reset;
+      r.aux = 5;
+      send(r);
+      if (const auto c = receive(Type::challenge, 100)) {
+        challenge = c->challenge;
+        send(r);
+        for (auto st = receive(Type::state, 200); st; st = receive(Type::state, 200))
+          if (st->ack == seq && st->challenge == challenge) return true;
+      }
+    }
+    return false;
+  }
+  void command(double u) {
+    Packet c;
+    c.type = Type::command;
+    c.count = 1;
+    c.values[0] = u;
+    send(c);
+  }
+};
+}  // namespace
+
+TEST_CASE("protocol: a robot's challenges differ per sender and nonce, and every opened session voids them",
+          "[hardware][protocol][security]") {
+  Challenges a, b;
+  const std::uint64_t c = a.of(0x0100007f, 5000, 42);
+  CHECK(c != 0);
+  CHECK(a.of(0x0100007f, 5000, 42) == c);  // answerable: the same sender gets the same one back
+  CHECK(a.of(0x0100007f, 5001, 42) != c);  // another port
+  CHECK(a.of(0x0100007f, 5000, 43) != c);  // another nonce
+  CHECK(b.of(0x0100007f, 5000, 42) != c);  // another robot process (its own secret)
+  a.opened();
+  CHECK(a.of(0x0100007f, 5000, 42) != c);  // once a session opened, no old challenge opens another
+}
+
+TEST_CASE("bridge with a key: a recorded session replayed later, from another port, runs nothing",
+          "[hardware][bridge][security]") {
+  // Version 2 of the protocol took a replayed session for a new one: its reset and 400
+  // commands ran again on a fresh bridge with the same key, or on the same bridge once the
+  // client had been quiet for the session timeout. Now every session carries the robot's
+  // challenge, which the replay cannot renew without the key.
+  if (!kHaveMac) {
+    WARN("built without libsodium: packet authentication is not tested");
+    return;
+  }
+  const std::string key_file = write_key_file("replay.key", 'd');
+  const Key key = load_key(key_file);
+  const std::vector<std::string> args = {"--speed", std::to_string(kSpeed), "--key-file", key_file, "--session-timeout",
+                                         "0.3",     "--idle-exit",          "20"};
+  BridgeProcess first(HYMPO_BRIDGE_EXE, args);
+  HandClient client(first.port(), key, 0x0123456789abcdefull);
+  REQUIRE(client.open(3000));
+  for (int i = 0; i < 20; ++i) {
+    client.command(0.5);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  const auto recording = client.sent;
+  auto replay = [&](int port) {
+    UdpSocket s(0);  // another port, as a replaying host would have
+    const sockaddr_in robot = UdpSocket::address("127.0.0.1", static_cast<std::uint16_t>(port));
+    for (int round = 0; round < 2; ++round)
+      for (const auto& b : recording) {
+        s.send_to(b.data(), b.size(), robot);
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      }
+  };
+  std::this_thread::sleep_for(std::chrono::milliseconds(600));  // the client is quiet: 2 x the timeout
+  replay(first.port());
+  const nlohmann::json a = first.stop();
+  INFO("the same bridge: " << a.dump());
+  CHECK(a["resets"].get<long>() == 1);      // the client's own, once
+  CHECK(a["commands"].get<long>() == 20);   // its own 20, none replayed
+  CHECK(a["challenges"].get<long>() >= 2);  // the client's first reset, and the replayed ones
+  BridgeProcess fresh(HYMPO_BRIDGE_EXE, args);
+  replay(fresh.port());
+  const nlohmann::json b = fresh.stop();
+  INFO("a fresh bridge with the same key: " << b.dump());
+  CHECK(b["resets"].get<long>() == 0);
+  CHECK(b["commands"].get<long>() == 0);
+  CHECK(b["challenges"].get<long>() >= 1);
+  CHECK(b["foreign_in"].get<long>() >= 20);  // the commands of a session it never opened
+}
+
+TEST_CASE("bridge with a key: old packets sent again do not keep a quiet session alive",
+          "[hardware][bridge][security]") {
+  // The last-seen time was refreshed before the sequence check, so re-sending two old
+  // authentic packets (from the client's own address, as a host on the path can) kept the
+  // session active for ever and locked the rightful client out of a new one.
+  if (!kHaveMac) {
+    WARN("built without libsodium: packet authentication is not tested");
+    return;
+  }
+  const std::string key_file = write_key_file("alive.key", 'e');
+  const Key key = load_key(key_file);
+  BridgeProcess robot(HYMPO_BRIDGE_EXE, {"--speed", std::to_string(kSpeed), "--key-file", key_file, "--session-timeout",
+                                         "0.3", "--idle-exit", "20"});
+  HandClient old(robot.port(), key, 0x1111);
+  REQUIRE(old.open(3000));
+  for (int i = 0; i < 3; ++i) old.command(0.1);
+  const auto last_two = std::vector<std::vector<std::uint8_t>>(old.sent.end() - 2, old.sent.end());
+  std::atomic<bool> stop{false};
+  std::thread resender([&] {  // every 20 ms, the session's last two packets again
+    while (!stop) {
+      for (const auto& b : last_two) old.sock.send_to(b.data(), b.size(), old.robot);
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  });
+  struct JoinOnExit {
+    std::atomic<bool>& stop;
+    std::thread& t;
+    ~JoinOnExit() {
+      stop = true;
+      if (t.joinable()) t.join();
+    }
+  } join_on_exit{stop, resender};
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  HandClient fresh(robot.port(), key, 0x2222);
+  const bool opened = fresh.open(2000);
+  stop = true;
+  resender.join();
+  const nlohmann::json b = robot.stop();
+  INFO("bridge " << b.dump());
+  CHECK(opened);
+  CHECK(b["resets"].get<long>() == 2);
 }

@@ -1,21 +1,31 @@
 // SPDX-License-Identifier: Apache-2.0
-// The robot bridge's UDP protocol, version 2: one datagram per packet, little-endian on the
+// The robot bridge's UDP protocol, version 3: one datagram per packet, little-endian on the
 // wire whatever the host, every packet checksummed (CRC-32, IEEE 802.3 polynomial) and, with
 // a key, authenticated (libsodium's crypto_auth, HMAC-SHA-512-256, 32-byte tag).
 //
 //   offset  size  field
 //        0     4  magic "HYRB"
 //        4     1  version (2)
-//        5     1  type: 1 reset, 2 command, 3 stop (agent -> robot); 4 state (robot -> agent)
+//        5     1  type: 1 reset, 2 command, 3 stop (agent -> robot); 4 state, 5 challenge
+//                 (robot -> agent)
 //        6     2  count: number of values (<= 64)
 //        8     4  seq: the sender's packet number (increasing)
-//       12     4  ack: in a state, the seq of the newest reset or command it follows
+//       12     4  ack: in a state, the seq of the newest reset or command it follows; in a
+//                 challenge, the seq of the reset it answers
 //       16     8  time: robot time in seconds (state), 0 otherwise
 //       24     8  aux: reset: the episode's seed; state: the robot's tick counter (sensor sequence)
 //       32     8  session: the agent's random session nonce, echoed in every state
-//       40  8 x n values (f64): command or sensor values
-//   40+8n      4  CRC-32 of bytes [0, 40 + 8n)
-//   44+8n     32  with a key only: crypto_auth tag of bytes [0, 44 + 8n)
+//       40     8  challenge: the robot's nonce for this session (0 in a first reset)
+//       48  8 x n values (f64): command or sensor values
+//   48+8n      4  CRC-32 of bytes [0, 48 + 8n)
+//   52+8n     32  with a key only: crypto_auth tag of bytes [0, 52 + 8n)
+//
+// A session opens in two round trips: the agent's reset without the robot's challenge is
+// answered by a challenge packet (nothing else happens), and the reset again with that
+// challenge opens the session. Every later packet of the session, both ways, carries it. The
+// robot draws a new challenge for each session it opens, so a recorded session replayed later
+// (to the same robot, or to a fresh one with the same key) carries a challenge the robot no
+// longer accepts (version 2 had only the agent's nonce, and a replay was taken as new).
 //
 // parse() accepts exactly one well-formed packet (authentic, when given the key) and says what
 // is wrong with anything else; it never reads outside the buffer (fuzzed by
@@ -29,6 +39,7 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <random>
 #include <stdexcept>
 #include <string>
 
@@ -39,8 +50,8 @@
 namespace bridge {
 
 inline constexpr std::uint32_t kMagic = 0x42525948u;  // "HYRB" read as little-endian u32
-inline constexpr std::uint8_t kVersion = 2;
-inline constexpr std::size_t kHeader = 40;
+inline constexpr std::uint8_t kVersion = 3;
+inline constexpr std::size_t kHeader = 48;
 inline constexpr std::size_t kMaxValues = 64;
 inline constexpr std::size_t kMacBytes = 32;
 inline constexpr std::size_t kMaxPacket = kHeader + 8 * kMaxValues + 4 + kMacBytes;
@@ -101,7 +112,56 @@ inline Key load_key(const std::string& path) {
   return k;
 }
 
-enum class Type : std::uint8_t { reset = 1, command = 2, stop = 3, state = 4 };
+/// The robot's session challenges: a keyed hash of a secret drawn at start-up, the number of
+/// sessions opened so far, and the sender's address, port and session nonce. Nothing is held
+/// between a challenge and the reset that answers it (a flood of first resets fills no table),
+/// and no challenge repeats across sessions or robot processes. With libsodium the hash is
+/// BLAKE2b (crypto_generichash); without it the link is not authenticated anyway, and a
+/// splitmix64 mix of a random_device secret stands in.
+class Challenges {
+ public:
+  Challenges() {
+#ifdef HYMPO_WITH_SODIUM
+    if (sodium_init() < 0) throw std::runtime_error("libsodium could not be initialised");
+    randombytes_buf(secret_.data(), secret_.size());
+#else
+    std::random_device rd;
+    for (auto& b : secret_) b = static_cast<std::uint8_t>(rd());
+#endif
+  }
+  /// The challenge for a session nonce from an address and port (never 0).
+  std::uint64_t of(std::uint32_t address, std::uint16_t port, std::uint64_t session) const {
+    std::array<std::uint8_t, 22> in{};
+    for (int i = 0; i < 8; ++i) in[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(opened_ >> (8 * i));
+    for (int i = 0; i < 4; ++i) in[static_cast<std::size_t>(8 + i)] = static_cast<std::uint8_t>(address >> (8 * i));
+    for (int i = 0; i < 2; ++i) in[static_cast<std::size_t>(12 + i)] = static_cast<std::uint8_t>(port >> (8 * i));
+    for (int i = 0; i < 8; ++i) in[static_cast<std::size_t>(14 + i)] = static_cast<std::uint8_t>(session >> (8 * i));
+    std::uint64_t h = 0;
+#ifdef HYMPO_WITH_SODIUM
+    std::array<std::uint8_t, 16> out{};
+    crypto_generichash(out.data(), out.size(), in.data(), in.size(), secret_.data(), secret_.size());
+    for (int i = 0; i < 8; ++i) h |= static_cast<std::uint64_t>(out[static_cast<std::size_t>(i)]) << (8 * i);
+#else
+    auto mix = [](std::uint64_t z) {
+      z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+      z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+      return z ^ (z >> 31);
+    };
+    for (std::size_t i = 0; i < secret_.size(); ++i)
+      h = mix(h ^ (static_cast<std::uint64_t>(secret_[i]) << (8 * (i % 8))));
+    for (std::uint8_t b : in) h = mix(h ^ b);
+#endif
+    return h == 0 ? 1 : h;
+  }
+  /// A session was opened: every challenge given out so far is void.
+  void opened() { ++opened_; }
+
+ private:
+  std::array<std::uint8_t, 32> secret_{};
+  std::uint64_t opened_ = 0;
+};
+
+enum class Type : std::uint8_t { reset = 1, command = 2, stop = 3, state = 4, challenge = 5 };
 
 struct Packet {
   Type type = Type::state;
@@ -110,6 +170,7 @@ struct Packet {
   double time = 0;
   std::uint64_t aux = 0;
   std::uint64_t session = 0;
+  std::uint64_t challenge = 0;
   std::array<double, kMaxValues> values{};
 };
 
@@ -196,6 +257,7 @@ inline std::size_t encode(const Packet& p, std::uint8_t* out, const Key* key = n
   put_f64(out + 16, p.time);
   put_u64(out + 24, p.aux);
   put_u64(out + 32, p.session);
+  put_u64(out + 40, p.challenge);
   for (std::size_t i = 0; i < p.count; ++i) put_f64(out + kHeader + 8 * i, p.values[i]);
   const std::size_t body = kHeader + 8 * static_cast<std::size_t>(p.count);
   put_u32(out + body, crc32(out, body));
@@ -214,7 +276,7 @@ inline ParseError parse(const std::uint8_t* data, std::size_t n, Packet& out, co
   if (get_u32(data) != kMagic) return ParseError::bad_magic;
   if (data[4] != kVersion) return ParseError::bad_version;
   const std::uint8_t type = data[5];
-  if (type < 1 || type > 4) return ParseError::bad_type;
+  if (type < 1 || type > 5) return ParseError::bad_type;
   const std::uint16_t count = get_u16(data + 6);
   if (count > kMaxValues) return ParseError::bad_count;
   const std::size_t body = kHeader + 8 * static_cast<std::size_t>(count);
@@ -235,6 +297,7 @@ inline ParseError parse(const std::uint8_t* data, std::size_t n, Packet& out, co
   p.time = get_f64(data + 16);
   p.aux = get_u64(data + 24);
   p.session = get_u64(data + 32);
+  p.challenge = get_u64(data + 40);
   for (std::size_t i = 0; i < count; ++i) p.values[i] = get_f64(data + kHeader + 8 * i);
   out = p;
   return ParseError::ok;

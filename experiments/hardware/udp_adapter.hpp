@@ -1,10 +1,12 @@
 // SPDX-License-Identifier: Apache-2.0
 // UdpAdapter: the agent's side of the robot bridge, a hympo::hw::HardwareAdapter.
 //
-// Every packet carries the adapter's session nonce (random, drawn when the adapter is made)
-// and, with a key, the packet's MAC. read() returns the first state that (a) comes from the
+// Every packet carries the adapter's session nonce (random, drawn when the adapter is made),
+// the robot's challenge for the session (protocol.hpp: a reset is answered by a challenge
+// packet until it carries the right one; the adapter adopts it and sends the reset again at
+// once) and, with a key, the packet's MAC. read() returns the first state that (a) comes from the
 // robot's address and port, (b) passes the checksum and, with a key, the MAC, (c) echoes this
-// adapter's session nonce, (d) follows the newest command (ack >= its seq) and (e) is newer
+// adapter's session nonce and challenge, (d) follows the newest command (ack >= its seq) and (e) is newer
 // than the last state returned (its tick counter is larger). So a lost state or command shows up as a timeout (RobotEnv
 // re-sends), and duplicated, reordered or late packets are dropped here; none reaches the task. Counters in stats() say
 // what was dropped and why.
@@ -32,6 +34,7 @@ struct AdapterStats {
   std::int64_t old_states = 0;       ///< states that followed an older command (late or reordered)
   std::int64_t repeated_states = 0;  ///< states not newer than the last returned (duplicates)
   std::int64_t reset_resends = 0;
+  std::int64_t challenges = 0;  ///< challenge packets adopted (one per session opened, normally)
 };
 
 class UdpAdapter {
@@ -56,6 +59,7 @@ class UdpAdapter {
         command_dims_(o.command_dims_),
         key_(o.key_),
         session_(o.session_),
+        challenge_(o.challenge_.load()),
         seq_(o.seq_.load()),
         wait_ack_(o.wait_ack_),
         last_tick_(o.last_tick_),
@@ -67,6 +71,8 @@ class UdpAdapter {
   hympo::Index command_dims() const { return command_dims_; }
   /// This adapter's session nonce (in every packet; the robot's states must echo it).
   std::uint64_t session() const { return session_; }
+  /// The robot's challenge for this session (0 until the robot has sent one).
+  std::uint64_t challenge() const { return challenge_.load(); }
 
   hympo::hw::ReadStatus reset(std::uint64_t seed, hympo::hw::Sensors& s, std::chrono::microseconds timeout) {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
@@ -78,10 +84,12 @@ class UdpAdapter {
       p.seq = ++seq_;
       wait_ack_ = p.seq;
       send(p);
-      // The reset's answer (ack = its seq) or, after 50 ms, the reset again (it may be lost).
+      // The reset's answer (ack = its seq) or, after 50 ms, the reset again (it may be lost);
+      // at once when the robot answered with a challenge.
       const auto until = std::min(deadline, std::chrono::steady_clock::now() + std::chrono::milliseconds(50));
-      if (receive_state(s, until)) return hympo::hw::ReadStatus::ok;
-      ++stats_.reset_resends;
+      bool challenged = false;
+      if (receive_state(s, until, &challenged)) return hympo::hw::ReadStatus::ok;
+      if (!challenged) ++stats_.reset_resends;
     }
     return hympo::hw::ReadStatus::timeout;
   }
@@ -124,12 +132,16 @@ class UdpAdapter {
   }
   bool send(Packet p) {
     p.session = session_;
+    p.challenge = challenge_.load();
     std::uint8_t buf[kMaxPacket];
     const std::size_t n = encode(p, buf, key_ ? &*key_ : nullptr);
     return n > 0 && sock_.send_to(buf, n, robot_);
   }
 
-  bool receive_state(hympo::hw::Sensors& s, std::chrono::steady_clock::time_point deadline) {
+  /// The next acceptable state before `deadline`; a challenge for this session is adopted and,
+  /// when `challenged` is given, ends the wait (sets it true) so that the reset goes again.
+  bool receive_state(hympo::hw::Sensors& s, std::chrono::steady_clock::time_point deadline,
+                     bool* challenged = nullptr) {
     std::uint8_t buf[kMaxPacket + 16];
     Packet p;
     for (;;) {
@@ -145,11 +157,22 @@ class UdpAdapter {
         continue;
       }
       if (parse(buf, static_cast<std::size_t>(n), p, key_ ? &*key_ : nullptr) != ParseError::ok ||
-          p.type != Type::state || p.count != sensor_dims_) {
+          (p.type != Type::state && p.type != Type::challenge) || (p.type == Type::state && p.count != sensor_dims_)) {
         ++stats_.bad_packets;
         continue;
       }
-      if (p.session != session_) {
+      if (p.type == Type::challenge) {
+        if (p.session != session_ || p.challenge == 0) {
+          ++stats_.wrong_session;
+          continue;
+        }
+        challenge_.store(p.challenge);
+        ++stats_.challenges;
+        if (!challenged) continue;
+        *challenged = true;
+        return false;
+      }
+      if (p.session != session_ || p.challenge != challenge_.load()) {
         ++stats_.wrong_session;
         continue;
       }
@@ -177,6 +200,7 @@ class UdpAdapter {
   hympo::Index sensor_dims_, command_dims_;
   std::optional<Key> key_;
   std::uint64_t session_;
+  std::atomic<std::uint64_t> challenge_{0};  // read by safe_stop() on the watchdog's thread
   std::atomic<std::uint32_t> seq_{0};
   std::uint32_t wait_ack_ = 0;
   std::uint64_t last_tick_ = 0;

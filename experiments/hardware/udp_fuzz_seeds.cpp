@@ -11,13 +11,14 @@ int main(int argc, char** argv) {
   if (argc != 2) return 2;
   const std::filesystem::path dir = argv[1];
   std::filesystem::create_directories(dir);
-  for (int t = 1; t <= 4; ++t) {
+  for (int t = 1; t <= 5; ++t) {
     bridge::Packet p;
     p.type = static_cast<bridge::Type>(t);
     p.count = t == 2 ? 1 : (t == 4 ? 3 : 0);
     p.seq = 10u + static_cast<unsigned>(t);
     p.ack = 9;
     p.aux = 42;
+    p.challenge = t == 1 ? 0 : 0x5eed5eed5eedull;
     for (int i = 0; i < p.count; ++i) p.values[static_cast<std::size_t>(i)] = 0.5 * i;
     std::uint8_t buf[bridge::kMaxPacket];
     const std::size_t n = bridge::encode(p, buf);
