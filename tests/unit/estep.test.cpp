@@ -145,3 +145,38 @@ TEST_CASE("E-step with a prior: weights p exp(Q/eta) normalised, the dual and it
   CHECK_THAT(a.kl_q, tol::near(b.kl_q, 1e-10, 1e-12));
   for (Index c = 0; c < w.size(); ++c) CHECK_THAT(w(c), tol::near(w2(c), 1e-12, 1e-15));
 }
+
+TEST_CASE("E-step in float: the dual's derivative stays exact for large Q and a small temperature", "[estep]") {
+  // Q near 1e5 and eta = 0.05: Q / eta is 2e6, where a float's spacing is 0.25. The derivative
+  // was the difference of two such terms (mean lse and mean sum_k w Q / eta), each rounded in
+  // float: about 0.1 off, against a KL of order 1. Now it is formed from shifted terms.
+  const Index states = 8;
+  const int n = 20;
+  const float eta = 0.05f, eps = 0.1f;
+  Rng rng(31);
+  RowVectorXT<float> q(states * n);
+  for (Index c = 0; c < q.size(); ++c) q(c) = 1e5f + static_cast<float>(rng.normal()) * 0.2f;
+  RowVectorXT<float> w;
+  const auto r = mpo::estep(q, states, n, eta, eps, w);
+  // The reference in long double, from the same float values.
+  long double kl = 0;
+  for (Index s = 0; s < states; ++s) {
+    long double mx = q(s * n);
+    for (int k = 1; k < n; ++k) mx = std::max<long double>(mx, q(s * n + k));
+    long double z = 0;
+    for (int k = 0; k < n; ++k) z += std::exp((static_cast<long double>(q(s * n + k)) - mx) / eta);
+    for (int k = 0; k < n; ++k) {
+      const long double wk = std::exp((static_cast<long double>(q(s * n + k)) - mx) / eta) / z;
+      if (wk > 0) kl += wk * std::log(n * wk) / states;
+    }
+  }
+  const double want_grad = static_cast<double>(eps) - static_cast<double>(kl);
+  INFO("KL " << static_cast<double>(kl) << ", dual derivative " << r.dual_grad << ", want " << want_grad);
+  CHECK(std::abs(r.kl_q - static_cast<double>(kl)) < 1e-4);
+  CHECK(std::abs(r.dual_grad - want_grad) < 1e-4);
+  // And with a prior (the exact E-step's path): a uniform one gives the same.
+  RowVectorXT<float> lp = RowVectorXT<float>::Constant(states * n, -std::log(static_cast<float>(n))), w2;
+  const auto r2 = mpo::estep_with_prior(q, lp.data(), states, n, eta, eps, w2);
+  CHECK(std::abs(r2.dual_grad - want_grad) < 1e-4);
+  CHECK(std::abs(r2.kl_q - static_cast<double>(kl)) < 1e-4);
+}

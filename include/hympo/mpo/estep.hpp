@@ -24,14 +24,17 @@ struct EStepResult {
 };
 
 /// The dual, its derivative and the KL from the per-state sums (log_n: the uniform prior's
-/// normaliser, 0 when the sums already include the prior).
+/// normaliser, 0 when the sums already include the prior). dg/deta = eps + mean(lse) - log N -
+/// mean(sum_k w Q)/eta = eps - KL: formed from the KL, whose per-state terms are shifted by
+/// the state's max and so small, not as the difference of two terms of size max Q / eta
+/// (which rounds to noise when Q is large and eta near its floor).
 template <class S>
-EStepResult<S> estep_result(double lse_sum, double wq_sum, double kl_sum, double log_n, Index real, S eta, S epsilon) {
+EStepResult<S> estep_result(double lse_sum, double kl_sum, double log_n, Index real, S eta, S epsilon) {
   const double e = static_cast<double>(eta);
   const double inv = 1.0 / static_cast<double>(std::max<Index>(real, 1));
   EStepResult<S> r;
   r.dual = static_cast<S>(e * static_cast<double>(epsilon) + e * (lse_sum * inv - log_n));
-  r.dual_grad = static_cast<S>(static_cast<double>(epsilon) + (lse_sum * inv - log_n) - wq_sum * inv / e);
+  r.dual_grad = static_cast<S>(static_cast<double>(epsilon) - kl_sum * inv);
   r.kl_q = static_cast<S>(kl_sum * inv);
   return r;
 }
@@ -44,11 +47,14 @@ template <class S, class Q, class W>
 EStepResult<S> estep(const Q& q, Index states, int n, S eta, S epsilon, W& weights, const S* mask = nullptr) {
   hympo::detail::check_dim("mpo::estep", "Q values (size)", q.size(), states * n);
   weights.resize(states * n);
-  // Per state: one vectorised exp over its n samples (in S), shifted by the max; the sums over
-  // states accumulate in double. log(N w_k) = Q_k/eta - lse + log N needs no extra log.
-  double lse_sum = 0, wq_sum = 0, kl_sum = 0;
+  // Per state: one vectorised exp over its n samples (in S), shifted by the max m; the sums over
+  // states accumulate in double, and m is widened before it is scaled. With z = sum_k
+  // exp((Q_k - m)/eta): lse = m/eta + log z, and the KL sum_k w_k log(N w_k) = sum_k w_k (Q_k -
+  // m)/eta - log z + log N, whose terms are all small.
+  double lse_sum = 0, kl_sum = 0;
   const double log_n = std::log(static_cast<double>(n));
   const S inv_eta = S(1) / eta;
+  const double inv_eta_d = 1.0 / static_cast<double>(eta);
   Index real = 0;
   for (Index s = 0; s < states; ++s) {
     const auto qs = q.segment(s * n, n).array();
@@ -62,13 +68,11 @@ EStepResult<S> estep(const Q& q, Index states, int n, S eta, S epsilon, W& weigh
     w = ((qs - mx) * inv_eta).exp();
     const S z = w.sum();
     w /= z;
-    const double lse = static_cast<double>(mx * inv_eta) + std::log(static_cast<double>(z));
-    const double wq = static_cast<double>((w * qs).sum());
-    lse_sum += lse;
-    wq_sum += wq;
-    kl_sum += wq * static_cast<double>(inv_eta) - lse + log_n;  // sum_k w_k (Q_k/eta - lse + log N)
+    const double log_z = std::log(static_cast<double>(z));
+    lse_sum += static_cast<double>(mx) * inv_eta_d + log_z;
+    kl_sum += static_cast<double>((w * (qs - mx)).sum()) * inv_eta_d - log_z + log_n;
   }
-  return estep_result(lse_sum, wq_sum, kl_sum, log_n, real, eta, epsilon);
+  return estep_result(lse_sum, kl_sum, log_n, real, eta, epsilon);
 }
 
 /// As estep(), with a prior over each state's n samples that is not uniform: `log_prior`
@@ -81,8 +85,11 @@ EStepResult<S> estep_with_prior(const Q& q, const S* log_prior, Index states, in
                                 const S* mask = nullptr) {
   hympo::detail::check_dim("mpo::estep", "Q values (size)", q.size(), states * n);
   weights.resize(states * n);
-  double lse_sum = 0, wq_sum = 0, kl_sum = 0;
-  const S inv_eta = S(1) / eta;
+  // In double throughout (a few joint choices per state, scalar loops): a_k = Q_k/eta + log p_k,
+  // m = max_k a_k, z = sum_k exp(a_k - m); lse = m + log z and KL(q || p) = sum_k w_k (a_k - m -
+  // log p_k) - log z, each term small.
+  double lse_sum = 0, kl_sum = 0;
+  const double inv_eta = 1.0 / static_cast<double>(eta);
   Index real = 0;
   for (Index s = 0; s < states; ++s) {
     auto w = weights.segment(s * n, n).array();
@@ -91,24 +98,24 @@ EStepResult<S> estep_with_prior(const Q& q, const S* log_prior, Index states, in
       continue;
     }
     ++real;
-    S mx = -std::numeric_limits<S>::infinity();
-    for (int k = 0; k < n; ++k) mx = std::max(mx, q(s * n + k) * inv_eta + log_prior[s * n + k]);
-    S z = 0;
+    auto a = [&](int k) {
+      return static_cast<double>(q(s * n + k)) * inv_eta + static_cast<double>(log_prior[s * n + k]);
+    };
+    double mx = -std::numeric_limits<double>::infinity();
+    for (int k = 0; k < n; ++k) mx = std::max(mx, a(k));
+    double z = 0;
+    for (int k = 0; k < n; ++k) z += std::exp(a(k) - mx);
+    const double log_z = std::log(z);
+    double kl = 0;
     for (int k = 0; k < n; ++k) {
-      w(k) = std::exp(q(s * n + k) * inv_eta + log_prior[s * n + k] - mx);
-      z += w(k);
+      const double wk = std::exp(a(k) - mx) / z;
+      w(k) = static_cast<S>(wk);
+      kl += wk * (a(k) - mx - static_cast<double>(log_prior[s * n + k]));
     }
-    double wq = 0;
-    for (int k = 0; k < n; ++k) {
-      w(k) /= z;
-      wq += static_cast<double>(w(k)) * static_cast<double>(q(s * n + k));
-    }
-    const double lse = static_cast<double>(mx) + std::log(static_cast<double>(z));
-    lse_sum += lse;
-    wq_sum += wq;
-    kl_sum += wq * static_cast<double>(inv_eta) - lse;
+    lse_sum += mx + log_z;
+    kl_sum += kl - log_z;
   }
-  return estep_result(lse_sum, wq_sum, kl_sum, 0.0, real, eta, epsilon);
+  return estep_result(lse_sum, kl_sum, 0.0, real, eta, epsilon);
 }
 
 /// The exact E-step's samples: each of the N continuous draws of a state (`samples`, N per
