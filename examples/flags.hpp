@@ -66,6 +66,7 @@ inline void print_result(hympo::Json extra, double eval_return, const hympo::Tra
   extra["env_steps"] = r.env_steps;
   extra["learner_steps"] = r.learner_steps;
   extra["wall_s"] = r.wall_s;
+  extra["rate_limited"] = r.rate_limited;  // > 0: replay.max_transition_use set the pace
   std::cout << extra.dump() << std::endl;
 }
 

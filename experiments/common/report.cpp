@@ -113,6 +113,7 @@ int report_single_run(const std::string& name, const RunResult& r, const RunArgs
   j["wall_s"] = r.wall_s;
   j["updates_per_s"] = r.wall_s > 0 ? static_cast<double>(r.train.learner_steps) / r.wall_s : 0.0;
   j["learner_threads"] = r.learner_threads;
+  j["rate_limited"] = r.train.rate_limited;  // > 0: replay.max_transition_use set the pace at times
   j["train_return"] = std::isnan(r.train.train_return) ? nlohmann::json() : nlohmann::json(r.train.train_return);
   // A meta-action wrapper's figures (repeat rate, actuator or mode use, ...) for the last
   // evaluation episode.

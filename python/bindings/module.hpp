@@ -111,6 +111,7 @@ inline void define_module(py::module_& m, const std::vector<Entry>& spaces) {
   py::class_<hympo::TrainResult>(m, "TrainResult")
       .def_readonly("env_steps", &hympo::TrainResult::env_steps)
       .def_readonly("learner_steps", &hympo::TrainResult::learner_steps)
+      .def_readonly("rate_limited", &hympo::TrainResult::rate_limited)
       .def_readonly("episodes", &hympo::TrainResult::episodes)
       .def_readonly("total_env_steps", &hympo::TrainResult::total_env_steps)
       .def_readonly("total_episodes", &hympo::TrainResult::total_episodes)

@@ -296,6 +296,28 @@ TEST_CASE("Threaded mode: after the environment throws, no learner step or callb
   CHECK(late.statuses_after <= 2);
 }
 
+TEST_CASE("A run paced by replay.max_transition_use says so in both modes", "[loops][budget]") {
+  for (bool threaded : {false, true}) {
+    INFO("threaded " << threaded);
+    toy::PointMass env;
+    AgentConfig c = cfg();  // batch 16 sequences: 16 x sequence_length transitions a step
+    c.replay.max_transition_use = 4;
+    Agent<toy::PointMass> limited(env.spec(), c, 3, toy::quiet(threaded));
+    const TrainResult r = limited.train(env, 1500);
+    INFO("learner steps " << r.learner_steps << ", rate_limited " << r.rate_limited);
+    CHECK(r.rate_limited > 0);
+    // At most 4 uses per inserted transition: 4 x 1500 / (16 x T) steps, far below the 1400
+    // that updates_per_step = 1 asks after warm-up.
+    const double cap = 4.0 * 1500 / static_cast<double>(16 * c.replay.sequence_length);
+    CHECK(static_cast<double>(r.learner_steps) <= cap + 1);
+    c.replay.max_transition_use = 0;  // no cap: updates_per_step alone
+    Agent<toy::PointMass> free(env.spec(), c, 3, toy::quiet(threaded));
+    const TrainResult f = free.train(env, 1500);
+    CHECK(f.rate_limited == 0);
+    CHECK(f.learner_steps > 4 * r.learner_steps);
+  }
+}
+
 TEST_CASE("A second train() appends to the CSV curve, a new agent starts it", "[loops][csv]") {
   const auto dir = testfiles::temp_dir("loops_csv");
   const auto file = dir / "curve.csv";

@@ -164,6 +164,7 @@ HYMPO_DEF void ProgressLine::print(const RunStatus& s, Clock::time_point now) {
                static_cast<long long>(s.episodes), s.train_return, s.eval_return,
                static_cast<long long>(s.learner_steps), ups, t.temperature, t.kl_q_rel, t.kl_mean_rel, t.kl_std_rel,
                t.kl_discrete_rel, t.std_min, t.std_max, eta_s);
+  if (s.rate_limited > 0) std::fprintf(stderr, "  paced by replay.max_transition_use");
   if (s.policy_lag_max >= 0)
     std::fprintf(stderr, "  lag max %lld mean %.1f  dropped %lld", static_cast<long long>(s.policy_lag_max),
                  s.policy_lag_mean, static_cast<long long>(s.dropped_messages));

@@ -52,6 +52,7 @@ class LoopContext {
     s.train_return = a_.run.train_return();
     s.eval_return = a_.run.eval_return;
     s.last_stats = r_.last_stats;
+    s.rate_limited = r_.rate_limited;
     return s;
   }
 

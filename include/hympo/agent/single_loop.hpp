@@ -73,6 +73,7 @@ void train_single(AgentCore<Env>& a, Env& env, LoopContext<Env>& loop, TrainResu
         a.run.budget -= 1.0;
         if (a.behaviour_due()) a.refresh_behaviour();
       }
+      if (a.run.budget >= 1.0 && !stop && a.replay.sequences() > 0) ++r.rate_limited;  // the limiter held
     }
     stop = loop.maybe_evaluate(a.run.env_steps, hooks) || stop;
     if (a.actor.between_episodes() && loop.checkpoint_due(a.run.env_steps)) loop.checkpoint(a.run.env_steps);

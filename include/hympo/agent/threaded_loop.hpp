@@ -219,6 +219,9 @@ void train_threaded(AgentCore<Env>& a, Env& env, LoopContext<Env>& loop, TrainRe
         a.refresh_eval_statistics();  // for evaluations on this thread
         done = sh.actor_done;
         save = sh.checkpoint_wanted;
+        if (owed() >= 1.0 && sh.steps >= a.cfg.warmup_steps && a.replay.sequences() > 0 &&
+            !a.limiter.can_sample(a.per_step()))
+          ++r.rate_limited;  // owed, and replay.max_transition_use holds it back
         if (allowed()) {
           a.replay.sample(a.sample_rng, a.cfg.batch_size, a.batch);
           a.normalize_batch();

@@ -41,6 +41,10 @@ struct RunStatus {
   double wall_s = 0;          ///< since the start of this call
   double train_return = std::numeric_limits<double>::quiet_NaN();
   double eval_return = std::numeric_limits<double>::quiet_NaN();
+  /// Times in this call so far that a learner step was owed (updates_per_step) and the replay
+  /// could be sampled, but replay.max_transition_use held it back: then the limiter, not
+  /// updates_per_step, sets the pace (the progress line says so).
+  std::int64_t rate_limited = 0;
   mpo::UpdateStats last_stats{};
   /// Distributed runs (hympo::dist): how many learner steps older than the learner's policy
   /// the actors' data was when it arrived, max and mean (-1 / NaN in one process), and the
@@ -62,6 +66,9 @@ struct TrainResult {
   std::vector<EvalInfo> evals;                                     ///< this call's periodic evaluations
   mpo::UpdateStats last_stats{};
   bool stopped_by_callback = false;
+  /// As RunStatus::rate_limited, for the whole call: > 0 means replay.max_transition_use,
+  /// not updates_per_step, set the pace at times (learner_steps per env step came out lower).
+  std::int64_t rate_limited = 0;
   /// Episodes ended by EpisodeAborted (a robot's safety stop, a timeout): their last good
   /// observation ends the episode in replay, the failed step is not counted.
   std::int64_t aborted_episodes = 0;
