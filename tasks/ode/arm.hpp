@@ -20,7 +20,9 @@
 
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
+#include <stdexcept>
 
 #include "gripper.hpp"
 #include "ode_world.hpp"
@@ -169,7 +171,9 @@ class OdeArm {
 
 /// The joint angles that put the hand at `p` (the arm base's frame), pointing down with the
 /// ready posture's heading turned by `yaw`: damped-least-squares iterations from the ready
-/// posture, kinematics only.
+/// posture, kinematics only. Throws std::runtime_error naming the pose when the iterations
+/// end more than 0.1 mm or 1 mrad away (out of reach): an episode never starts from a wrong
+/// posture.
 inline Vec7 solve_ik(const Eigen::Vector3d& p, double yaw, int iterations = 200) {
   // Exactly down (the ready posture itself is tilted by 0.03 rad, which the controller's
   // orientation feedback would then take out, moving a tool's tip sideways).
@@ -178,18 +182,31 @@ inline Vec7 solve_ik(const Eigen::Vector3d& p, double yaw, int iterations = 200)
   Eigen::Matrix3d down;
   down << xd, zd.cross(xd), zd;
   const Eigen::Matrix3d want = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * down;
-  Vec7 q = ready_posture();
-  for (int k = 0; k < iterations; ++k) {
-    const Frames f = forward(q);
+  auto error = [&](const Frames& f) {
     Eigen::Matrix<double, 6, 1> e;
     e.head<3>() = p - f.hand.translation();
     Eigen::Vector3d eo = Eigen::Vector3d::Zero();
     for (int c = 0; c < 3; ++c) eo += 0.5 * f.hand.linear().col(c).cross(want.col(c));
     e.tail<3>() = eo;
+    return e;
+  };
+  Vec7 q = ready_posture();
+  for (int k = 0; k < iterations; ++k) {
+    const Frames f = forward(q);
+    const Eigen::Matrix<double, 6, 1> e = error(f);
     if (e.norm() < 1e-10) break;
     const Jacobian j = jacobian(f);
     const Eigen::Matrix<double, 6, 6> jjt = j * j.transpose() + 1e-4 * Eigen::Matrix<double, 6, 6>::Identity();
     q += j.transpose() * jjt.ldlt().solve(e);
+  }
+  const Eigen::Matrix<double, 6, 1> e = error(forward(q));
+  if (!q.allFinite() || !(e.head<3>().norm() <= 1e-4) || !(e.tail<3>().norm() <= 1e-3)) {
+    char msg[256];
+    std::snprintf(msg, sizeof msg,
+                  "sawyer::solve_ik: the hand pose (%.4g, %.4g, %.4g) m from the arm's base, yaw %.4g rad, is out of "
+                  "reach: %.3g m and %.3g rad away after %d iterations",
+                  p.x(), p.y(), p.z(), yaw, e.head<3>().norm(), e.tail<3>().norm(), iterations);
+    throw std::runtime_error(msg);
   }
   return q;
 }

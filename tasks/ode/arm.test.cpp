@@ -122,3 +122,12 @@ TEST_CASE("two ODE arms given the same commands stay identical") {
   }
   CHECK(a.arm.q() == b.arm.q());
 }
+
+TEST_CASE("solve_ik reaches a reachable pose and refuses one out of reach, naming it") {
+  const Eigen::Vector3d near = forward(ready_posture()).hand.translation() + Eigen::Vector3d(0.05, -0.04, -0.03);
+  const Vec7 q = solve_ik(near, 0.2);
+  CHECK((forward(q).hand.translation() - near).norm() < 1e-6);
+  // 3 m from the base: the arm is about 1 m long. The iterations ended there without a word
+  // before, and an episode would have started from that posture.
+  CHECK_THROWS_WITH(solve_ik(Eigen::Vector3d(3.0, 0.0, 0.5), 0.0), Catch::Contains("is out of reach"));
+}
