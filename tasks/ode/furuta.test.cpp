@@ -226,9 +226,24 @@ TEST_CASE("Furuta: the same seed gives the same episode, also with worlds steppe
   CHECK(a != b);
   ode_support::init();  // before threads
   hympo::VectorX pa, pb;
-  std::thread t1([&] { pa = episode(1); }), t2([&] { pb = episode(2); });
+  // Each thread that steps a world gets ODE's per-thread data (allocated once, on the thread
+  // that initialised ODE, before); a thread that never touches ODE does not.
+  bool ready_a = false, ready_b = false, ready_idle = true;
+  std::thread t1([&] {
+    pa = episode(1);
+    ready_a = ode_support::thread_data_ready();
+  });
+  std::thread t2([&] {
+    pb = episode(2);
+    ready_b = ode_support::thread_data_ready();
+  });
+  std::thread t3([&] { ready_idle = ode_support::thread_data_ready(); });
   t1.join();
   t2.join();
+  t3.join();
   CHECK(pa == a);
   CHECK(pb == b);
+  CHECK(ready_a);
+  CHECK(ready_b);
+  CHECK_FALSE(ready_idle);
 }

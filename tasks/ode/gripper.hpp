@@ -85,6 +85,7 @@ class Scene {
   void step(double h) {
     h_ = h;
     std::fill(touched_.begin(), touched_.end(), false);
+    ode_support::ensure_thread_data();  // collision caches: this thread's
     dSpaceCollide(space_, this, &Scene::near);
     try {
       world_.step(h);

@@ -8,7 +8,11 @@
 //    aborts when two threads step two worlds at the same time);
 //  - a world that threw is never stepped again: its threading implementation is detached and
 //    kept (freeing it asserts inside ODE), the world destroyed, and the owner rebuilds;
-//  - ODE's messages ("LCP internal error") are counted, not printed.
+//  - ODE's messages ("LCP internal error") are counted, not printed;
+//  - ODE's per-thread data (collision caches, with mt-collisions builds) is allocated on every
+//    thread that creates or steps a world, the first time it does (a sweep's --jobs workers,
+//    the threaded loop's actor), and freed when that thread ends; not only on the thread that
+//    initialised ODE.
 #pragma once
 
 #include <ode/ode.h>
@@ -56,18 +60,44 @@ inline std::vector<dThreadingImplementationID>& leaked() {
 }
 }  // namespace detail
 
+namespace detail {
+/// This thread's ODE data: allocated once per thread, freed at the thread's exit.
+struct ThreadData {
+  bool ready = false;
+  ~ThreadData() {
+    if (ready) dCleanupODEAllDataForThread();
+  }
+};
+inline ThreadData& thread_data() {
+  thread_local ThreadData d;
+  return d;
+}
+}  // namespace detail
+
 /// Initialises ODE once (thread-safe) and installs the throwing handlers. Call before threads.
 inline void init() {
   static std::once_flag once;
   std::call_once(once, [] {
     if (!dInitODE2(0)) throw OdeError("dInitODE2 failed");
     if (!dCheckConfiguration("ODE_double_precision")) throw OdeError("libode is not built in double precision");
-    dAllocateODEDataForThread(dAllocateMaskAll);
     dSetErrorHandler(&detail::throw_error);
     dSetDebugHandler(&detail::throw_error);
     dSetMessageHandler(&detail::count_message);
   });
 }
+
+/// ODE's data for the calling thread (after init()): allocated the first time, then a
+/// thread_local check. World::create() and World::step() call it.
+inline void ensure_thread_data() {
+  init();
+  detail::ThreadData& d = detail::thread_data();
+  if (d.ready) return;
+  if (!dAllocateODEDataForThread(dAllocateMaskAll)) throw OdeError("dAllocateODEDataForThread failed on this thread");
+  d.ready = true;
+}
+
+/// Whether the calling thread has its ODE data (for tests).
+inline bool thread_data_ready() { return detail::thread_data().ready; }
 
 /// ODE messages (e.g. "LCP internal error, s <= 0") seen by this process so far.
 inline long messages() { return detail::message_count().load(); }
@@ -83,7 +113,7 @@ class World {
 
   /// A new, empty world (the previous one, if any, is destroyed first).
   dWorldID create() {
-    init();
+    ensure_thread_data();
     destroy();
     world_ = dWorldCreate();
     impl_ = dThreadingAllocateSelfThreadedImplementation();
@@ -97,6 +127,7 @@ class World {
   /// poisoned and must be rebuilt.
   void step(dReal dt) {
     if (!world_) throw OdeError("ode_support::World::step on a world that does not exist (rebuild it after an error)");
+    ensure_thread_data();  // a world built on one thread may be stepped on another
     try {
       dWorldStep(world_, dt);
     } catch (...) {
