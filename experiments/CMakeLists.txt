@@ -355,7 +355,7 @@ if(HYMPO_MPI_FOUND)
                      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/mpi_learners -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_mpi.cmake)
     add_test(NAME "mpi: a killed actor rank ends the job naming it, --resume finishes the run"
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_mpi_kill.sh ${HYMPO_MPIEXEC} $<TARGET_FILE:hympo_mpi_train>
-                     ${data}/pendulum_tiny.json ${CMAKE_CURRENT_BINARY_DIR}/mpi_kill)
+                     ${data}/pendulum_tiny.json ${CMAKE_CURRENT_BINARY_DIR}/mpi_kill ${data}/pendulum_tiny_batch24.json)
     # docs/distributed.md's learning table: the committed seed-1 policy reproduces its
     # eval_return (-142.99346257798143 at -O2; matched to 0.01: other optimisation levels may
     # round differently).
@@ -382,6 +382,14 @@ if(HYMPO_MPI_FOUND)
       set_tests_properties("mpi: peg-in-hole (ODE) trains on 2 actor ranks, --evaluate reproduces its protocol"
                            PROPERTIES RESOURCE_LOCK mpi LABELS mpi)
     endif()
+    # Replicas each with their own observation statistics are refused (they ran, silently
+    # normalising each batch with another replica's statistics).
+    add_test(NAME "mpi: 2 learner replicas with normalize_observations are refused, naming both"
+             COMMAND ${CMAKE_COMMAND} -E env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+                     ${HYMPO_MPIEXEC} --oversubscribe -np 3 $<TARGET_FILE:hympo_mpi_train> --learners 2 --steps 200
+                     --eval-every 0 --config ${data}/pendulum_tiny_normalized.json)
+    set_tests_properties("mpi: 2 learner replicas with normalize_observations are refused, naming both" PROPERTIES
+                         PASS_REGULAR_EXPRESSION "learners = 2 with AgentConfig.normalize_observations")
     add_test(NAME "mpi: hympo_mpi_train refuses to run as one rank"
              COMMAND ${CMAKE_COMMAND} -E env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
                      ${HYMPO_MPIEXEC} --oversubscribe -np 1 $<TARGET_FILE:hympo_mpi_train> --steps 10)
@@ -393,7 +401,9 @@ if(HYMPO_MPI_FOUND)
                          "mpi: 2 learner replicas and 2 actors train, the replicas end bit-identical"
                          "mpi: a killed actor rank ends the job naming it, --resume finishes the run"
                          "mpi: a learner that hears nothing says so, naming the actor, and gives up at its timeout"
-                         "mpi: hympo_mpi_train refuses to run as one rank" PROPERTIES RESOURCE_LOCK mpi LABELS mpi)
+                         "mpi: hympo_mpi_train refuses to run as one rank"
+                         "mpi: 2 learner replicas with normalize_observations are refused, naming both"
+                         PROPERTIES RESOURCE_LOCK mpi LABELS mpi)
   endif()
 endif()
 

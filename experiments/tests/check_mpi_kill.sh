@@ -3,10 +3,13 @@
 # 400 env steps) runs until its first checkpoint; then actor rank 2 gets SIGKILL. The job
 # must exit non-zero within 15 s with a message naming rank 2, and --resume from the
 # checkpoint must finish the run: env_steps (+ any lost to the kill) = the total asked for.
-# Usage: check_mpi_kill.sh MPIEXEC EXE CONFIG WORK
+# Resuming it with another configuration (OTHER_CONFIG: another batch size) or with two
+# learner replicas is refused, naming why (both were silent before: the checkpoint's config
+# was used while config.json recorded the given one; every replica reloaded rank 0's shard).
+# Usage: check_mpi_kill.sh MPIEXEC EXE CONFIG WORK OTHER_CONFIG
 # SPDX-License-Identifier: Apache-2.0
 set -euo pipefail
-mpiexec="$1" exe="$2" config="$3" work="$4"
+mpiexec="$1" exe="$2" config="$3" work="$4" other_config="$5"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 rm -rf "$work" && mkdir -p "$work"
 total=2400
@@ -46,3 +49,16 @@ at=$(echo "$last" | sed -E 's/.*"resumed_at":([0-9]+).*/\1/')
 [ "$((steps + lost))" -eq "$total" ] || { echo "env_steps $steps + lost $lost != $total"; exit 1; }
 [ "$at" -ge 400 ] || { echo "resumed_at $at: not from the checkpoint"; exit 1; }
 echo "resumed at $at, finished at $steps env steps"
+refused() {  # refused NAME PATTERN ARGS...: the job fails and stderr matches PATTERN
+  local name="$1" pattern="$2"
+  shift 2
+  if "$mpiexec" --oversubscribe -np 4 "$exe" --task pendulum-slow --step-us 1000 --seed 5 --steps "$total" \
+    --eval-every 0 --resume "$work/run/checkpoint.hympo" "$@" >"$work/$name.out" 2>"$work/$name.err"; then
+    echo "$name: the resume ran"
+    exit 1
+  fi
+  grep -q -- "$pattern" "$work/$name.err" || { echo "$name: no message matching '$pattern':"; cat "$work/$name.err"; exit 1; }
+  grep -m1 -- "$pattern" "$work/$name.err"
+}
+refused other_config "was trained with another batch_size" --config "$other_config"
+refused two_learners "resume with learners = 1" --config "$config" --learners 2

@@ -66,6 +66,12 @@ LearnResult learn(MPI_Comm comm, Agent<Env>& agent, Env* eval_env, std::int64_t 
     throw ConfigError("hympo::dist: " + std::to_string(size) + " ranks leave no actor beside " + std::to_string(L) +
                       " learner(s)");
   auto& a = agent.core();
+  // Each replica would keep the statistics of its own actors' observations and normalise its
+  // batches with them: no longer one learner on an L times larger batch.
+  if (L > 1 && a.normalizing())
+    throw ConfigError("hympo::dist: DistOptions.learners = " + std::to_string(L) +
+                      " with AgentConfig.normalize_observations: each replica would normalise with its own actors' "
+                      "statistics; use one learner, or turn normalize_observations off");
   const TrainOptions& o = a.options;
   const bool lead_rank = rank == 0;  // evaluates, checkpoints, reports
   const RunPlan plan =

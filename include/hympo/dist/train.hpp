@@ -17,7 +17,12 @@
 ///
 /// With `resume_path` non-empty, the learner rank loads that
 /// checkpoint (written by TrainOptions::checkpoint_every, an ordinary Agent checkpoint) and
-/// the run continues from it; the actors draw new random streams.
+/// the run continues from it; the actors draw new random streams. The checkpoint must be of
+/// this environment (check_same_spec: name, observation size, bounds) and of `cfg` (every
+/// learned field; an empty policy.initial_probs takes the checkpoint's), as in one process:
+/// ConfigError names the difference. A run with several learners cannot be resumed with
+/// several: the checkpoint holds rank 0's replay shard only, and each replica would start
+/// from that one shard; resume with learners = 1 (ConfigError says so).
 ///
 /// An exception on any rank is printed with the rank and ends the whole job (MPI_Abort): a
 /// rank that cannot go on would otherwise leave the others waiting. Open MPI ends the job the
@@ -73,10 +78,22 @@ TrainOutcome<Env> train(MPI_Comm comm, MakeEnv&& make_env, const AgentConfig& cf
     if (rank < d.learners) {
       out.learner = true;
       Env env = make_env(rank);
-      if (resume_path.empty())
+      if (resume_path.empty()) {
         out.agent.emplace(env.spec(), cfg, seed, options);
-      else
+      } else {
+        if (d.learners > 1)
+          throw ConfigError("--resume " + resume_path + " with DistOptions.learners = " + std::to_string(d.learners) +
+                            ": a checkpoint holds rank 0's replay shard only, so the other replicas' data would be "
+                            "lost and every replica would sample the same shard; resume with learners = 1");
         out.agent.emplace(Agent<Env>::load(resume_path, options));
+        check_same_spec(out.agent->spec(), env.spec(), "--resume " + resume_path + ": the environment");
+        AgentConfig want = cfg;
+        if (want.policy.initial_probs.empty()) want.policy.initial_probs = out.agent->config().policy.initial_probs;
+        const std::string field = first_difference(out.agent->config(), want);
+        if (!field.empty())
+          throw ConfigError("--resume " + resume_path + ": was trained with another " + field +
+                            " than the configuration given for this run");
+      }
       Env* eval = rank == 0 && options.eval_every > 0 ? &env : nullptr;
       out.learn = learn(comm, *out.agent, eval, total_env_steps, d, callbacks...);
     } else {
