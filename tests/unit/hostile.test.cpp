@@ -210,3 +210,46 @@ TEST_CASE("A save removes the temporary files that killed saves left behind", "[
   CHECK(fs::exists(dir / "a.hympo"));
   fs::remove_all(dir);
 }
+
+TEST_CASE("A configuration beyond the machine's memory is refused with the figures, not a bad_alloc",
+          "[hostile][config]") {
+  // Each passed validation, then failed with a bare std::bad_alloc (65,536-unit layers after
+  // taking more than 14 GB). The estimate counts the networks' copies, the learner step's
+  // workspace and the replay; this machine has far less than these need.
+  if (physical_memory_bytes() <= 0) {
+    WARN("physical memory unknown here: the check is not made");
+    return;
+  }
+  toy::PointMass env;
+  AgentConfig wide = toy::tiny_config();
+  wide.policy.hidden = {65536, 65536};
+  wide.critic.hidden = {65536, 65536};
+  CHECK_THROWS_WITH((Agent<toy::PointMass>(env.spec(), wide, 1)),
+                    Catch::Contains("of network parameters") && Catch::Contains("this machine has"));
+  AgentConfig big_batch = toy::tiny_config();
+  big_batch.batch_size = Index(1) << 24;
+  CHECK_THROWS_WITH((Agent<toy::PointMass>(env.spec(), big_batch, 1)),
+                    Catch::Contains("of learner workspace") && Catch::Contains("this machine has"));
+  // The estimate is of the right size: the paper-sized step (batch 512 x 6, 20 samples,
+  // 500-500-500 networks) peaked at 1.05 GB resident in hympo_learner_bench.
+  AgentConfig paper = AgentConfig::small();
+  paper.batch_size = 512;
+  paper.replay.sequence_length = 6;
+  paper.replay.capacity = 1000;
+  paper.policy.hidden = paper.critic.hidden = {500, 500, 500};
+  EnvSpec s = env.spec();
+  s.observation_dims = 8;
+  const double gb = estimate_memory<PMSpace>(s, paper).total() / 1e9;
+  CHECK(gb > 1.0);
+  CHECK(gb < 2.0);
+}
+
+TEST_CASE("A checkpoint with non-finite network parameters is refused at load", "[hostile][checkpoint]") {
+  const auto dir = testfiles::temp_dir("hostile_nan_params");
+  toy::PointMass env;
+  Agent<toy::PointMass> agent(env.spec(), toy::tiny_config(), 3);
+  agent.learner().policy().params().value(0, 0) = std::numeric_limits<float>::quiet_NaN();
+  const auto path = (dir / "nan.hympo").string();
+  agent.save(path);
+  CHECK_THROWS_WITH(Agent<toy::PointMass>::load(path), Catch::Contains("holds non-finite network parameters"));
+}

@@ -20,6 +20,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <new>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -56,9 +57,12 @@ class Agent {
 
   /// The environment's suggested categorical prior (EnvSpec::initial_probs, e.g. ActOrRepeat's
   /// 95% repeat) is used when cfg.policy.initial_probs is empty.
-  Agent(const EnvSpec& spec, const AgentConfig& cfg, std::uint64_t seed, const TrainOptions& options = {})
+  Agent(const EnvSpec& spec, const AgentConfig& cfg, std::uint64_t seed, const TrainOptions& options = {}) try
       : c_(spec, with_spec_prior((cfg.validate(), cfg), spec), seed) {
     set_options(options);
+  } catch (const std::bad_alloc&) {
+    throw ConfigError("Agent: the allocation failed; this configuration needs " +
+                      estimate_memory<Space>(spec, cfg).describe());
   }
 
   /// How the next train() calls run (validated; throws ConfigError naming the field).
@@ -191,10 +195,15 @@ class Agent {
     OptionalCallback<ProgressLine> pl{progress ? &*progress : nullptr};
     OptionalCallback<CsvCurve> cc{csv ? &*csv : nullptr};
     HookSet<OptionalCallback<ProgressLine>, OptionalCallback<CsvCurve>, C...> hooks(pl, cc, cbs...);
-    if (o.threaded)
-      train_threaded(c_, env, loop, r, hooks);
-    else
-      train_single(c_, env, loop, r, hooks);
+    try {
+      if (o.threaded)
+        train_threaded(c_, env, loop, r, hooks);
+      else
+        train_single(c_, env, loop, r, hooks);
+    } catch (const std::bad_alloc&) {
+      throw ConfigError("Agent::train: an allocation failed; this configuration needs " +
+                        estimate_memory<Space>(c_.spec, c_.cfg).describe());
+    }
     loop.finish(hooks);
     return r;
   }

@@ -88,6 +88,10 @@ AgentCore<Env> load_checkpoint(std::string_view bytes, const std::string& name) 
   a.learner.load_state(r);
   r.matrix(a.actor.policy().params().value, "actor policy parameters");
   r.matrix(a.act_policy.params().value, "evaluation policy parameters");
+  // A forged NaN loaded silently and failed only at the first action (policy files refuse it).
+  if (!a.learner.policy().params().value.allFinite() || !a.learner.critic().params().value.allFinite() ||
+      !a.actor.policy().params().value.allFinite() || !a.act_policy.params().value.allFinite())
+    r.fail("holds non-finite network parameters");
   a.replay.load_state(r);
   a.limiter.load_state(r);
   a.norm.load_state(r);

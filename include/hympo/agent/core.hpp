@@ -6,8 +6,14 @@
 #pragma once
 
 #include <cstdint>
+#include <cstdio>
 #include <new>
 #include <string>
+#include <vector>
+
+#if defined(__unix__) || defined(__APPLE__)
+#include <unistd.h>
+#endif
 
 #include "hympo/agent/actor.hpp"
 #include "hympo/agent/config.hpp"
@@ -21,6 +27,70 @@
 #include "hympo/spaces/normalizer.hpp"
 
 namespace hympo {
+
+/// The memory an agent takes: its replay (exact), and a rough upper estimate for its networks
+/// and learner step, so that a configuration (or a checkpoint's) far beyond the machine is
+/// refused with the figures instead of a bare std::bad_alloc after many GB were taken.
+struct MemoryEstimate {
+  double parameter_bytes = 0;  ///< every copy of both networks (values, gradients, Adam, targets, actors)
+  double workspace_bytes = 0;  ///< the learner step's activations and gradients
+  double replay_bytes = 0;     ///< replay.capacity slots
+  double total() const { return parameter_bytes + workspace_bytes + replay_bytes; }
+  /// "about X GB: Y GB of parameters (policy.hidden, critic.hidden), Z GB of learner
+  /// workspace (batch_size x sequence_length x (mpo.action_samples + 1) rows)".
+  std::string describe() const {
+    auto gb = [](double b) {
+      char s[32];
+      std::snprintf(s, sizeof s, "%.3g GB", b / 1e9);
+      return std::string(s);
+    };
+    return "about " + gb(total()) + ": " + gb(parameter_bytes) +
+           " of network parameters (policy.hidden, critic.hidden, in 12 copies) and " + gb(workspace_bytes) +
+           " of learner workspace (batch_size x sequence_length x (mpo.action_samples + 1) rows by the layer widths) "
+           "and " +
+           gb(replay_bytes) + " of replay (replay.capacity)";
+  }
+};
+
+template <class Space>
+MemoryEstimate estimate_memory(const EnvSpec& spec, const AgentConfig& cfg) {
+  auto mlp = [](double in, const std::vector<Index>& hidden, double out) {
+    double n = 0, prev = in;
+    for (Index h : hidden) {
+      n += (prev + 1) * static_cast<double>(h);
+      prev = static_cast<double>(h);
+    }
+    return n + (prev + 1) * out;
+  };
+  auto widths = [](const std::vector<Index>& hidden) {
+    double w = 0;
+    for (Index h : hidden) w += static_cast<double>(h);
+    return w;
+  };
+  const double obs = static_cast<double>(spec.observation_dims);
+  const double policy = mlp(obs, cfg.policy.hidden, static_cast<double>(PolicyNetwork<Space, Scalar>::head_rows));
+  const double critic = mlp(obs + Space::continuous_dims + Space::logits_dims, cfg.critic.hidden, 1.0);
+  const double bt = static_cast<double>(cfg.batch_size) * static_cast<double>(cfg.replay.sequence_length);
+  const double rows = bt * (static_cast<double>(cfg.mpo.action_samples) + 1);
+  MemoryEstimate m;
+  m.parameter_bytes = sizeof(Scalar) * 12.0 * (policy + critic);
+  // Three values per row and unit: the critic on every sampled action, the online and target
+  // policies on every state. Measured: batch 512, sequence 6, 20 samples, 500-500-500 networks
+  // peaked at 1.05 GB resident (hympo_learner_bench); this gives 1.3 GB.
+  m.workspace_bytes = sizeof(Scalar) * 3.0 * (rows * widths(cfg.critic.hidden) + 2 * bt * widths(cfg.policy.hidden));
+  m.replay_bytes = static_cast<double>(cfg.replay.capacity) *
+                   static_cast<double>(SequenceReplay<Space, Scalar>::bytes_per_slot(spec.observation_dims));
+  return m;
+}
+
+/// The machine's physical memory in bytes (0 when unknown).
+inline double physical_memory_bytes() {
+#if defined(__unix__) || defined(__APPLE__)
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+  if (pages > 0 && page > 0) return static_cast<double>(pages) * static_cast<double>(page);
+#endif
+  return 0;
+}
 
 /// How Agent::save() reaches a running threaded loop: while `park` is set (by
 /// train_threaded, for the duration of the call), park(ctx, true) stops the actor thread at
@@ -53,7 +123,7 @@ struct AgentCore {
   using S = Scalar;
 
   AgentCore(const EnvSpec& spec_, const AgentConfig& cfg_, std::uint64_t seed)
-      : cfg(cfg_),
+      : cfg(fits_memory(spec_, cfg_)),
         spec(spec_),
         learner(spec_, cfg_.mpo, cfg_.policy, cfg_.critic, seed),
         actor(spec_, cfg_.policy, seed),
@@ -93,6 +163,19 @@ struct AgentCore {
   /// Normalises a replayed batch with the current statistics (when normalising).
   void normalize_batch() {
     if (normalizing()) norm.apply(batch.observations);
+  }
+
+  /// `cfg`, or a ConfigError when its replay, networks and learner step would need more than
+  /// the machine's physical memory (estimate_memory).
+  static const AgentConfig& fits_memory(const EnvSpec& spec, const AgentConfig& cfg) {
+    const MemoryEstimate m = estimate_memory<Space>(spec, cfg);
+    const double have = physical_memory_bytes();
+    if (have > 0 && m.total() > have) {
+      char s[64];
+      std::snprintf(s, sizeof s, "%.3g GB", have / 1e9);
+      throw ConfigError("AgentConfig: this configuration needs " + m.describe() + "; this machine has " + s);
+    }
+    return cfg;
   }
 
   /// Transitions used by one learner step (the limiter's unit).
