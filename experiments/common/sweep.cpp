@@ -33,21 +33,6 @@ std::vector<std::string> split_list(const std::string& s) {
   return out;
 }
 
-namespace {
-std::uint64_t parse_seed(const std::string& s) {
-  std::size_t used = 0;
-  unsigned long long v = 0;
-  try {
-    v = std::stoull(s, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != s.size() || s.empty() || s[0] == '-')
-    throw hympo::ConfigError("--seeds: \"" + s + "\" is not a seed (a non-negative integer)");
-  return v;
-}
-}  // namespace
-
 std::string robot_task(const SweepSpec& spec, const std::string& task, const std::string& robot) {
   if (spec.robots.empty()) return task;
   for (const auto& r : spec.robots)
@@ -148,7 +133,7 @@ int run_sweep(int argc, char** argv, const SweepSpec& spec) {
       if (app.count("--seed"))
         s = seed;
       else if (at != std::string::npos)
-        s = parse_seed(stem.substr(at + 5));
+        s = hympo_examples::parse_seed(stem.substr(at + 5), "--evaluate " + evaluate + " (the seed in its name)");
       else
         throw hympo::ConfigError("--evaluate " + evaluate + ": give --seed (the name is not <variant>_seed<k>.policy)");
       const auto known = spec.variants_of ? spec.variants_of(task) : std::vector<std::string>{variant};
@@ -193,7 +178,7 @@ int run_sweep(int argc, char** argv, const SweepSpec& spec) {
     if (app.count("--seed"))
       seeds.push_back(seed);
     else
-      for (const auto& s : split_list(seeds_arg)) seeds.push_back(parse_seed(s));
+      for (const auto& s : split_list(seeds_arg)) seeds.push_back(hympo_examples::parse_seed(s, "--seeds"));
     // Groups may overlap ("comparison,hybrid"): each variant runs once, in its first place.
     std::vector<std::string> variants;
     for (const auto& v : spec.expand(task, split_list(experiments)))

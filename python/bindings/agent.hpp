@@ -133,7 +133,12 @@ class AgentImpl final : public AnyAgent {
   py::tuple act(const py::object& obs) override {
     return act_batch<Sp>(obs, agent_.spec().observation_dims, [&](const hympo::VectorX& x) { return agent_.act(x); });
   }
-  void save(const std::string& path) const override { agent_.save(path); }
+  void save(const std::string& path) const override {
+    // From a callback of a threaded train, save() parks the actor thread, which may be waiting
+    // for the GIL inside the environment's step: release it while saving.
+    py::gil_scoped_release nogil;
+    agent_.save(path);
+  }
   void export_policy(const std::string& path) const override { agent_.export_policy(path); }
   const hympo::EnvSpec& spec() const override { return agent_.spec(); }
   const hympo::AgentConfig& config() const override { return agent_.config(); }
