@@ -284,6 +284,14 @@ if(hympo_example_tests)
                    -DFILE=${PROJECT_SOURCE_DIR}/docs/results/policies/platform_hybrid_seed1.policy
                    "-DARGS=--episodes 100" "-DEXPECT=goal_rate=1;success_rate=1;episodes=100"
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_committed_policy.cmake)
+  # docs/results-pamdp.md: the committed argmax Platform policy of seed 4 at 200k steps reaches
+  # the end in all 100 protocol episodes; task, variant and seed come from a name with a run
+  # label after the variant (platform_argmax_200k_seed4: "argmax_200k" was not a variant).
+  add_test(NAME "experiment: the committed argmax Platform policy (seed 4, 200k) reaches the goal in 100 of 100, named by its file alone"
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_pamdp>
+                   -DFILE=${PROJECT_SOURCE_DIR}/docs/results/policies/platform_argmax_200k_seed4.policy
+                   "-DARGS=--episodes 100" "-DEXPECT=goal_rate=1;success_rate=1;episodes=100"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_committed_policy.cmake)
   add_test(NAME "experiment: hympo_pamdp --evaluate reproduces the Platform protocol from the policy file"
            COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_pamdp>
                    "-DARGS=--steps 600 --eval-every 0 --eval-episodes 1 --jobs 1 --config ${data}/pendulum_tiny.json"

@@ -137,6 +137,14 @@ int run_sweep(int argc, char** argv, const SweepSpec& spec) {
       else
         throw hympo::ConfigError("--evaluate " + evaluate + ": give --seed (the name is not <variant>_seed<k>.policy)");
       const auto known = spec.variants_of ? spec.variants_of(task) : std::vector<std::string>{variant};
+      if (!app.count("--experiments") && std::find(known.begin(), known.end(), variant) == known.end()) {
+        // A run's label after the variant (platform_hybrid_200k_seed1, goal_hybrid_minstd010_seed1):
+        // the longest variant that starts the name and is followed by "_".
+        std::string longest;
+        for (const auto& v : known)
+          if (variant.rfind(v + "_", 0) == 0 && v.size() > longest.size()) longest = v;
+        if (!longest.empty()) variant = longest;
+      }
       if (at == std::string::npos && !app.count("--experiments"))
         throw hympo::ConfigError("--evaluate " + evaluate + ": give --experiments VARIANT");
       if (std::find(known.begin(), known.end(), variant) == known.end())
