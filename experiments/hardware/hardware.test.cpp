@@ -95,6 +95,18 @@ bool all_contain(const std::vector<std::string>& v, const std::string& what) {
   return true;
 }
 
+/// Stops and joins a helper thread on every way out of a test: when a check throws (a
+/// timeout on a loaded machine), the test fails with its message instead of std::terminate
+/// on a joinable thread.
+struct JoinOnExit {
+  std::atomic<bool>& stop;
+  std::thread& t;
+  ~JoinOnExit() {
+    stop = true;
+    if (t.joinable()) t.join();
+  }
+};
+
 void check_bridge_saw_only_safe_commands(const nlohmann::json& b) {
   REQUIRE(b.contains("unsafe_commands"));
   CHECK(b["unsafe_commands"].get<long>() == 0);
@@ -302,16 +314,7 @@ TEST_CASE("bridge: a flood of empty datagrams, forged resets and forged states l
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
   });
-  // Joined on every way out: when run() throws (a timeout on a loaded machine), the test fails
-  // with its message instead of std::terminate on a joinable thread.
-  struct JoinOnExit {
-    std::atomic<bool>& stop;
-    std::thread& t;
-    ~JoinOnExit() {
-      stop = true;
-      if (t.joinable()) t.join();
-    }
-  } join_on_exit{stop, flooder};
+  const JoinOnExit join_on_exit{stop, flooder};
   const Outcome o = run(rig.env, 3);
   stop = true;
   flooder.join();
@@ -515,6 +518,11 @@ struct HandClient {
     send(c);
   }
 };
+
+/// A keyed bridge at the tests' speed whose sessions time out after 0.3 s of quiet.
+std::vector<std::string> keyed_bridge(const std::string& key_file) {
+  return {"--speed", std::to_string(kSpeed), "--key-file", key_file, "--session-timeout", "0.3", "--idle-exit", "20"};
+}
 }  // namespace
 
 TEST_CASE("protocol: a robot's challenges differ per sender and nonce, and every opened session voids them",
@@ -542,8 +550,7 @@ TEST_CASE("bridge with a key: a recorded session replayed later, from another po
   }
   const std::string key_file = write_key_file("replay.key", 'd');
   const Key key = load_key(key_file);
-  const std::vector<std::string> args = {"--speed", std::to_string(kSpeed), "--key-file", key_file, "--session-timeout",
-                                         "0.3",     "--idle-exit",          "20"};
+  const std::vector<std::string> args = keyed_bridge(key_file);
   BridgeProcess first(HYMPO_BRIDGE_EXE, args);
   HandClient client(first.port(), key, 0x0123456789abcdefull);
   REQUIRE(client.open(3000));
@@ -589,8 +596,7 @@ TEST_CASE("bridge with a key: old packets sent again do not keep a quiet session
   }
   const std::string key_file = write_key_file("alive.key", 'e');
   const Key key = load_key(key_file);
-  BridgeProcess robot(HYMPO_BRIDGE_EXE, {"--speed", std::to_string(kSpeed), "--key-file", key_file, "--session-timeout",
-                                         "0.3", "--idle-exit", "20"});
+  BridgeProcess robot(HYMPO_BRIDGE_EXE, keyed_bridge(key_file));
   HandClient old(robot.port(), key, 0x1111);
   REQUIRE(old.open(3000));
   for (int i = 0; i < 3; ++i) old.command(0.1);
@@ -602,14 +608,7 @@ TEST_CASE("bridge with a key: old packets sent again do not keep a quiet session
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
   });
-  struct JoinOnExit {
-    std::atomic<bool>& stop;
-    std::thread& t;
-    ~JoinOnExit() {
-      stop = true;
-      if (t.joinable()) t.join();
-    }
-  } join_on_exit{stop, resender};
+  const JoinOnExit join_on_exit{stop, resender};
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   HandClient fresh(robot.port(), key, 0x2222);
   const bool opened = fresh.open(2000);

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -45,7 +46,7 @@ class PyAgent {
    public:
     Held(PyAgent& a, const char* what) : a_(a) {
       a.check(what);
-      if (a.busy_ && a.doing_ == std::string("Agent.train") && what == std::string("Agent.train"))
+      if (a.busy_ && std::string_view(a.doing_) == "Agent.train" && std::string_view(what) == "Agent.train")
         throw std::runtime_error(
             "Agent.train: called from a callback of this agent's Agent.train; train calls "
             "cannot nest");

@@ -20,6 +20,7 @@
 #include "hympo/agent/options.hpp"
 #include "hympo/agent/train_result.hpp"
 #include "hympo/core/error.hpp"
+#include "hympo/core/file.hpp"
 #include "hympo/core/rng.hpp"
 #include "hympo/env/env.hpp"
 #include "hympo/mpo/learner.hpp"
@@ -32,6 +33,11 @@ namespace hympo {
 /// and learner step, so that a configuration (or a checkpoint's) far beyond the machine is
 /// refused with the figures instead of a bare std::bad_alloc after many GB were taken.
 struct MemoryEstimate {
+  static std::string gb(double bytes) {
+    char s[32];
+    std::snprintf(s, sizeof s, "%.3g GB", bytes / 1e9);
+    return s;
+  }
   double parameter_bytes = 0;  ///< every copy of both networks (values, gradients, Adam, targets, actors)
   double workspace_bytes = 0;  ///< the learner step's activations and gradients
   double replay_bytes = 0;     ///< replay.capacity slots
@@ -39,11 +45,6 @@ struct MemoryEstimate {
   /// "about X GB: Y GB of parameters (policy.hidden, critic.hidden), Z GB of learner
   /// workspace (batch_size x sequence_length x (mpo.action_samples + 1) rows)".
   std::string describe() const {
-    auto gb = [](double b) {
-      char s[32];
-      std::snprintf(s, sizeof s, "%.3g GB", b / 1e9);
-      return std::string(s);
-    };
     return "about " + gb(total()) + ": " + gb(parameter_bytes) +
            " of network parameters (policy.hidden, critic.hidden, in 12 copies) and " + gb(workspace_bytes) +
            " of learner workspace (batch_size x sequence_length x (mpo.action_samples + 1) rows by the layer widths) "
@@ -54,22 +55,15 @@ struct MemoryEstimate {
 
 template <class Space>
 MemoryEstimate estimate_memory(const EnvSpec& spec, const AgentConfig& cfg) {
-  auto mlp = [](double in, const std::vector<Index>& hidden, double out) {
-    double n = 0, prev = in;
-    for (Index h : hidden) {
-      n += (prev + 1) * static_cast<double>(h);
-      prev = static_cast<double>(h);
-    }
-    return n + (prev + 1) * out;
-  };
   auto widths = [](const std::vector<Index>& hidden) {
     double w = 0;
     for (Index h : hidden) w += static_cast<double>(h);
     return w;
   };
   const double obs = static_cast<double>(spec.observation_dims);
-  const double policy = mlp(obs, cfg.policy.hidden, static_cast<double>(PolicyNetwork<Space, Scalar>::head_rows));
-  const double critic = mlp(obs + Space::continuous_dims + Space::logits_dims, cfg.critic.hidden, 1.0);
+  const double policy =
+      io::mlp_weight_count(obs, cfg.policy.hidden, static_cast<double>(PolicyNetwork<Space, Scalar>::head_rows));
+  const double critic = io::mlp_weight_count(obs + Space::continuous_dims + Space::logits_dims, cfg.critic.hidden, 1.0);
   const double bt = static_cast<double>(cfg.batch_size) * static_cast<double>(cfg.replay.sequence_length);
   const double rows = bt * (static_cast<double>(cfg.mpo.action_samples) + 1);
   MemoryEstimate m;
@@ -170,11 +164,9 @@ struct AgentCore {
   static const AgentConfig& fits_memory(const EnvSpec& spec, const AgentConfig& cfg) {
     const MemoryEstimate m = estimate_memory<Space>(spec, cfg);
     const double have = physical_memory_bytes();
-    if (have > 0 && m.total() > have) {
-      char s[64];
-      std::snprintf(s, sizeof s, "%.3g GB", have / 1e9);
-      throw ConfigError("AgentConfig: this configuration needs " + m.describe() + "; this machine has " + s);
-    }
+    if (have > 0 && m.total() > have)
+      throw ConfigError("AgentConfig: this configuration needs " + m.describe() + "; this machine has " +
+                        MemoryEstimate::gb(have));
     return cfg;
   }
 
