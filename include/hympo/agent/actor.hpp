@@ -65,9 +65,15 @@ class Actor {
 
   Actor() = default;
   Actor(const EnvSpec& spec, const PolicyConfig& policy, std::uint64_t seed)
-      : spec_(spec), policy_(spec.observation_dims, policy), env_rng_(seed, 0xe4), rng_(seed, 0xac) {
+      : spec_(spec),
+        policy_(space_shape<Space>(spec), spec.observation_dims, policy),
+        env_rng_(seed, 0xe4),
+        rng_(seed, 0xac) {
     policy_.set_training(false);
     obs_.resize(spec.observation_dims, 1);
+    dist_.set_shape(policy_.shape());
+    batch_.set_shape(policy_.shape());
+    if constexpr (is_dynamic_space<Space>) sampled_ = applied_ = Action<Space, S>(shape_value(policy_.shape()));
   }
 
   /// One step on `env`: resets first when the previous episode is over. `env_steps` is the
@@ -142,7 +148,7 @@ class Actor {
     dist_.check_logits(spec_.name, "the acting policy");
     dist_.sample(rng_, 1, batch_);
     dist_.log_prob(batch_, 1, logp_batch_);
-    sampled_ = batch_.get(0);
+    batch_.get(0, sampled_);
     logp_ = static_cast<double>(logp_batch_(0));
   }
 

@@ -168,9 +168,11 @@ class Agent {
     if (cfg.policy.initial_probs.empty() && !spec.initial_probs.empty()) {
       // Rows the spec leaves out are uniform; rows beyond the space's are an error.
       cfg.policy.initial_probs = spec.initial_probs;
-      if (cfg.policy.initial_probs.size() < static_cast<std::size_t>(Space::discrete_dims))
-        cfg.policy.initial_probs.resize(static_cast<std::size_t>(Space::discrete_dims));
-      PolicyNetwork<Space, S>::check_initial_probs(cfg.policy.initial_probs, spec.name + ": EnvSpec.initial_probs");
+      const auto shape = space_shape<Space>(spec);
+      if (cfg.policy.initial_probs.size() < static_cast<std::size_t>(shape.discrete()))
+        cfg.policy.initial_probs.resize(static_cast<std::size_t>(shape.discrete()));
+      PolicyNetwork<Space, S>::check_initial_probs(cfg.policy.initial_probs, spec.name + ": EnvSpec.initial_probs",
+                                                   shape);
     }
     return cfg;
   }

@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "hympo/agent/config.hpp"
 #include "hympo/agent/core.hpp"
@@ -30,9 +31,8 @@ namespace hympo {
 /// The checkpoint's bytes (sealed).
 template <class Env>
 std::string checkpoint_bytes(const AgentCore<Env>& a) {
-  using Space = typename Env::action_space;
   io::Writer w;
-  w.str(space_signature<Space>());
+  w.str(a.learner.shape().signature());  // DynamicSpace: its shape, read back at load
   w.template put<std::uint32_t>(sizeof(Scalar));
   io::put_env_spec(w, a.spec);
   io::put_config(w, a.cfg);
@@ -61,11 +61,21 @@ AgentCore<Env> load_checkpoint(std::string_view bytes, const std::string& name) 
   using Space = typename Env::action_space;
   using S = Scalar;
   io::Reader r(io::unseal(bytes, io::Kind::checkpoint, name), "checkpoint " + name);
-  const std::string sig = r.str("action space signature", 4096);
-  if (sig != space_signature<Space>())
+  const std::string sig = r.str("action space signature", 1 << 20);
+  std::vector<int> choices;
+  if constexpr (is_dynamic_space<Space>) {
+    try {
+      const SpaceShape shape = SpaceShape::parse(sig);
+      choices.assign(shape.choice_list().begin(), shape.choice_list().end());
+    } catch (const ConfigError& e) {
+      r.fail(e.what());
+    }
+  } else if (sig != space_signature<Space>()) {
     r.fail("was written for action space \"" + sig + "\", this agent's is \"" + space_signature<Space>() + "\"");
+  }
   if (r.template get<std::uint32_t>("scalar size") != sizeof(S)) r.fail("was written with another scalar type");
-  const EnvSpec spec = io::get_env_spec(r);
+  EnvSpec spec = io::get_env_spec(r);
+  spec.action_choices = choices;  // DynamicSpace: from the signature (the spec's binary form has none)
   const AgentConfig cfg = io::get_config(r);
   try {
     cfg.validate();
@@ -73,10 +83,16 @@ AgentCore<Env> load_checkpoint(std::string_view bytes, const std::string& name) 
   } catch (const ConfigError& e) {
     r.fail(std::string("holds an invalid configuration: ") + e.what());
   }
+  if constexpr (is_dynamic_space<Space>) {
+    if (SpaceShape::parse(sig).continuous() != spec.action_low.size())
+      r.fail("declares action space \"" + sig + "\" and " + std::to_string(spec.action_low.size()) +
+             " continuous action bounds");
+  }
   const double obs = static_cast<double>(spec.observation_dims);
-  r.need(sizeof(S) *
-             (io::mlp_weight_count(obs, cfg.policy.hidden, static_cast<double>(PolicyNetwork<Space, S>::head_rows)) +
-              io::mlp_weight_count(obs + Space::continuous_dims + Space::logits_dims, cfg.critic.hidden, 1.0)),
+  const auto shape = space_shape<Space>(spec);
+  const double dc = shape.continuous(), l = shape.logits();
+  r.need(sizeof(S) * (io::mlp_weight_count(obs, cfg.policy.hidden, 2 * dc + l) +
+                      io::mlp_weight_count(obs + dc + l, cfg.critic.hidden, 1.0)),
          "the networks' parameters");
   AgentCore<Env> a = [&] {
     try {

@@ -60,10 +60,11 @@ MemoryEstimate estimate_memory(const EnvSpec& spec, const AgentConfig& cfg) {
     for (Index h : hidden) w += static_cast<double>(h);
     return w;
   };
+  const auto shape = space_shape<Space>(spec);
   const double obs = static_cast<double>(spec.observation_dims);
-  const double policy =
-      io::mlp_weight_count(obs, cfg.policy.hidden, static_cast<double>(PolicyNetwork<Space, Scalar>::head_rows));
-  const double critic = io::mlp_weight_count(obs + Space::continuous_dims + Space::logits_dims, cfg.critic.hidden, 1.0);
+  const double dc = shape.continuous(), l = shape.logits();
+  const double policy = io::mlp_weight_count(obs, cfg.policy.hidden, 2 * dc + l);
+  const double critic = io::mlp_weight_count(obs + dc + l, cfg.critic.hidden, 1.0);
   const double bt = static_cast<double>(cfg.batch_size) * static_cast<double>(cfg.replay.sequence_length);
   const double rows = bt * (static_cast<double>(cfg.mpo.action_samples) + 1);
   MemoryEstimate m;
@@ -73,7 +74,7 @@ MemoryEstimate estimate_memory(const EnvSpec& spec, const AgentConfig& cfg) {
   // peaked at 1.05 GB resident (hympo_learner_bench); this gives 1.3 GB.
   m.workspace_bytes = sizeof(Scalar) * 3.0 * (rows * widths(cfg.critic.hidden) + 2 * bt * widths(cfg.policy.hidden));
   m.replay_bytes = static_cast<double>(cfg.replay.capacity) *
-                   static_cast<double>(SequenceReplay<Space, Scalar>::bytes_per_slot(spec.observation_dims));
+                   static_cast<double>(SequenceReplay<Space, Scalar>::bytes_per_slot(spec.observation_dims, shape));
   return m;
 }
 
@@ -121,13 +122,16 @@ struct AgentCore {
         spec(spec_),
         learner(spec_, cfg_.mpo, cfg_.policy, cfg_.critic, seed),
         actor(spec_, cfg_.policy, seed),
-        act_policy(spec_.observation_dims, cfg_.policy),
+        act_policy(learner.shape(), spec_.observation_dims, cfg_.policy),
         replay(make_replay(spec_, cfg_)),
         limiter(cfg_.replay.max_transition_use, std::max<std::int64_t>(cfg_.warmup_steps, 1)),
         eval_rng(seed, 0xe7),
         sample_rng(seed, 0x5a),
         norm(spec_.observation_dims, cfg_.normalization_clip),
         act_norm(spec_.observation_dims, cfg_.normalization_clip) {
+    act_dist.set_shape(learner.shape());
+    act_batch.set_shape(learner.shape());
+    batch.actions.set_shape(learner.shape());
     refresh_behaviour();
     refresh_eval_policy();
     act_policy.set_training(false);
@@ -175,10 +179,11 @@ struct AgentCore {
 
   /// The replay, or a ConfigError that names the field and the bytes it asked for.
   static SequenceReplay<Space, S> make_replay(const EnvSpec& spec, const AgentConfig& cfg) {
+    const auto shape = space_shape<Space>(spec);
     const double bytes = static_cast<double>(cfg.replay.capacity) *
-                         static_cast<double>(SequenceReplay<Space, S>::bytes_per_slot(spec.observation_dims));
+                         static_cast<double>(SequenceReplay<Space, S>::bytes_per_slot(spec.observation_dims, shape));
     try {
-      return SequenceReplay<Space, S>(spec.observation_dims, cfg.replay.capacity, cfg.replay.sequence_length);
+      return SequenceReplay<Space, S>(shape, spec.observation_dims, cfg.replay.capacity, cfg.replay.sequence_length);
     } catch (const std::bad_alloc&) {
       throw ConfigError("AgentConfig.replay.capacity = " + std::to_string(cfg.replay.capacity) + " needs " +
                         std::to_string(bytes / 1e9) + " GB for " + std::to_string(spec.observation_dims) +

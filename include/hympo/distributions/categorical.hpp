@@ -5,10 +5,10 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
-#include <array>
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <span>
 #include <vector>
 
 #include "hympo/core/linkage.hpp"
@@ -18,9 +18,10 @@
 namespace hympo::categorical {
 
 /// out = log_softmax of every segment of every column of `logits` (max-subtracted).
-template <class S, std::size_t D>
-void log_softmax(const MatrixXT<S>& logits, const std::array<int, D>& choices, const std::array<int, D>& offsets,
+template <class S>
+void log_softmax(const MatrixXT<S>& logits, std::span<const int> choices, std::span<const int> offsets,
                  MatrixXT<S>& out) {
+  const std::size_t D = choices.size();
   out.resize(logits.rows(), logits.cols());
   for (Index b = 0; b < logits.cols(); ++b) {
     for (std::size_t j = 0; j < D; ++j) {
@@ -34,9 +35,10 @@ void log_softmax(const MatrixXT<S>& logits, const std::array<int, D>& choices, c
 
 /// out(j, b*n + k) ~ Cat(exp(log_probs segment j of column b)), by inverse CDF on one uniform.
 /// The CDF of each state is computed once and serves its n samples.
-template <class S, std::size_t D, class Out>
-void sample(const MatrixXT<S>& log_probs, const std::array<int, D>& choices, const std::array<int, D>& offsets, int n,
-            Rng& rng, Out& out) {
+template <class S, class Out>
+void sample(const MatrixXT<S>& log_probs, std::span<const int> choices, std::span<const int> offsets, int n, Rng& rng,
+            Out& out) {
+  const std::size_t D = choices.size();
   // The CDFs of one state, laid out like the logits; on the stack up to 256 logits in all.
   const Index total = log_probs.rows();
   double stack[256];
@@ -71,9 +73,10 @@ void sample(const MatrixXT<S>& log_probs, const std::array<int, D>& choices, con
 }
 
 /// out(c) (+)= sum_j log_probs(offsets[j] + actions(j, c), c / n).
-template <class S, std::size_t D, class Actions>
-void log_prob(const MatrixXT<S>& log_probs, const std::array<int, D>& offsets, const Actions& actions, int n,
+template <class S, class Actions>
+void log_prob(const MatrixXT<S>& log_probs, std::span<const int> offsets, const Actions& actions, int n,
               RowVectorXT<S>& out, bool accumulate) {
+  const std::size_t D = offsets.size();
   for (Index c = 0; c < actions.cols(); ++c) {
     const Index b = c / n;
     S acc = 0;
@@ -92,8 +95,9 @@ void entropy(const MatrixXT<S>& log_probs, RowVectorXT<S>& out, bool accumulate)
 }
 
 /// out(j, b) = argmax of segment j of column b (ties: lowest index).
-template <class S, std::size_t D, class Out>
-void mode(const MatrixXT<S>& logits, const std::array<int, D>& choices, const std::array<int, D>& offsets, Out& out) {
+template <class S, class Out>
+void mode(const MatrixXT<S>& logits, std::span<const int> choices, std::span<const int> offsets, Out& out) {
+  const std::size_t D = choices.size();
   for (Index b = 0; b < logits.cols(); ++b) {
     for (std::size_t j = 0; j < D; ++j) {
       Index best = 0;
@@ -104,9 +108,10 @@ void mode(const MatrixXT<S>& logits, const std::array<int, D>& choices, const st
 }
 
 /// out(j, b) = KL(Cat_old,j || Cat_j) at state b, from log-probabilities.
-template <class S, std::size_t D>
-void kl(const MatrixXT<S>& log_probs_old, const MatrixXT<S>& log_probs, const std::array<int, D>& choices,
-        const std::array<int, D>& offsets, MatrixXT<S>& out) {
+template <class S>
+void kl(const MatrixXT<S>& log_probs_old, const MatrixXT<S>& log_probs, std::span<const int> choices,
+        std::span<const int> offsets, MatrixXT<S>& out) {
+  const std::size_t D = choices.size();
   out.resize(static_cast<Index>(D), log_probs.cols());
   for (Index b = 0; b < log_probs.cols(); ++b) {
     for (std::size_t j = 0; j < D; ++j) {
@@ -118,27 +123,25 @@ void kl(const MatrixXT<S>& log_probs_old, const MatrixXT<S>& log_probs, const st
 }
 
 #if HYMPO_INSTANTIATIONS
-// Compiled once, in the kernels library (core/linkage.hpp, src/hympo_kernels.cpp): float, for spaces with 1 to 4
-// categorical dimensions.
-#define HYMPO_CATEGORICAL_INSTANTIATE(D)                                                                     \
-  HYMPO_INSTANTIATION template void log_softmax<float, D>(const MatrixXT<float>&, const std::array<int, D>&, \
-                                                          const std::array<int, D>&, MatrixXT<float>&);      \
-  HYMPO_INSTANTIATION template void sample<float, D, Eigen::Matrix<int, D, Eigen::Dynamic>>(                 \
-      const MatrixXT<float>&, const std::array<int, D>&, const std::array<int, D>&, int, Rng&,               \
-      Eigen::Matrix<int, D, Eigen::Dynamic>&);                                                               \
-  HYMPO_INSTANTIATION template void log_prob<float, D, Eigen::Matrix<int, D, Eigen::Dynamic>>(               \
-      const MatrixXT<float>&, const std::array<int, D>&, const Eigen::Matrix<int, D, Eigen::Dynamic>&, int,  \
-      RowVectorXT<float>&, bool);                                                                            \
-  HYMPO_INSTANTIATION template void mode<float, D, Eigen::Matrix<int, D, Eigen::Dynamic>>(                   \
-      const MatrixXT<float>&, const std::array<int, D>&, const std::array<int, D>&,                          \
-      Eigen::Matrix<int, D, Eigen::Dynamic>&);                                                               \
-  HYMPO_INSTANTIATION template void kl<float, D>(const MatrixXT<float>&, const MatrixXT<float>&,             \
-                                                 const std::array<int, D>&, const std::array<int, D>&,       \
-                                                 MatrixXT<float>&);
+// Compiled once, in the kernels library (core/linkage.hpp, src/hympo_kernels.cpp): float, for the action matrices of
+// spaces with 1 to 4 categorical dimensions and of DynamicSpace.
+HYMPO_INSTANTIATION template void log_softmax<float>(const MatrixXT<float>&, std::span<const int>, std::span<const int>,
+                                                     MatrixXT<float>&);
+HYMPO_INSTANTIATION template void kl<float>(const MatrixXT<float>&, const MatrixXT<float>&, std::span<const int>,
+                                            std::span<const int>, MatrixXT<float>&);
+#define HYMPO_CATEGORICAL_INSTANTIATE(D)                                                                              \
+  HYMPO_INSTANTIATION template void sample<float, Eigen::Matrix<int, D, Eigen::Dynamic>>(                             \
+      const MatrixXT<float>&, std::span<const int>, std::span<const int>, int, Rng&, Eigen::Matrix<int, D, Eigen::Dynamic>&); \
+  HYMPO_INSTANTIATION template void log_prob<float, Eigen::Matrix<int, D, Eigen::Dynamic>>(                           \
+      const MatrixXT<float>&, std::span<const int>, const Eigen::Matrix<int, D, Eigen::Dynamic>&, int, RowVectorXT<float>&, \
+      bool);                                                                                                          \
+  HYMPO_INSTANTIATION template void mode<float, Eigen::Matrix<int, D, Eigen::Dynamic>>(                               \
+      const MatrixXT<float>&, std::span<const int>, std::span<const int>, Eigen::Matrix<int, D, Eigen::Dynamic>&);
 HYMPO_CATEGORICAL_INSTANTIATE(1)
 HYMPO_CATEGORICAL_INSTANTIATE(2)
 HYMPO_CATEGORICAL_INSTANTIATE(3)
 HYMPO_CATEGORICAL_INSTANTIATE(4)
+HYMPO_CATEGORICAL_INSTANTIATE(Eigen::Dynamic)
 #undef HYMPO_CATEGORICAL_INSTANTIATE
 #endif
 

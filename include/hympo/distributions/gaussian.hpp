@@ -137,7 +137,7 @@ void kl_full(const MatrixXT<S>& mu_old, const MatrixXT<S>& sigma_old, const Matr
 
 #if HYMPO_INSTANTIATIONS
 // Compiled once, in the kernels library (core/linkage.hpp, src/hympo_kernels.cpp): float, and the action types of
-// spaces with 1 to 4 continuous dimensions.
+// spaces with 1 to 4 continuous dimensions and of DynamicSpace.
 HYMPO_INSTANTIATION template void standard_normals<float>(Rng&, float*, Index);
 HYMPO_INSTANTIATION template void kl_mean<float>(const MatrixXT<float>&, const MatrixXT<float>&, const MatrixXT<float>&,
                                                  MatrixXT<float>&);
@@ -152,6 +152,7 @@ HYMPO_GAUSSIAN_INSTANTIATE(1)
 HYMPO_GAUSSIAN_INSTANTIATE(2)
 HYMPO_GAUSSIAN_INSTANTIATE(3)
 HYMPO_GAUSSIAN_INSTANTIATE(4)
+HYMPO_GAUSSIAN_INSTANTIATE(Eigen::Dynamic)
 #undef HYMPO_GAUSSIAN_INSTANTIATE
 #endif
 

@@ -8,7 +8,6 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
-#include <array>
 #include <cmath>
 #include <cstddef>
 #include <string>
@@ -20,6 +19,7 @@
 #include "hympo/distributions/gaussian.hpp"
 #include "hympo/spaces/action.hpp"
 #include "hympo/spaces/hybrid.hpp"
+#include "hympo/spaces/shape.hpp"
 
 namespace hympo {
 
@@ -28,11 +28,9 @@ class HybridDistribution {
  public:
   using space = Space;
   using scalar = S;
-  static constexpr int Dc = Space::continuous_dims;
+  static constexpr int Dc = Space::continuous_dims;  ///< Dynamic (-1) for DynamicSpace: use shape()
   static constexpr int Dd = Space::discrete_dims;
   static constexpr int L = Space::logits_dims;
-  static constexpr auto choices = Space::choices;
-  static constexpr auto offsets = logits_offsets<Space>;
 
   MatrixXT<S> mean;       ///< Dc x B
   MatrixXT<S> std_raw;    ///< Dc x B, pre-activation of sigma
@@ -43,31 +41,45 @@ class HybridDistribution {
 
   HybridDistribution() = default;
   explicit HybridDistribution(Index states, S min_std_ = S(0)) : min_std(min_std_) { resize(states); }
+  /// DynamicSpace's constructor (a compile-time space checks that the shape is its own).
+  HybridDistribution(const ShapeOf<Space>& shape, Index states, S min_std_ = S(0)) : min_std(min_std_), shape_(shape) {
+    resize(states);
+  }
+
+  const ShapeOf<Space>& shape() const { return shape_; }
+  /// Sets the sizes (DynamicSpace; a compile-time space's are fixed) and empties the distribution.
+  void set_shape(const ShapeOf<Space>& shape) {
+    shape_ = shape;
+    resize(0);
+  }
 
   void resize(Index states) {
-    mean.resize(Dc, states);
-    std_raw.resize(Dc, states);
-    std.resize(Dc, states);
-    logits.resize(L, states);
-    log_probs.resize(L, states);
+    const Index dc = shape_.continuous(), l = shape_.logits();
+    mean.resize(dc, states);
+    std_raw.resize(dc, states);
+    std.resize(dc, states);
+    logits.resize(l, states);
+    log_probs.resize(l, states);
   }
-  Index states() const { return Dc > 0 ? mean.cols() : logits.cols(); }
+  Index states() const { return shape_.continuous() > 0 ? mean.cols() : logits.cols(); }
 
   /// Recomputes `std` and `log_probs` from `std_raw` and `logits`.
   void update() {
-    if constexpr (Dc > 0) {
-      std.resize(Dc, std_raw.cols());
+    const Index dc = shape_.continuous();
+    if (dc > 0) {
+      std.resize(dc, std_raw.cols());
       for (Index c = 0; c < std_raw.cols(); ++c)
-        for (Index i = 0; i < Dc; ++i) std(i, c) = gaussian::softplus(std_raw(i, c)) + min_std;
+        for (Index i = 0; i < dc; ++i) std(i, c) = gaussian::softplus(std_raw(i, c)) + min_std;
     }
-    if constexpr (Dd > 0) categorical::log_softmax(logits, choices, offsets, log_probs);
+    if (shape_.discrete() > 0) categorical::log_softmax(logits, shape_.choice_list(), shape_.offsets(), log_probs);
   }
 
   /// n actions per state into `out` (resized to B*n columns): continuous part first, then discrete.
   void sample(Rng& rng, int n, ActionBatch<Space, S>& out) const {
     out.resize(states() * n);
-    if constexpr (Dc > 0) gaussian::sample(mean, std, n, rng, out.continuous);
-    if constexpr (Dd > 0) categorical::sample(log_probs, choices, offsets, n, rng, out.discrete);
+    if (shape_.continuous() > 0) gaussian::sample(mean, std, n, rng, out.continuous);
+    if (shape_.discrete() > 0)
+      categorical::sample(log_probs, shape_.choice_list(), shape_.offsets(), n, rng, out.discrete);
   }
 
   /// out(c) = log pi(actions(c) | state c / n), the sum over all factors.
@@ -75,16 +87,16 @@ class HybridDistribution {
     hympo::detail::check_dim("HybridDistribution::log_prob", "actions (columns)", actions.cols(), states() * n);
     out.resize(actions.cols());
     out.setZero();
-    if constexpr (Dc > 0) gaussian::log_prob(mean, std, actions.continuous, n, out, true);
-    if constexpr (Dd > 0) categorical::log_prob(log_probs, offsets, actions.discrete, n, out, true);
+    if (shape_.continuous() > 0) gaussian::log_prob(mean, std, actions.continuous, n, out, true);
+    if (shape_.discrete() > 0) categorical::log_prob(log_probs, shape_.offsets(), actions.discrete, n, out, true);
   }
 
   /// out(b) = entropy of the whole factorised distribution at state b.
   void entropy(RowVectorXT<S>& out) const {
     out.resize(states());
     out.setZero();
-    if constexpr (Dc > 0) gaussian::entropy(std, out, true);
-    if constexpr (Dd > 0) categorical::entropy(log_probs, out, true);
+    if (shape_.continuous() > 0) gaussian::entropy(std, out, true);
+    if (shape_.discrete() > 0) categorical::entropy(log_probs, out, true);
   }
 
   /// Throws NumericalError (naming the environment, `who` and the logit) when a categorical
@@ -92,35 +104,37 @@ class HybridDistribution {
   /// continuous part is checked where the action is formed (clip_to_bounds refuses a NaN
   /// entry). Allocation-free unless it throws.
   void check_logits(const std::string& name, const char* who) const {
-    if constexpr (Dd > 0) {
-      for (Index c = 0; c < logits.cols(); ++c)
-        for (Index i = 0; i < L; ++i)
-          if (const double v = static_cast<double>(logits(i, c)); !std::isfinite(v))
-            throw NumericalError(name + ": " + who + ": categorical logit[" + std::to_string(i) + "] is " +
-                                 (std::isnan(v) ? "NaN"
-                                  : v > 0       ? "+inf"
-                                                : "-inf") +
-                                 " (the policy's parameters or its input are not finite)");
-    }
+    for (Index c = 0; c < logits.cols(); ++c)
+      for (Index i = 0; i < logits.rows(); ++i)
+        if (const double v = static_cast<double>(logits(i, c)); !std::isfinite(v))
+          throw NumericalError(name + ": " + who + ": categorical logit[" + std::to_string(i) + "] is " +
+                               (std::isnan(v) ? "NaN"
+                                : v > 0       ? "+inf"
+                                              : "-inf") +
+                               " (the policy's parameters or its input are not finite)");
   }
 
   /// The mode of each state's distribution: the mean and the argmax of each categorical.
   void mode(ActionBatch<Space, S>& out) const {
     out.resize(states());
-    if constexpr (Dc > 0) out.continuous = mean;
-    if constexpr (Dd > 0) categorical::mode(logits, choices, offsets, out.discrete);
+    if (shape_.continuous() > 0) out.continuous = mean;
+    if (shape_.discrete() > 0) categorical::mode(logits, shape_.choice_list(), shape_.offsets(), out.discrete);
   }
+
+ private:
+  [[no_unique_address]] ShapeOf<Space> shape_{};
 };
 
 /// Gradients with respect to a HybridDistribution's parameters (same shapes).
 template <ActionSpace Space, class S = Scalar>
 struct DistributionGrad {
   MatrixXT<S> mean, std, std_raw, logits;
+  [[no_unique_address]] ShapeOf<Space> shape{};  ///< DynamicSpace: set before resize()
   void resize(Index states) {
-    mean.resize(Space::continuous_dims, states);
-    std.resize(Space::continuous_dims, states);
-    std_raw.resize(Space::continuous_dims, states);
-    logits.resize(Space::logits_dims, states);
+    mean.resize(shape.continuous(), states);
+    std.resize(shape.continuous(), states);
+    std_raw.resize(shape.continuous(), states);
+    logits.resize(shape.logits(), states);
   }
   void set_zero() {
     mean.setZero();
@@ -147,49 +161,46 @@ WeightedLogLik<S> weighted_log_likelihood(const HybridDistribution<Space, S>& ol
                                           const HybridDistribution<Space, S>& cur, const ActionBatch<Space, S>& actions,
                                           int n, const RowVectorXT<S>& weights, S scale,
                                           DistributionGrad<Space, S>& grad) {
-  constexpr int Dc = Space::continuous_dims;
-  constexpr int Dd = Space::discrete_dims;
+  const auto& shape = cur.shape();
+  const Index dc = shape.continuous(), dd = shape.discrete();
   const Index B = cur.states();
   hympo::detail::check_dim("weighted_log_likelihood", "actions (columns)", actions.cols(), B * n);
   hympo::detail::check_dim("weighted_log_likelihood", "weights (columns)", weights.cols(), B * n);
   WeightedLogLik<S> v;
   const S half_log_2pi = S(0.5 * gaussian::log_2pi);
   for (Index b = 0; b < B; ++b) {
-    std::array<S, static_cast<std::size_t>(Dc)> log_so{}, log_s{};  // per state, not per sample
-    for (Index i = 0; i < Dc; ++i) {
-      log_so[static_cast<std::size_t>(i)] = std::log(old.std(i, b));
-      log_s[static_cast<std::size_t>(i)] = std::log(cur.std(i, b));
-    }
-    [[maybe_unused]] S w_sum = 0;  // the softmax part of d log Cat / d logits is -p per unit weight: once per state
-    for (int k = 0; k < n; ++k) {
-      const Index c = b * n + k;
-      const S w = weights(c);
-      w_sum += w;
-      if constexpr (Dc > 0) {
-        for (Index i = 0; i < Dc; ++i) {
-          const S a = actions.continuous(i, c);
-          const S so = old.std(i, b), s = cur.std(i, b);
-          const S dm = a - cur.mean(i, b);  // mean term: N(a; mu, sigma_old)
-          const S ds = a - old.mean(i, b);  // std term:  N(a; mu_old, sigma)
-          v.mean += w * (S(-0.5) * dm * dm / (so * so) - log_so[static_cast<std::size_t>(i)] - half_log_2pi);
-          v.std += w * (S(-0.5) * ds * ds / (s * s) - log_s[static_cast<std::size_t>(i)] - half_log_2pi);
-          grad.mean(i, b) += scale * w * dm / (so * so);
-          grad.std(i, b) += scale * w * (ds * ds / (s * s * s) - S(1) / s);
-        }
+    // Per dimension, then per sample: each gradient entry adds its samples in order k = 0..n-1.
+    for (Index i = 0; i < dc; ++i) {
+      const S so = old.std(i, b), s = cur.std(i, b);
+      const S log_so = std::log(so), log_s = std::log(s);  // per state, not per sample
+      for (int k = 0; k < n; ++k) {
+        const Index c = b * n + k;
+        const S w = weights(c);
+        const S a = actions.continuous(i, c);
+        const S dm = a - cur.mean(i, b);  // mean term: N(a; mu, sigma_old)
+        const S ds = a - old.mean(i, b);  // std term:  N(a; mu_old, sigma)
+        v.mean += w * (S(-0.5) * dm * dm / (so * so) - log_so - half_log_2pi);
+        v.std += w * (S(-0.5) * ds * ds / (s * s) - log_s - half_log_2pi);
+        grad.mean(i, b) += scale * w * dm / (so * so);
+        grad.std(i, b) += scale * w * (ds * ds / (s * s * s) - S(1) / s);
       }
-      if constexpr (Dd > 0) {
-        for (std::size_t j = 0; j < static_cast<std::size_t>(Dd); ++j) {
-          const Index off = logits_offsets<Space>[j];
+    }
+    if (dd > 0) {
+      S w_sum = 0;  // the softmax part of d log Cat / d logits is -p per unit weight: once per state
+      for (int k = 0; k < n; ++k) {
+        const Index c = b * n + k;
+        const S w = weights(c);
+        w_sum += w;
+        for (std::size_t j = 0; j < static_cast<std::size_t>(dd); ++j) {
+          const Index off = shape.offset(j);
           const int a = actions.discrete(static_cast<Index>(j), c);
           v.categorical += w * cur.log_probs(off + a, b);
           grad.logits(off + a, b) += scale * w;
         }
       }
-    }
-    if constexpr (Dd > 0) {
-      for (std::size_t j = 0; j < static_cast<std::size_t>(Dd); ++j) {
-        const Index off = logits_offsets<Space>[j];
-        for (int q = 0; q < Space::choices[j]; ++q)
+      for (std::size_t j = 0; j < static_cast<std::size_t>(dd); ++j) {
+        const Index off = shape.offset(j);
+        for (int q = 0; q < shape.choices(j); ++q)
           grad.logits(off + q, b) -= scale * w_sum * std::exp(cur.log_probs(off + q, b));
       }
     }
@@ -213,15 +224,16 @@ void kl_std(const HybridDistribution<Space, S>& old, const HybridDistribution<Sp
 template <ActionSpace Space, class S>
 void kl_categorical(const HybridDistribution<Space, S>& old, const HybridDistribution<Space, S>& cur,
                     MatrixXT<S>& out) {
-  categorical::kl(old.log_probs, cur.log_probs, Space::choices, logits_offsets<Space>, out);
+  categorical::kl(old.log_probs, cur.log_probs, cur.shape().choice_list(), cur.shape().offsets(), out);
 }
 
 /// grad.mean(i, b) += coeff(i) * d KL_mu(i, b) / d mu(i, b)  (coeff: one weight per dimension).
 template <ActionSpace Space, class S>
 void accumulate_kl_mean_grad(const HybridDistribution<Space, S>& old, const HybridDistribution<Space, S>& cur,
                              const VectorXT<S>& coeff, DistributionGrad<Space, S>& grad) {
+  const Index dc = cur.shape().continuous();
   for (Index b = 0; b < cur.states(); ++b)
-    for (Index i = 0; i < Space::continuous_dims; ++i)
+    for (Index i = 0; i < dc; ++i)
       grad.mean(i, b) += coeff(i) * (cur.mean(i, b) - old.mean(i, b)) / (old.std(i, b) * old.std(i, b));
 }
 
@@ -229,8 +241,9 @@ void accumulate_kl_mean_grad(const HybridDistribution<Space, S>& old, const Hybr
 template <ActionSpace Space, class S>
 void accumulate_kl_std_grad(const HybridDistribution<Space, S>& old, const HybridDistribution<Space, S>& cur,
                             const VectorXT<S>& coeff, DistributionGrad<Space, S>& grad) {
+  const Index dc = cur.shape().continuous();
   for (Index b = 0; b < cur.states(); ++b)
-    for (Index i = 0; i < Space::continuous_dims; ++i) {
+    for (Index i = 0; i < dc; ++i) {
       const S s = cur.std(i, b), so = old.std(i, b);
       grad.std(i, b) += coeff(i) * (S(1) / s - so * so / (s * s * s));
     }
@@ -240,10 +253,11 @@ void accumulate_kl_std_grad(const HybridDistribution<Space, S>& old, const Hybri
 template <ActionSpace Space, class S>
 void accumulate_kl_categorical_grad(const HybridDistribution<Space, S>& old, const HybridDistribution<Space, S>& cur,
                                     const VectorXT<S>& coeff, DistributionGrad<Space, S>& grad) {
+  const auto& shape = cur.shape();
   for (Index b = 0; b < cur.states(); ++b)
-    for (std::size_t j = 0; j < static_cast<std::size_t>(Space::discrete_dims); ++j) {
-      const Index off = logits_offsets<Space>[j];
-      for (int q = 0; q < Space::choices[j]; ++q)
+    for (std::size_t j = 0; j < static_cast<std::size_t>(shape.discrete()); ++j) {
+      const Index off = shape.offset(j);
+      for (int q = 0; q < shape.choices(j); ++q)
         grad.logits(off + q, b) +=
             coeff(static_cast<Index>(j)) * (std::exp(cur.log_probs(off + q, b)) - std::exp(old.log_probs(off + q, b)));
     }
@@ -252,8 +266,9 @@ void accumulate_kl_categorical_grad(const HybridDistribution<Space, S>& old, con
 /// grad.std_raw = grad.std * d sigma / d std_raw = grad.std * sigmoid(std_raw).
 template <ActionSpace Space, class S>
 void chain_std_raw(const HybridDistribution<Space, S>& cur, DistributionGrad<Space, S>& grad) {
+  const Index dc = cur.shape().continuous();
   for (Index b = 0; b < cur.states(); ++b)
-    for (Index i = 0; i < Space::continuous_dims; ++i)
+    for (Index i = 0; i < dc; ++i)
       grad.std_raw(i, b) = grad.std(i, b) * gaussian::sigmoid(cur.std_raw(i, b));
 }
 

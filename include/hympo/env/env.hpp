@@ -166,6 +166,8 @@ HYMPO_DEF void check_same_spec(const SpaceSpec& want, const SpaceSpec& got, cons
   if (got.action_low.size() != want.action_low.size() || got.action_high.size() != want.action_high.size() ||
       got.action_low != want.action_low || got.action_high != want.action_high)
     fail("other continuous action bounds");
+  if (!got.action_choices.empty() && !want.action_choices.empty() && got.action_choices != want.action_choices)
+    fail("other categorical action dimensions (EnvSpec.action_choices)");
 }
 
 #endif  // HYMPO_HEADER_DEFINITIONS

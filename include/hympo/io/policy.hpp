@@ -49,7 +49,7 @@ template <ActionSpace Space, class S>
 std::string policy_payload(const PolicyNetwork<Space, S>& policy, const SpaceSpec& spec,
                            const ObservationNormalizer* norm = nullptr, std::uint32_t version = 2) {
   Writer w;
-  w.str(space_signature<Space>());
+  w.str(policy.shape().signature());  // DynamicSpace: its shape, read back at load
   w.put<std::uint32_t>(sizeof(S));
   const PolicyConfig& c = policy.config();
   put_space_spec(w, spec);
@@ -92,12 +92,25 @@ class PolicyRunner {
   static PolicyRunner from_bytes(std::string_view file, const std::string& name) {
     std::uint32_t version = 0;
     io::Reader r(io::unseal(file, io::Kind::policy, name, &version), "policy " + name);
-    const std::string sig = r.str("action space signature", 4096);
-    if (sig != space_signature<Space>())
-      r.fail("was written for action space \"" + sig + "\", this runner's is \"" + space_signature<Space>() + "\"");
+    const std::string sig = r.str("action space signature", 1 << 20);
+    SpaceShape file_shape;
+    try {
+      file_shape = SpaceShape::parse(sig);
+    } catch (const ConfigError& e) {
+      r.fail(e.what());
+    }
+    if constexpr (!is_dynamic_space<Space>) {
+      if (sig != space_signature<Space>())
+        r.fail("was written for action space \"" + sig + "\", this runner's is \"" + space_signature<Space>() + "\"");
+    }
     if (r.template get<std::uint32_t>("scalar size") != sizeof(S)) r.fail("was written with another scalar type");
     SpaceSpec spec;
     io::get_space_spec(r, spec);
+    if (file_shape.continuous() != spec.action_low.size())
+      r.fail("declares action space \"" + sig + "\" and " + std::to_string(spec.action_low.size()) +
+             " continuous action bounds");
+    if constexpr (is_dynamic_space<Space>)
+      spec.action_choices.assign(file_shape.choice_list().begin(), file_shape.choice_list().end());
     std::vector<std::vector<double>> prior;
     io::detail::get_value(r, prior, "initial probabilities");
     try {
@@ -114,7 +127,7 @@ class PolicyRunner {
     if (!(cfg.min_std >= 0) || !std::isfinite(cfg.min_std)) r.fail("holds an invalid min std");
     cfg.init_std = cfg.min_std + 1;  // unused at inference; keeps validate() content
     r.need(sizeof(S) * io::mlp_weight_count(static_cast<double>(spec.observation_dims), cfg.hidden,
-                                            static_cast<double>(PolicyNetwork<Space, S>::head_rows)),
+                                            2.0 * file_shape.continuous() + file_shape.logits()),
            "the policy network's parameters");
     PolicyRunner p(std::move(spec), cfg);
     r.matrix(p.net_.params().value, "policy parameters");
@@ -137,7 +150,17 @@ class PolicyRunner {
   /// `norm`: the observation normalizer it was trained with (copied, frozen), or nullptr.
   PolicyRunner(const PolicyNetwork<Space, S>& net, SpaceSpec spec, const ObservationNormalizer* norm = nullptr)
       : spec_(std::move(spec)), net_(net) {
+    if constexpr (is_dynamic_space<Space>) {  // a spec without choices takes the network's
+      if (spec_.action_choices.empty())
+        spec_.action_choices.assign(net_.shape().choice_list().begin(), net_.shape().choice_list().end());
+    }
     validate_spec<Space>(spec_);
+    if constexpr (is_dynamic_space<Space>) {
+      if (!(space_shape<Space>(spec_) == net_.shape()))
+        throw DimensionError("PolicyRunner: the spec's action space " + space_shape<Space>(spec_).signature() +
+                             " is not the network's, " + net_.shape().signature());
+    }
+    init_buffers();
     if (norm) {
       hympo::detail::check_dim("PolicyRunner", "normalizer (size)", norm->dims(), spec_.observation_dims);
       norm_ = *norm;
@@ -148,6 +171,8 @@ class PolicyRunner {
   }
 
   const SpaceSpec& spec() const { return spec_; }
+  /// The action space's sizes.
+  const ShapeOf<Space>& shape() const { return net_.shape(); }
   /// The frozen observation normalizer, when the policy was trained with one.
   const ObservationNormalizer* normalizer() const { return normalizing_ ? &norm_ : nullptr; }
   Index observation_dims() const { return spec_.observation_dims; }
@@ -170,8 +195,15 @@ class PolicyRunner {
   }
 
  private:
-  PolicyRunner(SpaceSpec spec, const PolicyConfig& cfg) : spec_(std::move(spec)), net_(spec_.observation_dims, cfg) {
+  PolicyRunner(SpaceSpec spec, const PolicyConfig& cfg)
+      : spec_(std::move(spec)), net_(space_shape<Space>(spec_), spec_.observation_dims, cfg) {
     net_.set_training(false);
+    init_buffers();
+  }
+  void init_buffers() {
+    dist_.set_shape(net_.shape());
+    batch_.set_shape(net_.shape());
+    if constexpr (is_dynamic_space<Space>) out_ = action_type(net_.shape());
   }
 
   void warm_up() {
@@ -189,8 +221,7 @@ class PolicyRunner {
   }
 
   const action_type& finish() {
-    if constexpr (Space::continuous_dims > 0) out_.continuous = batch_.continuous.col(0);
-    for (int j = 0; j < Space::discrete_dims; ++j) out_.discrete[static_cast<std::size_t>(j)] = batch_.discrete(j, 0);
+    batch_.get(0, out_);
     clip_to_bounds(spec_, out_, "PolicyRunner");
     return out_;
   }

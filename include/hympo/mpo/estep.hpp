@@ -125,9 +125,9 @@ EStepResult<S> estep_with_prior(const Q& q, const S* log_prior, Index states, in
 template <ActionSpace Space, class S>
 void expand_discrete(const HybridDistribution<Space, S>& old, const ActionBatch<Space, S>& samples, Index states, int N,
                      ActionBatch<Space, S>& out, RowVectorXT<S>& log_prior) {
-  constexpr int Dc = Space::continuous_dims, Dd = Space::discrete_dims;
-  Index J = 1;
-  for (int k : Space::choices) J *= k;
+  const auto& shape = old.shape();
+  const int Dc = shape.continuous(), Dd = shape.discrete();
+  const Index J = shape.joint_choices();
   const Index M = N * J;
   out.resize(states * M);
   log_prior.resize(states * M);
@@ -136,15 +136,15 @@ void expand_discrete(const HybridDistribution<Space, S>& old, const ActionBatch<
     for (int k = 0; k < N; ++k)
       for (Index j = 0; j < J; ++j) {
         const Index c = (s * N + k) * J + j;
-        if constexpr (Dc > 0) out.continuous.col(c) = samples.continuous.col(s * N + k);
+        if (Dc > 0) out.continuous.col(c) = samples.continuous.col(s * N + k);
         Index rest = j;
         S lp = -log_n;
         for (int d = Dd - 1; d >= 0; --d) {
-          const int K = Space::choices[static_cast<std::size_t>(d)];
+          const int K = shape.choices(static_cast<std::size_t>(d));
           const int choice = static_cast<int>(rest % K);
           rest /= K;
           out.discrete(d, c) = choice;
-          lp += old.log_probs(logits_offsets<Space>[static_cast<std::size_t>(d)] + choice, s);
+          lp += old.log_probs(shape.offset(static_cast<std::size_t>(d)) + choice, s);
         }
         log_prior(c) = lp;
       }

@@ -43,29 +43,23 @@ namespace hympo::mpo {
 template <ActionSpace Space, class S = Scalar>
 class Learner {
  public:
-  static constexpr int Dc = Space::continuous_dims;
-  static constexpr int Dd = Space::discrete_dims;
-  static constexpr Index n_mean_duals = Dc == 0 ? 0 : 1;
-  /// Joint discrete choices K_1 x ... x K_d (1 without discrete dims).
-  static constexpr Index joint_choices = [] {
-    Index j = 1;
-    for (int k : Space::choices) j *= k;
-    return j;
-  }();
-
-  /// `spec`: the observation size and action bounds (an EnvSpec is one).
+  /// `spec`: the observation size and action bounds (an EnvSpec is one); for DynamicSpace also
+  /// the choices of each categorical dimension (`SpaceSpec::action_choices`).
   Learner(const SpaceSpec& spec, const MpoConfig& mpo, const PolicyConfig& policy, const QConfig& critic,
           std::uint64_t seed)
       : cfg_(mpo),
         spec_(spec),
-        policy_(spec.observation_dims, policy),
-        target_policy_(spec.observation_dims, policy),
-        critic_(spec.observation_dims, critic),
-        target_critic_samples_(spec.observation_dims, critic),
-        target_critic_replay_(spec.observation_dims, critic),
+        shape_(checked_shape(spec)),
+        policy_(shape_, spec.observation_dims, policy),
+        target_policy_(shape_, spec.observation_dims, policy),
+        critic_(shape_, spec.observation_dims, critic),
+        target_critic_samples_(shape_, spec.observation_dims, critic),
+        target_critic_replay_(shape_, spec.observation_dims, critic),
         rng_(seed, 0x1ea7) {
     mpo.validate();
-    validate_spec<Space>(spec);
+    const Index Dc = shape_.continuous(), Dd = shape_.discrete();
+    for (auto* d : {&old_all_, &old_, &cur_}) d->set_shape(shape_);
+    for (auto* a : {&samples_, &samples_x_, &samples_clip_, &samples_now_, &replay_clip_}) a->set_shape(shape_);
     target_policy_.set_training(false);
     target_critic_samples_.set_training(false);
     target_critic_replay_.set_training(false);
@@ -79,7 +73,7 @@ class Learner {
     // k = Dc per-dim, else 1.
     k_ = Dc == 0 ? 0 : (mpo.per_dim_constraints ? Dc : 1);
     penalty_ = Dc > 0 && mpo.action_penalty;
-    exact_ = Dd > 0 && joint_choices <= mpo.exact_discrete_limit;
+    exact_ = Dd > 0 && shape_.joint_choices() <= mpo.exact_discrete_limit;
     duals_raw_.resize(1 + 2 * k_ + (Dd > 0 ? 1 : 0) + (penalty_ ? 1 : 0));
     if (penalty_) duals_raw_(duals_raw_.size() - 1) = static_cast<S>(dual_raw(mpo.init_temperature));
     duals_raw_(0) = static_cast<S>(dual_raw(mpo.init_temperature));
@@ -87,7 +81,7 @@ class Learner {
       duals_raw_(1 + i) = static_cast<S>(dual_raw(mpo.init_alpha_mean));
       duals_raw_(1 + k_ + i) = static_cast<S>(dual_raw(mpo.init_alpha_std));
     }
-    if constexpr (Dd > 0) duals_raw_(1 + 2 * k_) = static_cast<S>(dual_raw(mpo.init_alpha_discrete));
+    if (Dd > 0) duals_raw_(1 + 2 * k_) = static_cast<S>(dual_raw(mpo.init_alpha_discrete));
     dual_grad_ = VectorXT<S>::Zero(duals_raw_.size());
     dual_opt_ = nn::Adam<S>(duals_raw_.size(), mpo.dual_optimizer);
     low_ = spec.action_low.cast<S>();
@@ -114,7 +108,8 @@ class Learner {
   UpdateStats step(const SequenceBatch<Space, S>& batch) {
     const Index B = batch.batch, T = batch.length, BT = B * T, BT1 = B * (T + 1);
     const int N = cfg_.action_samples;
-    const int J = exact_ ? static_cast<int>(joint_choices) : 1, M = N * J;  // critic values per state
+    const int J = exact_ ? static_cast<int>(shape_.joint_choices()) : 1, M = N * J;  // critic values per state
+    const Index Dc = shape_.continuous(), Dd = shape_.discrete();
     if (threads_.pending()) {
       double per_column = 0;  // multiply-adds of the critic per sampled action
       const auto& h = critic_.config().hidden;
@@ -139,12 +134,12 @@ class Learner {
     // old_ = target policy at states 0..T-1 (the M-step's "old" and Retrace's pi').
     old_.min_std = old_all_.min_std;
     old_.resize(BT);
-    if constexpr (Dc > 0) {
+    if (Dc > 0) {
       old_.mean = old_all_.mean.leftCols(BT);
       old_.std_raw = old_all_.std_raw.leftCols(BT);
       old_.std = old_all_.std.leftCols(BT);
     }
-    if constexpr (Dd > 0) {
+    if (Dd > 0) {
       old_.logits = old_all_.logits.leftCols(BT);
       old_.log_probs = old_all_.log_probs.leftCols(BT);
     }
@@ -201,13 +196,12 @@ class Learner {
     dual_grad_(0) = e.dual_grad * dual_slope(duals_raw_(0));
     st.temperature = static_cast<double>(eta);
     st.kl_q_rel = static_cast<double>(e.kl_q) / cfg_.epsilon;
-    if constexpr (Dc > 0)
-      if (penalty_) penalty_estep(BT, M, mask, drawn, st);
+    if (penalty_) penalty_estep(BT, M, mask, drawn, st);
 
     // ---- M-step (decoupled), on the online policy at states 0..T-1.
     samples_now_.resize(BT * M);
-    if constexpr (Dc > 0) samples_now_.continuous = drawn.continuous.leftCols(BT * M);
-    if constexpr (Dd > 0) samples_now_.discrete = drawn.discrete.leftCols(BT * M);
+    if (Dc > 0) samples_now_.continuous = drawn.continuous.leftCols(BT * M);
+    if (Dd > 0) samples_now_.discrete = drawn.discrete.leftCols(BT * M);
     policy_.forward(obs_now, cur_);
     mstep_.compute(old_, cur_, samples_now_, M, weights_, duals_raw_, k_, cfg_, dual_grad_, st,
                    padded ? &batch.mask : nullptr);
@@ -272,14 +266,22 @@ class Learner {
   const MpoConfig& config() const { return cfg_; }
   const VectorXT<S>& duals_raw() const { return duals_raw_; }
   S temperature() const { return dual_value(duals_raw_(0)); }
+  /// The action space's sizes (for DynamicSpace, from the spec).
+  const ShapeOf<Space>& shape() const { return shape_; }
+  /// Joint discrete choices K_1 x ... x K_d (1 without discrete dims).
+  Index joint_choices() const { return shape_.joint_choices(); }
 
  private:
+  static ShapeOf<Space> checked_shape(const SpaceSpec& spec) {
+    validate_spec<Space>(spec);
+    return space_shape<Space>(spec);
+  }
   void clip_into(const ActionBatch<Space, S>& in, ActionBatch<Space, S>& out) const {
     out.resize(in.cols());
-    if constexpr (Dc > 0) {
+    if (shape_.continuous() > 0) {
       for (Index c = 0; c < in.cols(); ++c) out.continuous.col(c) = in.continuous.col(c).cwiseMax(low_).cwiseMin(high_);
     }
-    if constexpr (Dd > 0) out.discrete = in.discrete;
+    if (shape_.discrete() > 0) out.discrete = in.discrete;
   }
   // The action penalty's E-step: cost -||a - clip(a)|| per sample, weights added to the task's.
   void penalty_estep(Index BT, int N, const S* mask, const ActionBatch<Space, S>& drawn, UpdateStats& st) {
@@ -287,6 +289,7 @@ class Learner {
     penalty_q_.resize(n);
     double total = 0;
     Index counted = 0;
+    const Index Dc = shape_.continuous();
     for (Index c = 0; c < n; ++c) {
       S sq = 0;
       for (Index i = 0; i < Dc; ++i) {
@@ -320,6 +323,7 @@ class Learner {
 
   MpoConfig cfg_;
   SpaceSpec spec_;
+  [[no_unique_address]] ShapeOf<Space> shape_;
   PolicyNetwork<Space, S> policy_, target_policy_;
   QNetwork<Space, S> critic_, target_critic_samples_, target_critic_replay_;
   nn::Adam<S> policy_opt_, critic_opt_, dual_opt_;
@@ -327,7 +331,7 @@ class Learner {
   Index k_ = 0;
   bool penalty_ = false, exact_ = false;
   VectorXT<S> duals_raw_, dual_grad_;
-  Eigen::Matrix<S, Dc, 1> low_, high_;
+  Eigen::Matrix<S, Space::continuous_dims, 1> low_, high_;
   std::int64_t steps_ = 0;
   StepThreads threads_;
   GradientReducer<S>* reducer_ = nullptr;

@@ -27,8 +27,6 @@ namespace hympo::mpo {
 template <ActionSpace Space, class S = Scalar>
 class MStep {
  public:
-  static constexpr int Dc = Space::continuous_dims;
-  static constexpr int Dd = Space::discrete_dims;
 
   /// `old`/`cur`: target and online policy at the BT states; `samples`: BT*N actions drawn
   /// from `old` (state-major); `weights`: the E-step's. Writes the policy-output gradient
@@ -48,11 +46,15 @@ class MStep {
         for (Index c = 0; c < BT; ++c)
           if ((*mask)(c) == S(0)) m.col(c).setZero();
     };
+    const Index Dc = cur.shape().continuous(), Dd = cur.shape().discrete();
+    if constexpr (is_dynamic_space<Space>) {
+      if (!(grad_.shape == cur.shape())) grad_.shape = cur.shape();
+    }
     grad_.resize(BT);
     grad_.set_zero();
     const S inv_bt = S(1) / static_cast<S>(real);
     weighted_log_likelihood(old, cur, samples, n, weights, -inv_bt, grad_);
-    if constexpr (Dc > 0) {
+    if (Dc > 0) {
       kl_mean(old, cur, kl_m_);
       kl_std(old, cur, kl_s_);
       drop_padding(kl_m_);
@@ -101,7 +103,7 @@ class MStep {
           }
       }
     }
-    if constexpr (Dd > 0) {
+    if (Dd > 0) {
       kl_categorical(old, cur, kl_d_);
       drop_padding(kl_d_);
       // mean over states and discrete dimensions: (1/Dd) sum_j, batch mean
@@ -114,7 +116,7 @@ class MStep {
       st.kl_discrete_rel = static_cast<double>(kld) / cfg.epsilon_discrete;
       st.alpha_discrete = static_cast<double>(a_d);
     }
-    if constexpr (Dc > 0) chain_std_raw(cur, grad_);
+    if (Dc > 0) chain_std_raw(cur, grad_);
     drop_padding(grad_.mean);
     drop_padding(grad_.std);
     drop_padding(grad_.std_raw);

@@ -17,15 +17,17 @@ namespace hympo::mpo {
 template <ActionSpace Space, class S = Scalar>
 void fill_synthetic_batch(const SpaceSpec& spec, Index batch, Index length, std::uint64_t seed,
                           SequenceBatch<Space, S>& out) {
+  const auto shape = space_shape<Space>(spec);
+  if constexpr (is_dynamic_space<Space>) out.actions.set_shape(shape);
   out.resize(spec.observation_dims, batch, length);
   Rng rng(seed);
   for (Index i = 0; i < out.observations.size(); ++i) out.observations.data()[i] = static_cast<S>(rng.normal());
   for (Index c = 0; c < out.actions.cols(); ++c) {
-    for (int d = 0; d < Space::continuous_dims; ++d)
+    for (int d = 0; d < shape.continuous(); ++d)
       out.actions.continuous(d, c) = static_cast<S>(rng.uniform(spec.action_low(d), spec.action_high(d)));
-    for (int d = 0; d < Space::discrete_dims; ++d)
+    for (int d = 0; d < shape.discrete(); ++d)
       out.actions.discrete(d, c) =
-          static_cast<int>(rng.uniform_int(static_cast<std::uint64_t>(Space::choices[static_cast<std::size_t>(d)])));
+          static_cast<int>(rng.uniform_int(static_cast<std::uint64_t>(shape.choices(static_cast<std::size_t>(d)))));
     out.rewards(c) = static_cast<S>(rng.uniform());
     out.discounts(c) = S(1);
     out.behaviour_log_probs(c) = S(-1);

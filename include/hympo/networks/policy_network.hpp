@@ -19,6 +19,7 @@
 #include "hympo/nn/mlp.hpp"
 #include "hympo/nn/parameters.hpp"
 #include "hympo/spaces/hybrid.hpp"
+#include "hympo/spaces/shape.hpp"
 
 namespace hympo {
 
@@ -89,40 +90,52 @@ template <ActionSpace Space, class S = Scalar>
 class PolicyNetwork {
  public:
   using space = Space;
-  static constexpr int Dc = Space::continuous_dims;
+  static constexpr int Dc = Space::continuous_dims;  ///< Dynamic (-1) for DynamicSpace: use shape()
   static constexpr int Dd = Space::discrete_dims;
   static constexpr int L = Space::logits_dims;
-  static constexpr Index head_rows = 2 * Dc + L;
 
   PolicyNetwork() = default;
-  PolicyNetwork(Index observation_dims, const PolicyConfig& cfg) : cfg_(cfg) {
-    validate(cfg);
+  PolicyNetwork(Index observation_dims, const PolicyConfig& cfg) : PolicyNetwork(ShapeOf<Space>{}, observation_dims, cfg) {
+    static_assert(!is_dynamic_space<Space>, "PolicyNetwork<DynamicSpace>: give the shape (PolicyNetwork(shape, obs, cfg))");
+  }
+  /// DynamicSpace's constructor (a compile-time space checks that the shape is its own).
+  PolicyNetwork(const ShapeOf<Space>& shape, Index observation_dims, const PolicyConfig& cfg)
+      : cfg_(cfg), shape_(shape) {
+    if (shape_.empty()) throw ConfigError("PolicyNetwork: the action space's shape has no dimension");
+    validate(cfg, shape_);
     torso_ = nn::Mlp<S>(layout_, nn::MlpConfig{observation_dims, cfg.hidden, cfg.layer_norm_first, false});
-    head_ = nn::Linear<S>(layout_, torso_.output(), head_rows);
+    head_ = nn::Linear<S>(layout_, torso_.output(), head_rows());
     params_ = nn::Parameters<S>(layout_);
   }
 
+  /// Rows of the head: means, std pre-activations, logits.
+  Index head_rows() const { return 2 * shape_.continuous() + shape_.logits(); }
+  const ShapeOf<Space>& shape() const { return shape_; }
+
   /// cfg.validate(prefix), then initial_probs against this space.
-  static void validate(const PolicyConfig& cfg, const std::string& prefix = "PolicyConfig") {
+  static void validate(const PolicyConfig& cfg, const ShapeOf<Space>& shape = {},
+                       const std::string& prefix = "PolicyConfig") {
     cfg.validate(prefix);
-    check_initial_probs(cfg.initial_probs, prefix + ".initial_probs");
+    check_initial_probs(cfg.initial_probs, prefix + ".initial_probs", shape);
   }
 
   /// Throws ConfigError naming `where` unless `probs` is empty or has one row per discrete
   /// dimension, each empty (uniform) or its dimension's probabilities, in (0, 1), summing to 1.
-  static void check_initial_probs(const std::vector<std::vector<double>>& probs, const std::string& where) {
+  static void check_initial_probs(const std::vector<std::vector<double>>& probs, const std::string& where,
+                                  const ShapeOf<Space>& shape = {}) {
     if (probs.empty()) return;
+    const std::size_t dims = static_cast<std::size_t>(shape.discrete());
     const std::string_view allowed = detail::find_rule(PolicyConfig::rules, "initial_probs")->allowed;
-    if (probs.size() != static_cast<std::size_t>(Dd))
+    if (probs.size() != dims)
       throw ConfigError(where + " has " + std::to_string(probs.size()) + " rows; the action space has " +
-                        std::to_string(Dd) + " discrete dimensions; allowed: " + std::string(allowed));
+                        std::to_string(dims) + " discrete dimensions; allowed: " + std::string(allowed));
     for (std::size_t j = 0; j < probs.size(); ++j) {
       const auto& row = probs[j];
       const std::string at = where + "[" + std::to_string(j) + "]";
       if (row.empty()) continue;  // uniform
-      if (row.size() != static_cast<std::size_t>(Space::choices[j]))
+      if (row.size() != static_cast<std::size_t>(shape.choices(j)))
         throw ConfigError(at + " has " + std::to_string(row.size()) + " entries; dimension " + std::to_string(j) +
-                          " has " + std::to_string(Space::choices[j]) + " choices");
+                          " has " + std::to_string(shape.choices(j)) + " choices");
       double sum = 0;
       for (double v : row) {
         if (!(v > 0 && v < 1))
@@ -140,10 +153,11 @@ class PolicyNetwork {
     head_.init(params_, rng, cfg_.head_init_scale);
     auto b = head_.bias(params_.value);
     const S raw = static_cast<S>(gaussian::softplus_inverse(cfg_.init_std - cfg_.min_std));
-    for (Index i = 0; i < Dc; ++i) b(Dc + i) = raw;
-    for (std::size_t j = 0; j < static_cast<std::size_t>(Dd); ++j)
-      for (int q = 0; q < Space::choices[j]; ++q)
-        b(2 * Dc + logits_offsets<Space>[j] + q) =
+    const Index dc = shape_.continuous();
+    for (Index i = 0; i < dc; ++i) b(dc + i) = raw;
+    for (std::size_t j = 0; j < static_cast<std::size_t>(shape_.discrete()); ++j)
+      for (int q = 0; q < shape_.choices(j); ++q)
+        b(2 * dc + shape_.offset(j) + q) =
             cfg_.initial_probs.empty() || cfg_.initial_probs[j].empty()
                 ? S(0)
                 : static_cast<S>(std::log(cfg_.initial_probs[j][static_cast<std::size_t>(q)]));
@@ -153,16 +167,20 @@ class PolicyNetwork {
   template <class Obs>
   void forward(const Obs& obs, HybridDistribution<Space, S>& out) {
     const MatrixXT<S>& h = torso_.forward(params_, obs);
-    head_out_.resize(head_rows, obs.cols());
+    head_out_.resize(head_rows(), obs.cols());
     head_.forward_into(params_, h, head_out_, torso_.pool(), torso_.workspaces());
     torso_.share_workspace_sizes();
+    if constexpr (is_dynamic_space<Space>) {
+      if (!(out.shape() == shape_)) out.set_shape(shape_);
+    }
     out.min_std = static_cast<S>(cfg_.min_std);
     out.resize(obs.cols());
-    if constexpr (Dc > 0) {
-      out.mean = head_out_.topRows(Dc);
-      out.std_raw = head_out_.middleRows(Dc, Dc);
+    const Index dc = shape_.continuous(), l = shape_.logits();
+    if (dc > 0) {
+      out.mean = head_out_.topRows(dc);
+      out.std_raw = head_out_.middleRows(dc, dc);
     }
-    if constexpr (L > 0) out.logits = head_out_.bottomRows(L);
+    if (l > 0) out.logits = head_out_.bottomRows(l);
     out.update();
   }
 
@@ -170,12 +188,13 @@ class PolicyNetwork {
   /// read: chain it into grad.std_raw with chain_std_raw first). Adds to params().grad.
   template <class Obs>
   void backward(const Obs& obs, const DistributionGrad<Space, S>& grad) {
-    head_grad_.resize(head_rows, obs.cols());
-    if constexpr (Dc > 0) {
-      head_grad_.topRows(Dc) = grad.mean;
-      head_grad_.middleRows(Dc, Dc) = grad.std_raw;
+    head_grad_.resize(head_rows(), obs.cols());
+    const Index dc = shape_.continuous(), l = shape_.logits();
+    if (dc > 0) {
+      head_grad_.topRows(dc) = grad.mean;
+      head_grad_.middleRows(dc, dc) = grad.std_raw;
     }
-    if constexpr (L > 0) head_grad_.bottomRows(L) = grad.logits;
+    if (l > 0) head_grad_.bottomRows(l) = grad.logits;
     head_.backward(params_, torso_.output_value(), head_grad_, &torso_.output_grad(), torso_.pool(),
                    torso_.workspaces());
     torso_.backward(params_, obs, nullptr);
@@ -197,6 +216,7 @@ class PolicyNetwork {
 
  private:
   PolicyConfig cfg_;
+  [[no_unique_address]] ShapeOf<Space> shape_{};
   nn::ParamLayout layout_;
   nn::Mlp<S> torso_;
   nn::Linear<S> head_;

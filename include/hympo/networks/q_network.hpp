@@ -22,6 +22,7 @@
 #include "hympo/nn/parameters.hpp"
 #include "hympo/spaces/action.hpp"
 #include "hympo/spaces/hybrid.hpp"
+#include "hympo/spaces/shape.hpp"
 
 namespace hympo {
 
@@ -53,7 +54,7 @@ template <ActionSpace Space, class S = Scalar>
 class QNetwork {
  public:
   using space = Space;
-  static constexpr int Dc = Space::continuous_dims;
+  static constexpr int Dc = Space::continuous_dims;  ///< Dynamic (-1) for DynamicSpace: use shape()
   static constexpr int Dd = Space::discrete_dims;
   static constexpr int L = Space::onehot_dims;
   /// Up to this many continuous dims, W_c a_c is summed column by column inside the fused
@@ -61,15 +62,22 @@ class QNetwork {
   static constexpr int fused_continuous_dims = 4;
 
   QNetwork() = default;
-  QNetwork(Index observation_dims, const QConfig& cfg) : cfg_(cfg), obs_dims_(observation_dims) {
+  QNetwork(Index observation_dims, const QConfig& cfg) : QNetwork(ShapeOf<Space>{}, observation_dims, cfg) {
+    static_assert(!is_dynamic_space<Space>, "QNetwork<DynamicSpace>: give the shape (QNetwork(shape, obs, cfg))");
+  }
+  /// DynamicSpace's constructor (a compile-time space checks that the shape is its own).
+  QNetwork(const ShapeOf<Space>& shape, Index observation_dims, const QConfig& cfg)
+      : cfg_(cfg), shape_(shape), obs_dims_(observation_dims) {
+    if (shape_.empty()) throw ConfigError("QNetwork: the action space's shape has no dimension");
+    const Index dc = shape_.continuous(), l = shape_.logits();
     if (observation_dims <= 0)
       detail::throw_invalid("QNetwork", "observation_dims", static_cast<double>(observation_dims), ">= 1");
     cfg.validate();
     const Index h0 = cfg.hidden[0];
     wo_ = nn::Linear<S>(layout_, observation_dims, h0);  // owns the first layer's bias
-    wc_off_ = layout_.reserve(h0 * Dc);
-    wd_off_ = layout_.reserve(h0 * L);
-    torso_ = nn::Mlp<S>(layout_, nn::MlpConfig{observation_dims + Dc + L, cfg.hidden, cfg.layer_norm_first, true});
+    wc_off_ = layout_.reserve(h0 * dc);
+    wd_off_ = layout_.reserve(h0 * l);
+    torso_ = nn::Mlp<S>(layout_, nn::MlpConfig{observation_dims + dc + l, cfg.hidden, cfg.layer_norm_first, true});
     out_ = nn::Linear<S>(layout_, torso_.output(), 1);
     params_ = nn::Parameters<S>(layout_);
   }
@@ -77,15 +85,16 @@ class QNetwork {
   /// Fan-in uniform init over the whole first-layer input (observation + action encoding).
   void init(Rng& rng) {
     const Index h0 = cfg_.hidden[0];
-    const double bound = 1.0 / std::sqrt(static_cast<double>(obs_dims_ + Dc + L));
+    const Index dc = shape_.continuous(), l = shape_.logits();
+    const double bound = 1.0 / std::sqrt(static_cast<double>(obs_dims_ + dc + l));
     auto fill = [&](auto m) {
       for (Index j = 0; j < m.cols(); ++j)
         for (Index i = 0; i < m.rows(); ++i) m(i, j) = static_cast<S>(rng.uniform(-bound, bound));
     };
     fill(wo_.weight(params_.value));
     wo_.bias(params_.value).setZero();
-    fill(Eigen::Map<MatrixXT<S>>(params_.value.data() + wc_off_, h0, Dc));
-    fill(Eigen::Map<MatrixXT<S>>(params_.value.data() + wd_off_, h0, L));
+    fill(Eigen::Map<MatrixXT<S>>(params_.value.data() + wc_off_, h0, dc));
+    fill(Eigen::Map<MatrixXT<S>>(params_.value.data() + wd_off_, h0, l));
     torso_.init(params_, rng);
     out_.init(params_, rng);
   }
@@ -98,20 +107,24 @@ class QNetwork {
     hympo::detail::check_dim("QNetwork::forward", "actions (columns)", actions.cols(), obs.cols() * n);
     const Index h0 = cfg_.hidden[0];
     const Index m = actions.cols();
+    const Index dc = shape_.continuous(), l = shape_.logits();
     obs_proj_.resize(h0, obs.cols());
     // W_o obs + b once per state, not once per sampled action (column blocks in parallel).
     wo_.forward_into(params_, obs, obs_proj_, torso_.pool(), torso_.workspaces());
-    const Eigen::Map<const MatrixXT<S>> wd(params_.value.data() + wd_off_, h0, L);
-    const Eigen::Map<const MatrixXT<S>> wc(params_.value.data() + wc_off_, h0, Dc);
+    const Eigen::Map<const MatrixXT<S>> wd(params_.value.data() + wd_off_, h0, l);
+    const Eigen::Map<const MatrixXT<S>> wc(params_.value.data() + wc_off_, h0, dc);
     // Layer 0 built column by column (observation product + bias + one-hot columns + W_c a_c)
     // in one expression, so each column is written once; fused with its LayerNorm and tanh.
-    // With more than a few continuous dims, W_c a_c is a GEMM per chunk instead (a sum of Dc
-    // scaled columns per column costs Dc passes: 61 dims made the step 30x slower).
+    // With more than a few continuous dims, W_c a_c is a GEMM per chunk instead (a sum of dc
+    // scaled columns per column costs dc passes: 61 dims made the step 30x slower).
     q_.resize(1, m);
     auto output = [&](Index c0, Index nc, const auto& h, nn::GemmWorkspace<S>& ws) {
       out_.forward_into(params_, h, q_.middleCols(c0, nc), ws);  // output layer on each chunk while in cache
     };
-    if constexpr (Dc <= fused_continuous_dims) {
+    if constexpr (is_dynamic_space<Space>) {
+      forward_dynamic(actions, n, wd, wc, output);
+    } else if constexpr (Space::continuous_dims <= fused_continuous_dims) {
+      constexpr int SDc = Space::continuous_dims, SDd = Space::discrete_dims;
       torso_.forward_fused_first(
           params_, m,
           [&](Index c, auto& z) {
@@ -119,11 +132,12 @@ class QNetwork {
               z = ((obs_proj_.col(c / n) + ... + wd.col(logits_offsets<Space>[J] + actions.discrete(Index(J), c))) +
                    ... + (actions.continuous(Index(I), c) * wc.col(Index(I))));
             }
-            (std::make_index_sequence<static_cast<std::size_t>(Dd)>{},
-             std::make_index_sequence<static_cast<std::size_t>(Dc)>{});
+            (std::make_index_sequence<static_cast<std::size_t>(SDd)>{},
+             std::make_index_sequence<static_cast<std::size_t>(SDc)>{});
           },
           output);
     } else {
+      constexpr int SDd = Space::discrete_dims;
       auto gemm_continuous = [&](Index c0, Index nc, auto&& z, nn::GemmWorkspace<S>& ws) {  // z = W_c a_c
         z.setZero();
         nn::gemm(z, wc, false, actions.continuous.middleCols(c0, nc), false, S(1), ws);
@@ -134,7 +148,7 @@ class QNetwork {
             [&]<std::size_t... J>(std::index_sequence<J...>) {
               z += (obs_proj_.col(c / n) + ... + wd.col(logits_offsets<Space>[J] + actions.discrete(Index(J), c)));
             }
-            (std::make_index_sequence<static_cast<std::size_t>(Dd)>{});
+            (std::make_index_sequence<static_cast<std::size_t>(SDd)>{});
           },
           output, gemm_continuous);
     }
@@ -151,8 +165,9 @@ class QNetwork {
     const MatrixXT<S>& dz = torso_.backward_to_first(params_);
     auto db = wo_.bias(params_.grad);
     auto dwo = wo_.weight(params_.grad);
-    Eigen::Map<MatrixXT<S>> dwd(params_.grad.data() + wd_off_, h0, L);
-    Eigen::Map<MatrixXT<S>> dwc(params_.grad.data() + wc_off_, h0, Dc);
+    const Index dc = shape_.continuous(), dd = shape_.discrete(), l = shape_.logits();
+    Eigen::Map<MatrixXT<S>> dwd(params_.grad.data() + wd_off_, h0, l);
+    Eigen::Map<MatrixXT<S>> dwc(params_.grad.data() + wc_off_, h0, dc);
     d_obs_proj_.resize(h0, obs.cols());
     // Everything below is per row of layer 0: row blocks in parallel.
     const nn::Blocks rows = nn::row_blocks(h0);
@@ -163,15 +178,14 @@ class QNetwork {
       for (Index c = 0; c < m; ++c) {
         const auto d = dz.col(c).segment(r0, nr);
         dop.col(c / n) += d;
-        if constexpr (Dd > 0)
-          for (std::size_t j = 0; j < static_cast<std::size_t>(Dd); ++j)
-            dwd.col(logits_offsets<Space>[j] + actions.discrete(static_cast<Index>(j), c)).segment(r0, nr) += d;
+        for (std::size_t j = 0; j < static_cast<std::size_t>(dd); ++j)
+          dwd.col(shape_.offset(j) + actions.discrete(static_cast<Index>(j), c)).segment(r0, nr) += d;
       }
       auto dbr = db.segment(r0, nr);
       for (Index s = 0; s < obs.cols(); ++s) dbr += dop.col(s);
       auto dwor = dwo.middleRows(r0, nr);
       nn::gemm(dwor, dop, false, obs, true, S(1), torso_.workspace(w));
-      if constexpr (Dc > 0) {
+      if (dc > 0) {
         auto dwcr = dwc.middleRows(r0, nr);
         nn::gemm(dwcr, dz.middleRows(r0, nr), false, actions.continuous, true, S(1), torso_.workspace(w));
       }
@@ -192,9 +206,42 @@ class QNetwork {
   const nn::Parameters<S>& params() const { return params_; }
   const QConfig& config() const { return cfg_; }
   Index observation_dims() const { return obs_dims_; }
+  const ShapeOf<Space>& shape() const { return shape_; }
 
  private:
+  // DynamicSpace's layer 0, in the same order of additions as the compile-time path above (so the
+  // same bits): obs + each one-hot column + each a_i w_i, or, beyond fused_continuous_dims, the
+  // sum of the first two written first and W_c a_c added by the GEMM (a + b = b + a exactly).
+  template <class Wd, class Wc, class Output>
+  void forward_dynamic(const ActionBatch<Space, S>& actions, int n, const Wd& wd, const Wc& wc, Output& output) {
+    const Index m = actions.cols(), dc = shape_.continuous(), dd = shape_.discrete();
+    auto gather = [&](Index c, auto& z) {
+      z = obs_proj_.col(c / n);
+      for (Index j = 0; j < dd; ++j) z += wd.col(shape_.offset(static_cast<std::size_t>(j)) + actions.discrete(j, c));
+    };
+    if (dc <= fused_continuous_dims) {
+      torso_.forward_fused_first(
+          params_, m,
+          [&](Index c, auto& z) {
+            gather(c, z);
+            for (Index i = 0; i < dc; ++i) z += actions.continuous(i, c) * wc.col(i);
+          },
+          output);
+    } else {
+      auto gather_then_gemm = [&](Index c0, Index nc, auto&& z, nn::GemmWorkspace<S>& ws) {
+        for (Index k = 0; k < nc; ++k) {
+          auto zc = z.col(k);
+          gather(c0 + k, zc);
+        }
+        nn::gemm(z, wc, false, actions.continuous.middleCols(c0, nc), false, S(1), ws);
+      };
+      torso_.forward_fused_first(
+          params_, m, [](Index, auto&) {}, output, gather_then_gemm);
+    }
+  }
+
   QConfig cfg_;
+  [[no_unique_address]] ShapeOf<Space> shape_{};
   Index obs_dims_ = 0;
   nn::ParamLayout layout_;
   nn::Linear<S> wo_;

@@ -32,6 +32,7 @@
 #include "hympo/spaces/action.hpp"
 #include "hympo/spaces/concepts.hpp"
 #include "hympo/spaces/hybrid.hpp"
+#include "hympo/spaces/shape.hpp"
 
 namespace hympo {
 
@@ -70,13 +71,19 @@ struct SequenceBatch {
 template <ActionSpace Space, class S = Scalar>
 class SequenceReplay {
  public:
-  static constexpr int Dc = Space::continuous_dims;
+  static constexpr int Dc = Space::continuous_dims;  ///< Dynamic (-1) for DynamicSpace: use shape()
   static constexpr int Dd = Space::discrete_dims;
 
   SequenceReplay() = default;
   /// capacity: observation slots (>= sequence_length + 1); all storage is allocated here.
   SequenceReplay(Index observation_dims, Index capacity, Index sequence_length)
-      : obs_dims_(observation_dims), cap_(capacity), len_(sequence_length) {
+      : SequenceReplay(ShapeOf<Space>{}, observation_dims, capacity, sequence_length) {
+    static_assert(!is_dynamic_space<Space>, "SequenceReplay<DynamicSpace>: give the shape first");
+  }
+  /// DynamicSpace's constructor (a compile-time space checks that the shape is its own).
+  SequenceReplay(const ShapeOf<Space>& shape, Index observation_dims, Index capacity, Index sequence_length)
+      : shape_(shape), obs_dims_(observation_dims), cap_(capacity), len_(sequence_length) {
+    if (shape_.empty()) throw ConfigError("SequenceReplay: the action space's shape has no dimension");
     if (observation_dims <= 0)
       detail::throw_invalid("SequenceReplay", "observation_dims", static_cast<double>(observation_dims), ">= 1");
     ReplayConfig c;
@@ -84,8 +91,8 @@ class SequenceReplay {
     c.sequence_length = sequence_length;
     c.validate("SequenceReplay");
     obs_.resize(obs_dims_, cap_);
-    cont_.resize(Dc, cap_);
-    disc_.resize(Dd, cap_);
+    cont_.resize(shape_.continuous(), cap_);
+    disc_.resize(shape_.discrete(), cap_);
     reward_.resize(cap_);
     discount_.resize(cap_);
     logp_.resize(cap_);
@@ -106,8 +113,13 @@ class SequenceReplay {
            const Obs& next_observation) {
     if (!open_) throw Error("SequenceReplay::add: call begin_episode() first");
     const Index slot = static_cast<Index>((head_ - 1) % cap_);
-    if constexpr (Dc > 0) cont_.col(slot) = action.continuous;
-    for (int j = 0; j < Dd; ++j) disc_(j, slot) = action.discrete[static_cast<std::size_t>(j)];
+    if constexpr (is_dynamic_space<Space>) {
+      detail::check_dim("SequenceReplay::add", "action (continuous)", action.continuous.size(), shape_.continuous());
+      detail::check_dim("SequenceReplay::add", "action (discrete)", static_cast<long>(action.discrete.size()),
+                        shape_.discrete());
+    }
+    if (shape_.continuous() > 0) cont_.col(slot) = action.continuous;
+    for (int j = 0; j < shape_.discrete(); ++j) disc_(j, slot) = action.discrete[static_cast<std::size_t>(j)];
     reward_(slot) = static_cast<S>(reward);
     discount_(slot) = static_cast<S>(discount);
     logp_(slot) = static_cast<S>(behaviour_log_prob);
@@ -133,9 +145,11 @@ class SequenceReplay {
   Index capacity() const { return cap_; }
   Index sequence_length() const { return len_; }
   Index observation_dims() const { return obs_dims_; }
+  const ShapeOf<Space>& shape() const { return shape_; }
   /// Bytes of storage per observation slot (= per stored transition).
-  static constexpr std::size_t bytes_per_slot(Index observation_dims) {
-    return sizeof(S) * static_cast<std::size_t>(observation_dims + Dc + 3) + sizeof(int) * Dd + sizeof(std::int64_t);
+  static std::size_t bytes_per_slot(Index observation_dims, const ShapeOf<Space>& shape = {}) {
+    return sizeof(S) * static_cast<std::size_t>(observation_dims + shape.continuous() + 3) +
+           sizeof(int) * static_cast<std::size_t>(shape.discrete()) + sizeof(std::int64_t);
   }
 
   /// Is the sequence starting at absolute slot g sampleable? Slot g must hold a transition,
@@ -187,8 +201,8 @@ class SequenceReplay {
       r.fail("inconsistent replay counters");
     const Index used = static_cast<Index>(head < cap_ ? head : cap_);
     MatrixXT<S> o(obs_dims_, used);
-    Eigen::Matrix<S, Dc, Eigen::Dynamic> c(Dc, used);
-    Eigen::Matrix<int, Dd, Eigen::Dynamic> d(Dd, used);
+    Eigen::Matrix<S, Dc, Eigen::Dynamic> c(shape_.continuous(), used);
+    Eigen::Matrix<int, Dd, Eigen::Dynamic> d(shape_.discrete(), used);
     RowVectorXT<S> rw(used), dc(used), lp(used);
     r.matrix(o, "replay observations");
     r.matrix(c, "replay continuous actions");
@@ -207,12 +221,12 @@ class SequenceReplay {
     for (std::int64_t g = first; g + 1 < head; ++g) {
       const Index k = static_cast<Index>(g % cap_);
       if (e[static_cast<std::size_t>(k)] != e[static_cast<std::size_t>((g + 1) % cap_)]) continue;
-      if constexpr (Dc > 0)
+      if (shape_.continuous() > 0)
         if (!c.col(k).allFinite()) r.fail("the replay holds a non-finite continuous action");
-      for (int j = 0; j < Dd; ++j)
-        if (d(j, k) < 0 || d(j, k) >= Space::choices[static_cast<std::size_t>(j)])
+      for (int j = 0; j < shape_.discrete(); ++j)
+        if (d(j, k) < 0 || d(j, k) >= shape_.choices(static_cast<std::size_t>(j)))
           r.fail("the replay holds discrete action " + std::to_string(d(j, k)) + " in dimension " + std::to_string(j) +
-                 ", which has " + std::to_string(Space::choices[static_cast<std::size_t>(j)]) + " choices");
+                 ", which has " + std::to_string(shape_.choices(static_cast<std::size_t>(j))) + " choices");
       if (!std::isfinite(rw(k)) || !std::isfinite(lp(k))) r.fail("the replay holds a non-finite reward or log-prob");
       if (!(dc(k) >= S(0) && dc(k) <= S(1))) r.fail("the replay holds a discount outside [0, 1]");
     }
@@ -254,7 +268,12 @@ class SequenceReplay {
   /// starts, padded past their episode's end (see the file comment).
   void sample(Rng& rng, Index batch, SequenceBatch<Space, S>& out) const {
     if (valid_ <= 0) throw Error("SequenceReplay::sample: no complete sequence stored yet");
+    if constexpr (is_dynamic_space<Space>) {
+      if (out.actions.continuous_rows() != shape_.continuous() || out.actions.discrete_rows() != shape_.discrete())
+        out.actions.set_shape(shape_);
+    }
     out.resize(obs_dims_, batch, len_);
+    const bool has_c = shape_.continuous() > 0, has_d = shape_.discrete() > 0;
     const std::int64_t lo = head_ - static_cast<std::int64_t>(size());
     const std::uint64_t span = static_cast<std::uint64_t>(head_ - 1 - lo);
     for (Index b = 0; b < batch; ++b) {
@@ -271,15 +290,15 @@ class SequenceReplay {
         if (t == len_) break;
         const Index c = t * batch + b;
         if (t < real) {
-          if constexpr (Dc > 0) out.actions.continuous.col(c) = cont_.col(s);
-          if constexpr (Dd > 0) out.actions.discrete.col(c) = disc_.col(s);
+          if (has_c) out.actions.continuous.col(c) = cont_.col(s);
+          if (has_d) out.actions.discrete.col(c) = disc_.col(s);
           out.rewards(c) = reward_(s);
           out.discounts(c) = discount_(s);
           out.behaviour_log_probs(c) = logp_(s);
         } else {  // padding: the last real action, nothing else
           const Index last = idx(g + real - 1);
-          if constexpr (Dc > 0) out.actions.continuous.col(c) = cont_.col(last);
-          if constexpr (Dd > 0) out.actions.discrete.col(c) = disc_.col(last);
+          if (has_c) out.actions.continuous.col(c) = cont_.col(last);
+          if (has_d) out.actions.discrete.col(c) = disc_.col(last);
           out.rewards(c) = S(0);
           out.discounts(c) = S(0);
           out.behaviour_log_probs(c) = S(0);
@@ -311,6 +330,7 @@ class SequenceReplay {
       ++valid_;
   }
 
+  [[no_unique_address]] ShapeOf<Space> shape_{};
   Index obs_dims_ = 0, cap_ = 0, len_ = 0;
   MatrixXT<S> obs_;
   Eigen::Matrix<S, Dc, Eigen::Dynamic> cont_;

@@ -52,7 +52,7 @@ template <class... Parts>
 struct HybridSpace {
   static_assert(sizeof...(Parts) > 0,
                 "hympo::HybridSpace<>: give at least one part, e.g. HybridSpace<Continuous<2>, Categorical<3>>");
-  static_assert((ActionSpace<Parts> && ...),
+  static_assert((StaticActionSpace<Parts> && ...),
                 "hympo::HybridSpace<Parts...>: every part must be Continuous<N>, Categorical<K> or a HybridSpace");
 
   static constexpr int continuous_dims = (0 + ... + Parts::continuous_dims);
@@ -65,15 +65,15 @@ struct HybridSpace {
 };
 
 /// Offset of each discrete dimension's block in the logits (and one-hot) vector.
-template <ActionSpace Space>
+template <StaticActionSpace Space>
 inline constexpr auto logits_offsets = detail::prefix_offsets(Space::choices);
 
 /// The largest number of choices of any discrete dimension (0 for a purely continuous space).
-template <ActionSpace Space>
+template <StaticActionSpace Space>
 inline constexpr int max_choices = detail::max_of(Space::choices);
 
 /// A short text that identifies a space's shape, e.g. "c4;d2,3" (checkpoint headers).
-template <ActionSpace Space>
+template <StaticActionSpace Space>
 std::string space_signature() {
   std::string s = "c";  // appended piecewise: GCC 12's -Wrestrict misfires on "a" + std::string (bug 105329)
   s += std::to_string(Space::continuous_dims);

@@ -13,12 +13,15 @@
 #include <cmath>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "hympo/core/error.hpp"
 #include "hympo/core/serialize.hpp"
 #include "hympo/core/types.hpp"
 #include "hympo/spaces/action.hpp"
 #include "hympo/spaces/concepts.hpp"
+#include "hympo/spaces/hybrid.hpp"
+#include "hympo/spaces/shape.hpp"
 
 namespace hympo {
 
@@ -27,7 +30,38 @@ struct SpaceSpec {
   VectorX action_low;   ///< one entry per continuous action dimension
   VectorX action_high;  ///< one entry per continuous action dimension
   std::string name = "environment";
+  /// The choices of each categorical dimension, for a run-time-sized space (DynamicSpace, whose
+  /// continuous dimensions are the bounds' size). A compile-time space needs none; when given,
+  /// they must be its own.
+  std::vector<int> action_choices{};
 };
+
+/// The action space's shape that `spec` describes: for DynamicSpace, the bounds' size and
+/// `action_choices`; for a compile-time space its own, after checking that `action_choices` is
+/// empty or the same. Throws ConfigError naming the spec's field.
+template <ActionSpace Space>
+ShapeOf<Space> space_shape(const SpaceSpec& spec) {
+  if constexpr (is_dynamic_space<Space>) {
+    if (spec.action_low.size() != spec.action_high.size())
+      throw ConfigError(spec.name + ": EnvSpec.action_low/action_high have " + std::to_string(spec.action_low.size()) +
+                        "/" + std::to_string(spec.action_high.size()) + " entries; allowed: the same number");
+    try {
+      return SpaceShape(static_cast<int>(spec.action_low.size()), spec.action_choices);
+    } catch (const ConfigError& e) {
+      throw ConfigError(spec.name + ": EnvSpec.action_choices and action_low/action_high: " + e.what());
+    }
+  } else {
+    if (!spec.action_choices.empty() &&
+        !std::equal(spec.action_choices.begin(), spec.action_choices.end(), Space::choices.begin(),
+                    Space::choices.end())) {
+      std::string got;
+      for (int k : spec.action_choices) got += (got.empty() ? "" : ",") + std::to_string(k);
+      throw ConfigError(spec.name + ": EnvSpec.action_choices = {" + got + "} is invalid; allowed: empty, or " +
+                        space_signature<Space>() + "'s choices");
+    }
+    return {};
+  }
+}
 
 /// Checks a spec against the action space; throws ConfigError naming the field.
 template <ActionSpace Space>
@@ -35,7 +69,7 @@ void validate_spec(const SpaceSpec& spec) {
   if (spec.observation_dims <= 0)
     detail::throw_invalid(spec.name + ": EnvSpec", "observation_dims", static_cast<double>(spec.observation_dims),
                           ">= 1");
-  constexpr Index dc = Space::continuous_dims;
+  const Index dc = space_shape<Space>(spec).continuous();
   if (spec.action_low.size() != dc || spec.action_high.size() != dc)
     throw ConfigError(spec.name + ": EnvSpec.action_low/action_high have " + std::to_string(spec.action_low.size()) +
                       "/" + std::to_string(spec.action_high.size()) + " entries; allowed: " + std::to_string(dc) +
@@ -76,7 +110,10 @@ void load_observation(const SpaceSpec& spec, const char* who, const Obs& observa
 /// non-finite produces them; an environment must never receive one).
 template <ActionSpace Space, class S>
 void clip_to_bounds(const SpaceSpec& spec, Action<Space, S>& a, const char* who = "clip_to_bounds") {
-  for (Index i = 0; i < Space::continuous_dims; ++i) {
+  if constexpr (is_dynamic_space<Space>)
+    detail::check_dim(who, "action (continuous)", static_cast<long>(a.continuous.size()),
+                      static_cast<long>(spec.action_low.size()));
+  for (Index i = 0; i < a.continuous.size(); ++i) {
     if (std::isnan(a.continuous(i)))
       throw NumericalError(spec.name + ": " + who + ": continuous action[" + std::to_string(i) +
                            "] is NaN (the policy's parameters or its input are not finite)");
