@@ -3,7 +3,8 @@
 // state, target critic on them, Retrace, critic update, E-step, M-step, duals) on synthetic
 // data. Flags match benchmarks/peer/torch_mpo.py so the two can be compared in the same run.
 // Prints the step's GEMM FLOPs, a same-run Eigen GEMM figure for the step's dominant shape,
-// and as its last line:  learner_step updates_per_s=<x> s_per_update=<y>
+// and as its last line:  learner_step updates_per_s=<x> s_per_update=<y>. With --dynamic the
+// action space is DynamicSpace of the same shape (the run-time-sized path), for any shape.
 #include <CLI/CLI.hpp>
 #include <hympo/hympo.hpp>
 
@@ -24,6 +25,7 @@ struct Flags {
   std::vector<Index> policy_hidden{256, 256}, q_hidden{256, 256};
   int threads = 1;
   double seconds = 3.0;
+  bool dynamic = false;
 };
 
 // GEMM FLOPs of forward (and backward) passes, counted the way the networks compute them.
@@ -80,21 +82,24 @@ int run(const Flags& fl) {
   EnvSpec spec;
   spec.name = "synthetic";
   spec.observation_dims = fl.obs;
-  spec.action_low = VectorX::Constant(Space::continuous_dims, -1.0f);
-  spec.action_high = VectorX::Constant(Space::continuous_dims, 1.0f);
+  spec.action_low = VectorX::Constant(fl.dc, -1.0f);
+  spec.action_high = VectorX::Constant(fl.dc, 1.0f);
+  spec.action_choices.assign(static_cast<std::size_t>(fl.dd), static_cast<int>(fl.k));
   MpoConfig m;
   m.action_samples = fl.samples;
   Learner<Space> learner(spec, m, PolicyConfig{.hidden = fl.policy_hidden}, QConfig{.hidden = fl.q_hidden}, 1);
+  const auto& shape = learner.shape();
   SequenceBatch<Space> batch;
+  batch.actions.set_shape(shape);
   batch.resize(fl.obs, fl.batch, fl.seq);
   Rng rng(2);
   for (Index i = 0; i < batch.observations.size(); ++i) batch.observations.data()[i] = static_cast<float>(rng.normal());
   for (Index c = 0; c < batch.actions.cols(); ++c) {
-    for (Index d = 0; d < Space::continuous_dims; ++d)
+    for (Index d = 0; d < shape.continuous(); ++d)
       batch.actions.continuous(d, c) = static_cast<float>(rng.uniform(-1, 1));
-    for (Index d = 0; d < Space::discrete_dims; ++d)
+    for (Index d = 0; d < shape.discrete(); ++d)
       batch.actions.discrete(d, c) =
-          static_cast<int>(rng.uniform_int(static_cast<std::uint64_t>(Space::choices[static_cast<std::size_t>(d)])));
+          static_cast<int>(rng.uniform_int(static_cast<std::uint64_t>(shape.choices(static_cast<std::size_t>(d)))));
     batch.rewards(c) = static_cast<float>(rng.normal());
     batch.discounts(c) = 1.0f;
     batch.behaviour_log_probs(c) = -1.0f;
@@ -102,8 +107,9 @@ int run(const Flags& fl) {
   learner.set_threads(fl.threads);
   for (int i = 0; i < 3; ++i) learner.step(batch);  // warm-up: buffers are sized here
   const double flops = step_flops(fl);
-  std::printf("config obs=%td dc=%td dd=%td k=%td batch=%td seq=%td samples=%d threads=%d\n", fl.obs, fl.dc, fl.dd,
-              fl.k, fl.batch, fl.seq, fl.samples, learner.threads());
+  std::printf("config obs=%td dc=%td dd=%td k=%td batch=%td seq=%td samples=%d threads=%d space=%s\n", fl.obs, fl.dc,
+              fl.dd, fl.k, fl.batch, fl.seq, fl.samples, learner.threads(),
+              is_dynamic_space<Space> ? "dynamic" : "compile-time");
   std::printf("step_gflop=%.4f\n", flops / 1e9);
   // The dominant GEMM: the target critic's second layer over the B(T+1)N sampled columns.
   const Index cols = fl.batch * (fl.seq + 1) * fl.samples;
@@ -167,7 +173,9 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(0, 256));
   app.add_option("--seconds", f.seconds, "timing budget")->capture_default_str();
+  app.add_flag("--dynamic", f.dynamic, "the run-time-sized space (DynamicSpace): any --dc, --dd, --k");
   CLI11_PARSE(app, argc, argv);
+  if (f.dynamic) return run<DynamicSpace>(f);
   // Action spaces are compile-time types: the supported (dc, dd, k) combinations.
   const auto key = std::to_string(f.dc) + "," + std::to_string(f.dd) + "," + std::to_string(f.k);
   if (key == "1,1,3") return Combo<1, 1, 3>::go(f);

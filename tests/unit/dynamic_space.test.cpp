@@ -120,8 +120,8 @@ TEST_CASE("SpaceShape: an invalid shape is refused, naming what is wrong") {
   CHECK_THROWS_WITH((space_shape<HybridSpace<Continuous<2>, Categorical<3>, Categorical<2>>>(spec)),
                     Catch::Contains("action_choices = {3,3}") && Catch::Contains("c2;d3,2"));
   spec.action_choices = {3, 1};
-  CHECK_THROWS_WITH(space_shape<DynamicSpace>(spec), Catch::Contains("bits: EnvSpec.action_choices") &&
-                                                         Catch::Contains("choices[1] = 1"));
+  CHECK_THROWS_WITH(space_shape<DynamicSpace>(spec),
+                    Catch::Contains("bits: EnvSpec.action_choices") && Catch::Contains("choices[1] = 1"));
   // A learner refuses a DynamicSpace spec without dimensions.
   SpaceSpec none = spec_for(0);
   CHECK_THROWS_AS(Learner<DynamicSpace>(none, MpoConfig{}, PolicyConfig{}, QConfig{}, 1), ConfigError);
@@ -233,9 +233,9 @@ TEST_CASE("DynamicSpace: learner steps give the compile-time space's bits (6 con
 }
 
 TEST_CASE("DynamicSpace: learner steps give the compile-time space's bits (Hard Move(10): 10 two-way choices)") {
-  using HardMove10 = HybridSpace<Continuous<1>, Categorical<2>, Categorical<2>, Categorical<2>, Categorical<2>,
-                                 Categorical<2>, Categorical<2>, Categorical<2>, Categorical<2>, Categorical<2>,
-                                 Categorical<2>>;
+  using HardMove10 =
+      HybridSpace<Continuous<1>, Categorical<2>, Categorical<2>, Categorical<2>, Categorical<2>, Categorical<2>,
+                  Categorical<2>, Categorical<2>, Categorical<2>, Categorical<2>, Categorical<2>>;
   MpoConfig mpo;
   mpo.action_samples = 4;
   check_learners<HardMove10>(mpo, 3);

@@ -129,13 +129,14 @@ HYMPO_INSTANTIATION template void log_softmax<float>(const MatrixXT<float>&, std
                                                      MatrixXT<float>&);
 HYMPO_INSTANTIATION template void kl<float>(const MatrixXT<float>&, const MatrixXT<float>&, std::span<const int>,
                                             std::span<const int>, MatrixXT<float>&);
-#define HYMPO_CATEGORICAL_INSTANTIATE(D)                                                                              \
-  HYMPO_INSTANTIATION template void sample<float, Eigen::Matrix<int, D, Eigen::Dynamic>>(                             \
-      const MatrixXT<float>&, std::span<const int>, std::span<const int>, int, Rng&, Eigen::Matrix<int, D, Eigen::Dynamic>&); \
-  HYMPO_INSTANTIATION template void log_prob<float, Eigen::Matrix<int, D, Eigen::Dynamic>>(                           \
-      const MatrixXT<float>&, std::span<const int>, const Eigen::Matrix<int, D, Eigen::Dynamic>&, int, RowVectorXT<float>&, \
-      bool);                                                                                                          \
-  HYMPO_INSTANTIATION template void mode<float, Eigen::Matrix<int, D, Eigen::Dynamic>>(                               \
+#define HYMPO_CATEGORICAL_INSTANTIATE(D)                                                               \
+  HYMPO_INSTANTIATION template void sample<float, Eigen::Matrix<int, D, Eigen::Dynamic>>(              \
+      const MatrixXT<float>&, std::span<const int>, std::span<const int>, int, Rng&,                   \
+      Eigen::Matrix<int, D, Eigen::Dynamic>&);                                                         \
+  HYMPO_INSTANTIATION template void log_prob<float, Eigen::Matrix<int, D, Eigen::Dynamic>>(            \
+      const MatrixXT<float>&, std::span<const int>, const Eigen::Matrix<int, D, Eigen::Dynamic>&, int, \
+      RowVectorXT<float>&, bool);                                                                      \
+  HYMPO_INSTANTIATION template void mode<float, Eigen::Matrix<int, D, Eigen::Dynamic>>(                \
       const MatrixXT<float>&, std::span<const int>, std::span<const int>, Eigen::Matrix<int, D, Eigen::Dynamic>&);
 HYMPO_CATEGORICAL_INSTANTIATE(1)
 HYMPO_CATEGORICAL_INSTANTIATE(2)

@@ -268,8 +268,7 @@ template <ActionSpace Space, class S>
 void chain_std_raw(const HybridDistribution<Space, S>& cur, DistributionGrad<Space, S>& grad) {
   const Index dc = cur.shape().continuous();
   for (Index b = 0; b < cur.states(); ++b)
-    for (Index i = 0; i < dc; ++i)
-      grad.std_raw(i, b) = grad.std(i, b) * gaussian::sigmoid(cur.std_raw(i, b));
+    for (Index i = 0; i < dc; ++i) grad.std_raw(i, b) = grad.std(i, b) * gaussian::sigmoid(cur.std_raw(i, b));
 }
 
 }  // namespace hympo

@@ -27,7 +27,6 @@ namespace hympo::mpo {
 template <ActionSpace Space, class S = Scalar>
 class MStep {
  public:
-
   /// `old`/`cur`: target and online policy at the BT states; `samples`: BT*N actions drawn
   /// from `old` (state-major); `weights`: the E-step's. Writes the policy-output gradient
   /// (grad()) and dual_grad(1..), and the KL and multiplier fields of `st`. `mask` (BT values,

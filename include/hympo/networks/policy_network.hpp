@@ -95,8 +95,10 @@ class PolicyNetwork {
   static constexpr int L = Space::logits_dims;
 
   PolicyNetwork() = default;
-  PolicyNetwork(Index observation_dims, const PolicyConfig& cfg) : PolicyNetwork(ShapeOf<Space>{}, observation_dims, cfg) {
-    static_assert(!is_dynamic_space<Space>, "PolicyNetwork<DynamicSpace>: give the shape (PolicyNetwork(shape, obs, cfg))");
+  PolicyNetwork(Index observation_dims, const PolicyConfig& cfg)
+      : PolicyNetwork(ShapeOf<Space>{}, observation_dims, cfg) {
+    static_assert(!is_dynamic_space<Space>,
+                  "PolicyNetwork<DynamicSpace>: give the shape (PolicyNetwork(shape, obs, cfg))");
   }
   /// DynamicSpace's constructor (a compile-time space checks that the shape is its own).
   PolicyNetwork(const ShapeOf<Space>& shape, Index observation_dims, const PolicyConfig& cfg)

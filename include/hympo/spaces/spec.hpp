@@ -51,9 +51,8 @@ ShapeOf<Space> space_shape(const SpaceSpec& spec) {
       throw ConfigError(spec.name + ": EnvSpec.action_choices and action_low/action_high: " + e.what());
     }
   } else {
-    if (!spec.action_choices.empty() &&
-        !std::equal(spec.action_choices.begin(), spec.action_choices.end(), Space::choices.begin(),
-                    Space::choices.end())) {
+    if (!spec.action_choices.empty() && !std::equal(spec.action_choices.begin(), spec.action_choices.end(),
+                                                    Space::choices.begin(), Space::choices.end())) {
       std::string got;
       for (int k : spec.action_choices) got += (got.empty() ? "" : ",") + std::to_string(k);
       throw ConfigError(spec.name + ": EnvSpec.action_choices = {" + got + "} is invalid; allowed: empty, or " +
