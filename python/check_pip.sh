@@ -38,6 +38,21 @@ agent = hympo.Agent.for_env(env, cfg, 1)
 r = agent.train(env, steps=100, progress_seconds=0)
 assert r.env_steps == 100, r
 print("pip-installed hympo trains:", r)
+# A space the module did not compile (6 joint velocities and a gripper): no rebuild needed.
+import numpy as np
+class Arm:
+    def reset(self, seed=None):
+        self.t = 0
+        return np.zeros(6), {}
+    def step(self, action):
+        v, g = action
+        assert np.shape(v) == (6,) and g in (0, 1), action
+        self.t += 1
+        return np.full(6, 0.1 * self.t), -float(np.sum(np.square(v))), False, self.t >= 10, {}
+agent = hympo.Agent(obs_dims=6, continuous=6, choices=[2], config=cfg, seed=1)
+r = agent.train(Arm(), steps=100, progress_seconds=0)
+assert agent.space == "c6;d2" and r.env_steps == 100, (agent.space, r)
+print("a space the module did not compile trains:", agent.space)
 PY
 # The second install: same tree (and its build/ directory), another space.
 HYMPO_PYTHON_SPACES="0,3" HYMPO_OPT="-O0" HYMPO_NATIVE=0 HYMPO_PYTHON_ENVS=0 \

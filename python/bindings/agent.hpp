@@ -41,16 +41,12 @@ struct AnyAgent {
 }
 
 template <class Sp>
-py::tuple act_batch(const py::object& obs_in, hympo::Index dims,
+py::tuple act_batch(const py::object& obs_in, hympo::Index dims, const hympo::SpaceShape& shape,
                     const std::function<hympo::Action<Sp>(const hympo::VectorX&)>& act) {
+  const py::ssize_t nc = shape.continuous(), nd = shape.discrete();
   if (py::isinstance<py::dict>(obs_in)) {
     // One structured observation (a dict of arrays), flattened as in training.
-    const auto a = act(observation_from(obs_in, dims, "act"));
-    py::array_t<double> c(static_cast<py::ssize_t>(Sp::continuous_dims));
-    py::array_t<std::int64_t> d(static_cast<py::ssize_t>(Sp::discrete_dims));
-    for (int j = 0; j < Sp::continuous_dims; ++j) c.mutable_at(j) = static_cast<double>(a.continuous(j));
-    for (int j = 0; j < Sp::discrete_dims; ++j) d.mutable_at(j) = a.discrete[static_cast<std::size_t>(j)];
-    return py::make_tuple(c, d);
+    return action_to_python<Sp>(act(observation_from(obs_in, dims, "act")));
   }
   auto obs = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obs_in);
   if (!obs) throw py::type_error("act: the observation is not a numeric array");
@@ -59,19 +55,16 @@ py::tuple act_batch(const py::object& obs_in, hympo::Index dims,
     throw hympo::DimensionError("act: observations must have shape (" + std::to_string(dims) + ",) or (n, " +
                                 std::to_string(dims) + ")");
   const py::ssize_t n = single ? 1 : obs.shape(0);
-  py::array_t<double> c(single ? std::vector<py::ssize_t>{Sp::continuous_dims}
-                               : std::vector<py::ssize_t>{n, Sp::continuous_dims});
-  py::array_t<std::int64_t> d(single ? std::vector<py::ssize_t>{Sp::discrete_dims}
-                                     : std::vector<py::ssize_t>{n, Sp::discrete_dims});
+  py::array_t<double> c(single ? std::vector<py::ssize_t>{nc} : std::vector<py::ssize_t>{n, nc});
+  py::array_t<std::int64_t> d(single ? std::vector<py::ssize_t>{nd} : std::vector<py::ssize_t>{n, nd});
   double* cp = c.mutable_data();
   std::int64_t* dp = d.mutable_data();
   hympo::VectorX x(dims);
   for (py::ssize_t i = 0; i < n; ++i) {
     for (hympo::Index j = 0; j < dims; ++j) x(j) = static_cast<Scalar>(obs.data()[i * dims + j]);
     const auto a = act(x);
-    for (int j = 0; j < Sp::continuous_dims; ++j)
-      cp[i * Sp::continuous_dims + j] = static_cast<double>(a.continuous(j));
-    for (int j = 0; j < Sp::discrete_dims; ++j) dp[i * Sp::discrete_dims + j] = a.discrete[static_cast<std::size_t>(j)];
+    for (py::ssize_t j = 0; j < nc; ++j) cp[i * nc + j] = static_cast<double>(a.continuous(j));
+    for (py::ssize_t j = 0; j < nd; ++j) dp[i * nd + j] = a.discrete[static_cast<std::size_t>(j)];
   }
   return py::make_tuple(c, d);
 }
@@ -131,7 +124,8 @@ class AgentImpl final : public AnyAgent {
   }
 
   py::tuple act(const py::object& obs) override {
-    return act_batch<Sp>(obs, agent_.spec().observation_dims, [&](const hympo::VectorX& x) { return agent_.act(x); });
+    return act_batch<Sp>(obs, agent_.spec().observation_dims, hympo::shape_value(agent_.learner().shape()),
+                         [&](const hympo::VectorX& x) { return agent_.act(x); });
   }
   void save(const std::string& path) const override {
     // From a callback of a threaded train, save() parks the actor thread, which may be waiting
@@ -142,7 +136,7 @@ class AgentImpl final : public AnyAgent {
   void export_policy(const std::string& path) const override { agent_.export_policy(path); }
   const hympo::EnvSpec& spec() const override { return agent_.spec(); }
   const hympo::AgentConfig& config() const override { return agent_.config(); }
-  std::string space() const override { return hympo::space_signature<Sp>(); }
+  std::string space() const override { return agent_.learner().shape().signature(); }
   std::int64_t total_env_steps() const override { return agent_.total_env_steps(); }
 
  private:
@@ -159,9 +153,10 @@ class RunnerImpl final : public AnyRunner {
  public:
   explicit RunnerImpl(const std::string& path) : runner_(hympo::PolicyRunner<Sp>::load(path)) {}
   py::tuple act(const py::object& obs) override {
-    return act_batch<Sp>(obs, runner_.spec().observation_dims, [&](const hympo::VectorX& x) { return runner_.act(x); });
+    return act_batch<Sp>(obs, runner_.spec().observation_dims, hympo::shape_value(runner_.shape()),
+                         [&](const hympo::VectorX& x) { return runner_.act(x); });
   }
-  std::string space() const override { return hympo::space_signature<Sp>(); }
+  std::string space() const override { return runner_.shape().signature(); }
 
  private:
   hympo::PolicyRunner<Sp> runner_;

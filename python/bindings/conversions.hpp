@@ -4,8 +4,10 @@
 // (continuous, discrete) form or in the layout of an environment's declared action_space.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -105,24 +107,28 @@ inline hympo::Index observation_dims_of(const py::handle& space) {
 
 template <class Sp>
 py::tuple action_to_python(const hympo::Action<Sp>& a) {
-  py::array_t<double> c(static_cast<py::ssize_t>(Sp::continuous_dims));
-  for (int i = 0; i < Sp::continuous_dims; ++i) c.mutable_at(i) = static_cast<double>(a.continuous(i));
-  py::array_t<std::int64_t> d(static_cast<py::ssize_t>(Sp::discrete_dims));
-  for (int i = 0; i < Sp::discrete_dims; ++i) d.mutable_at(i) = a.discrete[static_cast<std::size_t>(i)];
+  const auto nc = static_cast<py::ssize_t>(a.continuous.size()), nd = static_cast<py::ssize_t>(a.discrete.size());
+  py::array_t<double> c(nc);
+  for (py::ssize_t i = 0; i < nc; ++i) c.mutable_at(i) = static_cast<double>(a.continuous(i));
+  py::array_t<std::int64_t> d(nd);
+  for (py::ssize_t i = 0; i < nd; ++i) d.mutable_at(i) = a.discrete[static_cast<std::size_t>(i)];
   return py::make_tuple(c, d);
 }
 
 /// How an environment's declared action_space (gymnasium's, read duck-typed) lays out hympo's
 /// action: Box (the continuous dims), Discrete (one choice), MultiDiscrete, a Tuple or Dict of
 /// Boxes and Discretes (hympo's discrete dims and continuous dims taken in the layout's order),
-/// or the parameterised Tuple(Discrete(K), Tuple(Box, ...)): the choice and every choice's
-/// parameters. Without an action_space (or an unrecognised one): (continuous, discrete).
+/// the parameterised Tuple(Discrete(K), Tuple(Box, ...)): the choice and every choice's
+/// parameters, or gymnasium's OneOf((s_0, ...)): a choice of branch (hympo's categorical dim
+/// first) and each branch's parameters, sent back as (branch, value). Without an action_space
+/// (or an unrecognised one): (continuous, discrete).
 struct ActionLayout {
-  enum class Kind { pair, box, discrete, multi_discrete, tuple, dict, parameterised };
+  enum class Kind { pair, box, discrete, multi_discrete, tuple, dict, parameterised, one_of };
   struct Slot {
     bool discrete = false;
     int index = 0;                   // discrete dim, or first continuous dim
-    int size = 1;                    // continuous dims of a Box
+    int size = 1;                    // continuous dims of a Box, or discrete dims of a MultiDiscrete
+    bool multi = false;              // a MultiDiscrete inside a Tuple or Dict (an int array)
     std::int64_t start = 0;          // a Discrete's start
     std::vector<py::ssize_t> shape;  // a Box's shape
     std::string key;                 // Dict key
@@ -143,13 +149,34 @@ struct ActionLayout {
     return n;
   }
 
+  /// What an action space asks of an agent: its continuous dims with their bounds, and the
+  /// choices of each categorical dim, in the layout's order.
+  struct Needs {
+    int continuous = 0;
+    std::vector<int> choices;
+    std::vector<double> low, high;
+  };
+
   /// The layout of env.action_space, checked against the agent's space (continuous dims, choices).
   static ActionLayout of(const py::handle& env, int continuous, const std::vector<int>& choices) {
+    if (!has(env, "action_space")) return {};
+    Needs n;
+    ActionLayout l = read(env.attr("action_space"), n);
+    if (l.kind == Kind::pair) return l;
+    if (n.continuous != continuous || n.choices != choices)
+      throw hympo::DimensionError("the environment's action_space " + l.text + " needs an agent with " +
+                                  shape_text(n.continuous, n.choices) + "; this agent has " +
+                                  shape_text(continuous, choices));
+    return l;
+  }
+
+  /// The layout of a gymnasium action space (duck-typed) and what it needs of an agent (`n`);
+  /// Kind::pair for an object that is not a space hympo maps.
+  static ActionLayout read(const py::handle& sp, Needs& n) {
     ActionLayout l;
-    if (!has(env, "action_space")) return l;
-    const py::object sp = env.attr("action_space");
-    int nc = 0, nd = 0;
-    std::vector<int> ks;
+    int& nc = n.continuous;
+    int nd = 0;
+    std::vector<int>& ks = n.choices;
     std::ostringstream t;
     auto add = [&](const py::handle& h, const std::string& key) -> bool {
       Slot s;
@@ -158,12 +185,39 @@ struct ActionLayout {
         s.discrete = true;
         s.index = nd++;
         ks.push_back(h.attr("n").cast<int>());
+        if (ks.back() < 2)
+          throw hympo::ConfigError("the action space's Discrete(" + std::to_string(ks.back()) +
+                                   ") has fewer than two choices (one choice is no decision)");
         if (has(h, "start")) s.start = h.attr("start").cast<std::int64_t>();
         t << "Discrete(" << ks.back() << ")";
+      } else if (has(h, "nvec")) {
+        s.discrete = s.multi = true;
+        s.index = nd;
+        s.size = 0;
+        t << "MultiDiscrete(";
+        for (auto k : py::array_t<std::int64_t, py::array::forcecast>::ensure(h.attr("nvec"))) {
+          ks.push_back(k.cast<int>());
+          t << (s.size ? "," : "") << ks.back();
+          ++s.size;
+          ++nd;
+        }
+        t << ")";
       } else if (is_box(h)) {
         s.index = nc;
         s.size = static_cast<int>(box_size(h, s.shape));
         nc += s.size;
+        auto lo = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(h.attr("low"));
+        auto hi = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(h.attr("high"));
+        for (int i = 0; i < s.size; ++i) {
+          const double a = lo.size() == 1 ? lo.data()[0] : lo.data()[i],
+                       b = hi.size() == 1 ? hi.data()[0] : hi.data()[i];
+          if (!std::isfinite(a) || !std::isfinite(b) || !(a < b))
+            throw hympo::ConfigError("the action space's Box(" + std::to_string(s.size) + ") has bounds [" +
+                                     hympo::detail::number_text(a) + ", " + hympo::detail::number_text(b) +
+                                     "] in entry " + std::to_string(i) + "; hympo needs finite bounds, low < high");
+          n.low.push_back(a);
+          n.high.push_back(b);
+        }
         t << "Box(" << s.size << ")";
       } else {
         return false;
@@ -171,6 +225,7 @@ struct ActionLayout {
       l.slots.push_back(std::move(s));
       return true;
     };
+    const std::string type = py::str(py::type::handle_of(sp).attr("__name__")).cast<std::string>();
     if (is_box(sp)) {
       l.kind = Kind::box;
       add(sp, "");
@@ -187,6 +242,23 @@ struct ActionLayout {
         ks.push_back(k.cast<int>());
         l.slots.push_back(s);
         t << (nd > 1 ? "," : "") << ks.back();
+      }
+      t << ")";
+    } else if (has(sp, "spaces") && type == "OneOf") {
+      // OneOf((s_0, ..., s_{K-1})): a choice of branch and every branch's parameters (a PAMDP);
+      // the environment receives (branch, that branch's value).
+      l.kind = Kind::one_of;
+      const auto branches = py::list(sp.attr("spaces"));
+      Slot c;
+      c.discrete = true;
+      c.index = nd++;
+      ks.push_back(static_cast<int>(branches.size()));
+      if (ks.back() < 2) throw hympo::ConfigError("the action space OneOf has fewer than two branches");
+      l.slots.push_back(c);
+      t << "OneOf(";
+      for (std::size_t i = 0; i < branches.size(); ++i) {
+        t << (i ? ", " : "");
+        if (!add(branches[i], "")) unknown(sp);
       }
       t << ")";
     } else if (has(sp, "spaces")) {
@@ -231,15 +303,12 @@ struct ActionLayout {
       return l;  // not a space we know: the (continuous, discrete) pair
     }
     l.text = t.str();
-    if (nc != continuous || ks != choices)
-      throw hympo::DimensionError("the environment's action_space " + l.text + " needs an agent with " +
-                                  shape_text(nc, ks) + "; this agent has " + shape_text(continuous, choices));
     return l;
   }
   [[noreturn]] static void unknown(const py::handle& sp) {
     throw hympo::DimensionError("the environment's action_space " + py::repr(sp).cast<std::string>() +
                                 " is not a layout hympo maps (Box, Discrete, MultiDiscrete, a Tuple or Dict of "
-                                "Boxes and Discretes, or Tuple(Discrete(K), Tuple(Box, ...)))");
+                                "them, Tuple(Discrete(K), Tuple(Box, ...)) or OneOf of Boxes and Discretes)");
   }
 
   template <class Sp>
@@ -251,6 +320,11 @@ struct ActionLayout {
       return py::object(std::move(v));
     };
     auto one = [&](const Slot& s) -> py::object {
+      if (s.multi) {
+        py::array_t<std::int64_t> v(static_cast<py::ssize_t>(s.size));
+        for (int i = 0; i < s.size; ++i) v.mutable_at(i) = a.discrete[static_cast<std::size_t>(s.index + i)];
+        return py::object(std::move(v));
+      }
       if (s.discrete) return py::int_(a.discrete[static_cast<std::size_t>(s.index)] + s.start);
       return box(s);
     };
@@ -279,6 +353,10 @@ struct ActionLayout {
         py::tuple params(slots.size() - 1);
         for (std::size_t i = 1; i < slots.size(); ++i) params[i - 1] = box(slots[i]);
         return py::make_tuple(one(slots[0]), params);
+      }
+      case Kind::one_of: {
+        const int branch = a.discrete[static_cast<std::size_t>(slots[0].index)];
+        return py::make_tuple(py::int_(branch), one(slots[1 + static_cast<std::size_t>(branch)]));
       }
     }
     return py::none();

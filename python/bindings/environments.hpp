@@ -52,7 +52,11 @@ class PyEnv {
         native = true;
         break;
       }
-    if (!native) layout_ = ActionLayout::of(env_, Sp::continuous_dims, choices_of<Sp>());
+    if (!native) {
+      const hympo::SpaceShape shape = hympo::shape_value(hympo::space_shape<Sp>(spec_));
+      layout_ = ActionLayout::of(env_, shape.continuous(),
+                                 std::vector<int>(shape.choice_list().begin(), shape.choice_list().end()));
+    }
   }
   PyEnv(const PyEnv&) = delete;
   PyEnv& operator=(const PyEnv&) = delete;

@@ -138,48 +138,71 @@ inline void define_module(py::module_& m, const std::vector<Entry>& spaces) {
       "supported_spaces",
       [] {
         py::list l;
-        for (const auto& e : registry) l.append(py::make_tuple(e.continuous, e.choices));
+        for (const auto& e : registry)
+          if (e.continuous >= 0) l.append(py::make_tuple(e.continuous, e.choices));
         return l;
       },
-      "the (continuous, choices) shapes this module was built with");
+      "the (continuous, choices) shapes this module compiled; every other shape runs on the run-time-sized space, "
+      "with the same results");
   m.def(
       "observation_dims", [](const py::object& space) { return observation_dims_of(space); }, py::arg("space"),
       "obs_dims for a gymnasium observation space (duck-typed): a Box's size, or the sum over a Dict's or "
       "Tuple's spaces; Dict and Tuple observations are flattened like gymnasium.spaces.flatten (a Dict in "
       "sorted key order)");
 
-  py::class_<PyAgent>(m, "Agent", "A Hybrid MPO agent for one action space")
-      .def(py::init([](hympo::Index obs_dims, int continuous, std::vector<int> choices, std::vector<double> low,
+  // The agent for an action space: the module's compiled space of that shape, else the
+  // run-time-sized one (every module has it), which gives the same bits.
+  auto make_agent = [](hympo::Index obs_dims, int continuous, const std::vector<int>& choices, std::vector<double> low,
                        std::vector<double> high, const hympo::AgentConfig& config, std::uint64_t seed,
-                       std::string name) {
-             const Entry* found = nullptr;
-             for (const auto& e : registry)
-               if (e.continuous == continuous && e.choices == choices) found = &e;
-             if (!found)
-               throw hympo::ConfigError(
-                   "hympo.Agent: the action space " + shape_text(continuous, choices) +
-                   " is not in this module; it has:" + supported_text(registry) +
-                   "\nAdd it with hympo_add_python_module(... SPACES ...) in CMake (docs/python.md).");
-             if (low.empty() && continuous > 0) low.assign(static_cast<std::size_t>(continuous), -1.0);
-             if (high.empty() && continuous > 0) high.assign(static_cast<std::size_t>(continuous), 1.0);
-             if (static_cast<int>(low.size()) != continuous || static_cast<int>(high.size()) != continuous)
-               throw hympo::ConfigError("hympo.Agent: low and high need " + std::to_string(continuous) +
-                                        " entries (one per continuous dim), got " + std::to_string(low.size()) +
-                                        " and " + std::to_string(high.size()));
-             hympo::EnvSpec spec;
-             spec.observation_dims = obs_dims;
-             spec.name = name;
-             spec.action_low.resize(continuous);
-             spec.action_high.resize(continuous);
-             for (int i = 0; i < continuous; ++i) {
-               spec.action_low(i) = static_cast<Scalar>(low[static_cast<std::size_t>(i)]);
-               spec.action_high(i) = static_cast<Scalar>(high[static_cast<std::size_t>(i)]);
-             }
-             return PyAgent(found->make(spec, config, seed));
+                       const std::string& name) {
+    const Entry* found = find_entry(registry, continuous, choices);
+    if (!found)
+      throw hympo::ConfigError("hympo.Agent: the action space " + shape_text(continuous, choices) +
+                               " is not in this module; it has:" + supported_text(registry) +
+                               "\nAdd it with hympo_add_python_module(... SPACES ...) in CMake (docs/python.md).");
+    if (low.empty() && continuous > 0) low.assign(static_cast<std::size_t>(continuous), -1.0);
+    if (high.empty() && continuous > 0) high.assign(static_cast<std::size_t>(continuous), 1.0);
+    if (static_cast<int>(low.size()) != continuous || static_cast<int>(high.size()) != continuous)
+      throw hympo::ConfigError("hympo.Agent: low and high need " + std::to_string(continuous) +
+                               " entries (one per continuous dim), got " + std::to_string(low.size()) + " and " +
+                               std::to_string(high.size()));
+    hympo::EnvSpec spec;
+    spec.observation_dims = obs_dims;
+    spec.name = name;
+    spec.action_low.resize(continuous);
+    spec.action_high.resize(continuous);
+    for (int i = 0; i < continuous; ++i) {
+      spec.action_low(i) = static_cast<Scalar>(low[static_cast<std::size_t>(i)]);
+      spec.action_high(i) = static_cast<Scalar>(high[static_cast<std::size_t>(i)]);
+    }
+    spec.action_choices = choices;
+    return PyAgent(found->make(spec, config, seed));
+  };
+  py::class_<PyAgent>(m, "Agent", "A Hybrid MPO agent for one action space")
+      .def(py::init([make_agent](hympo::Index obs_dims, int continuous, std::vector<int> choices,
+                                 std::vector<double> low, std::vector<double> high, const hympo::AgentConfig& config,
+                                 std::uint64_t seed, std::string name) {
+             return make_agent(obs_dims, continuous, choices, std::move(low), std::move(high), config, seed, name);
            }),
            py::arg("obs_dims"), py::arg("continuous") = 0, py::arg("choices") = std::vector<int>{},
            py::arg("low") = std::vector<double>{}, py::arg("high") = std::vector<double>{},
            py::arg("config") = hympo::AgentConfig::small(), py::arg("seed") = 1, py::arg("name") = "environment")
+      .def(py::init([make_agent](const py::object& observation_space, const py::object& action_space,
+                                 const hympo::AgentConfig& config, std::uint64_t seed, std::string name) {
+             ActionLayout::Needs n;
+             const ActionLayout l = ActionLayout::read(action_space, n);
+             if (l.kind == ActionLayout::Kind::pair)
+               throw py::type_error("hympo.Agent: " + py::repr(action_space).cast<std::string>() +
+                                    " is not an action space hympo maps (Box, Discrete, MultiDiscrete, a Tuple or "
+                                    "Dict of them, Tuple(Discrete(K), Tuple(Box, ...)) or OneOf)");
+             return make_agent(observation_dims_of(observation_space), n.continuous, n.choices, n.low, n.high, config,
+                               seed, name);
+           }),
+           py::arg("observation_space"), py::arg("action_space"), py::arg("config") = hympo::AgentConfig::small(),
+           py::arg("seed") = 1, py::arg("name") = "environment",
+           "an agent for gymnasium spaces: Box gives continuous dims (its bounds too), Discrete and MultiDiscrete "
+           "categorical dims, Tuple and Dict combine them in their order, OneOf is a choice of branch plus each "
+           "branch's parameters; actions go back to the environment in its space's structure")
       .def_static(
           "for_env",
           [](py::object env, const hympo::AgentConfig& config, std::uint64_t seed) {

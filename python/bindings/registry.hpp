@@ -16,7 +16,7 @@
 namespace hympo_python {
 
 struct Entry {
-  int continuous;
+  int continuous;  ///< -1: DynamicSpace, the entry for every space no other entry has
   std::vector<int> choices;
   std::string signature;
   std::function<std::unique_ptr<AnyAgent>(const hympo::EnvSpec&, const hympo::AgentConfig&, std::uint64_t)> make;
@@ -28,9 +28,14 @@ struct Entry {
 template <class Sp>
 Entry entry() {
   return Entry{
-      Sp::continuous_dims,
+      hympo::is_dynamic_space<Sp> ? -1 : Sp::continuous_dims,
       choices_of<Sp>(),
-      hympo::space_signature<Sp>(),
+      [] {
+        if constexpr (hympo::is_dynamic_space<Sp>)
+          return std::string("any");
+        else
+          return hympo::space_signature<Sp>();
+      }(),
       [](const hympo::EnvSpec& s, const hympo::AgentConfig& c, std::uint64_t seed) -> std::unique_ptr<AnyAgent> {
         return std::make_unique<AgentImpl<Sp>>(s, c, seed);
       },
@@ -51,8 +56,19 @@ Entry entry() {
 
 inline std::string supported_text(const std::vector<Entry>& reg) {
   std::string s;
-  for (const auto& e : reg) s += "\n  " + shape_text(e.continuous, e.choices);
+  for (const auto& e : reg)
+    s += "\n  " + (e.continuous < 0 ? std::string("any other (run-time sized)") : shape_text(e.continuous, e.choices));
   return s;
+}
+
+/// The entry for an agent of this shape: the compiled space, else the run-time-sized one.
+inline const Entry* find_entry(const std::vector<Entry>& reg, int continuous, const std::vector<int>& choices) {
+  const Entry* any = nullptr;
+  for (const auto& e : reg) {
+    if (e.continuous == continuous && e.choices == choices) return &e;
+    if (e.continuous < 0) any = &e;
+  }
+  return any;
 }
 
 // Tries each registered space; a file of another space is skipped, any other error is raised.

@@ -32,7 +32,10 @@ using Space = typename SpaceOf<C, K...>::type;
 
 template <class Sp>
 std::vector<int> choices_of() {
-  return std::vector<int>(Sp::choices.begin(), Sp::choices.end());
+  if constexpr (hympo::is_dynamic_space<Sp>)
+    return {};
+  else
+    return std::vector<int>(Sp::choices.begin(), Sp::choices.end());
 }
 inline std::string shape_text(int continuous, const std::vector<int>& choices) {
   std::string s = "continuous=" + std::to_string(continuous) + ", choices=[";

@@ -53,14 +53,20 @@ class ConfigTest(unittest.TestCase):
 
 
 class SpaceTest(unittest.TestCase):
-    def test_unsupported_space_lists_the_supported_ones(self):
-        with self.assertRaises(ValueError) as ctx:
-            hympo.Agent(obs_dims=3, continuous=7, choices=[9, 9])
-        msg = str(ctx.exception)
-        self.assertIn("continuous=7, choices=[9, 9] is not in this module", msg)
-        self.assertIn("continuous=1, choices=[2]", msg)
-        self.assertIn("hympo_add_python_module", msg)
+    def test_a_space_the_module_did_not_compile_runs_on_the_run_time_space(self):
+        self.assertNotIn((7, [9, 9]), hympo.supported_spaces())
+        agent = hympo.Agent(obs_dims=3, continuous=7, choices=[9, 9])
+        self.assertEqual(agent.space, "c7;d9,9")
+        c, d = agent.act(np.zeros(3))
+        self.assertEqual((c.shape, d.shape), ((7,), (2,)))
+        self.assertTrue(all(0 <= k < 9 for k in d))
         self.assertIn((1, [2]), hympo.supported_spaces())
+
+    def test_an_invalid_space_is_refused_naming_it(self):
+        with self.assertRaisesRegex(ValueError, r"choices\[1\] = 1"):
+            hympo.Agent(obs_dims=3, continuous=1, choices=[2, 1])
+        with self.assertRaisesRegex(ValueError, "no dimension"):
+            hympo.Agent(obs_dims=3)
 
     def test_bounds_must_match_the_continuous_dims(self):
         with self.assertRaisesRegex(ValueError, "low and high need 1 entries"):
