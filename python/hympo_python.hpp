@@ -7,6 +7,7 @@
 //   spaces.hpp        Space<C, K...> and the names the others use
 //   config.hpp        AgentConfig and TrainOptions as Python classes
 //   conversions.hpp   observations and actions between Python and hympo
+//   action_layout.hpp a gymnasium action space onto hympo's dims, and actions back in its structure
 //   environments.hpp  Python environments (PyEnv) and hympo's C++ ones (bind_native)
 //   callbacks.hpp     a Python callable as a training callback
 //   agent.hpp         the agent and the policy runner of one space behind AnyAgent / AnyRunner

@@ -12,7 +12,7 @@
 #include <utility>
 #include <vector>
 
-#include "conversions.hpp"
+#include "action_layout.hpp"
 
 namespace hympo_python {
 

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 
 #include <cstddef>
+#include <cstdint>
 
 namespace hympo {
 
@@ -30,6 +31,10 @@ using MatrixXT = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>;
 using VectorX = VectorXT<Scalar>;
 using MatrixX = MatrixXT<Scalar>;
 using RowVectorX = RowVectorXT<Scalar>;
+
+/// Per-state masks of the categorical choices: one row per logit (every categorical dimension's
+/// choices in order), one column per state; 1 valid, 0 invalid. Empty: every choice valid.
+using ActionMask = Eigen::Matrix<std::uint8_t, Eigen::Dynamic, Eigen::Dynamic>;
 
 /// Read-only and writable views of a column-major matrix (or a column block of one).
 template <class S>

@@ -85,13 +85,38 @@ void log_prob(const MatrixXT<S>& log_probs, std::span<const int> offsets, const 
   }
 }
 
-/// out(b) (+)= sum_j H(Cat_j) = -sum_j sum_a p log p.
+/// out(b) (+)= sum_j H(Cat_j) = -sum_j sum_a p log p (a masked choice, log p = -inf, adds 0).
 template <class S>
 void entropy(const MatrixXT<S>& log_probs, RowVectorXT<S>& out, bool accumulate) {
+  const S ninf = -std::numeric_limits<S>::infinity();
   for (Index b = 0; b < log_probs.cols(); ++b) {
-    const S h = -(log_probs.col(b).array().exp() * log_probs.col(b).array()).sum();
+    const auto lp = log_probs.col(b).array();
+    const S h = -(lp > ninf).select(lp.exp() * lp, S(0)).sum();
     out(b) = accumulate ? out(b) + h : h;
   }
+}
+
+/// The first categorical dimension of column b of `mask` (rows laid out like the logits) whose
+/// choices are all masked, or -1.
+template <class M>
+int all_masked_dimension(const M& mask, Index b, std::span<const int> choices, std::span<const int> offsets) {
+  for (std::size_t j = 0; j < choices.size(); ++j) {
+    bool any = false;
+    for (int a = 0; a < choices[j]; ++a) any = any || mask(offsets[j] + a, b) != 0;
+    if (!any) return static_cast<int>(j);
+  }
+  return -1;
+}
+
+/// Sets the masked logits to -inf (`mask`: rows laid out like the logits, a column per state);
+/// log_softmax then gives them probability 0, sampling and the mode never pick them, and the
+/// KLs and the entropy sum over the valid choices only.
+template <class S, class M>
+void apply_mask(MatrixXT<S>& logits, const M& mask) {
+  const S ninf = -std::numeric_limits<S>::infinity();
+  for (Index b = 0; b < logits.cols(); ++b)
+    for (Index i = 0; i < logits.rows(); ++i)
+      if (mask(i, b) == 0) logits(i, b) = ninf;
 }
 
 /// out(j, b) = argmax of segment j of column b (ties: lowest index).
@@ -112,12 +137,14 @@ template <class S>
 void kl(const MatrixXT<S>& log_probs_old, const MatrixXT<S>& log_probs, std::span<const int> choices,
         std::span<const int> offsets, MatrixXT<S>& out) {
   const std::size_t D = choices.size();
+  const S ninf = -std::numeric_limits<S>::infinity();
   out.resize(static_cast<Index>(D), log_probs.cols());
   for (Index b = 0; b < log_probs.cols(); ++b) {
     for (std::size_t j = 0; j < D; ++j) {
       const auto lo = log_probs_old.col(b).segment(offsets[j], choices[j]).array();
       const auto ln = log_probs.col(b).segment(offsets[j], choices[j]).array();
-      out(static_cast<Index>(j), b) = (lo.exp() * (lo - ln)).sum();
+      // A choice masked in the old policy (log p_old = -inf) adds 0: the KL over valid choices.
+      out(static_cast<Index>(j), b) = (lo > ninf).select(lo.exp() * (lo - ln), S(0)).sum();
     }
   }
 }

@@ -114,6 +114,25 @@ class HybridDistribution {
                                " (the policy's parameters or its input are not finite)");
   }
 
+  /// Masks the categorical choices: `m` has a row per logit and a column per state (1 valid,
+  /// 0 invalid); an empty `m` masks nothing. The masked logits become -inf and the
+  /// log-probabilities are recomputed, so sampling, the mode, log-probabilities, the KLs and
+  /// the entropy all see the valid choices only. Throws DimensionError for a mask of another
+  /// size and EnvironmentError (naming `who`, the state and the dimension) when every choice of
+  /// a dimension is masked. Allocation-free unless it throws. Call it after check_logits().
+  template <class M>
+  void mask(const M& m, const char* who = "HybridDistribution::mask") {
+    if (m.size() == 0) return;
+    hympo::detail::check_dim(who, "action mask (rows)", m.rows(), logits.rows());
+    hympo::detail::check_dim(who, "action mask (columns)", m.cols(), logits.cols());
+    for (Index b = 0; b < m.cols(); ++b)
+      if (const int j = categorical::all_masked_dimension(m, b, shape_.choice_list(), shape_.offsets()); j >= 0)
+        throw EnvironmentError(std::string(who) + ": every choice of categorical dimension " + std::to_string(j) +
+                               " is masked (state " + std::to_string(b) + "); a state needs a valid choice in each");
+    categorical::apply_mask(logits, m);
+    categorical::log_softmax(logits, shape_.choice_list(), shape_.offsets(), log_probs);
+  }
+
   /// The mode of each state's distribution: the mean and the argmax of each categorical.
   void mode(ActionBatch<Space, S>& out) const {
     out.resize(states());

@@ -110,7 +110,8 @@ EStepResult<S> estep_with_prior(const Q& q, const S* log_prior, Index states, in
     for (int k = 0; k < n; ++k) {
       const double wk = std::exp(a(k) - mx) / z;
       w(k) = static_cast<S>(wk);
-      kl += wk * (a(k) - mx - static_cast<double>(log_prior[s * n + k]));
+      // A masked joint choice (log p = -inf) has weight 0 and adds nothing (0 * (-inf + inf) is NaN).
+      if (wk > 0) kl += wk * (a(k) - mx - static_cast<double>(log_prior[s * n + k]));
     }
     lse_sum += mx + log_z;
     kl_sum += kl - log_z;
@@ -148,6 +149,29 @@ void expand_discrete(const HybridDistribution<Space, S>& old, const ActionBatch<
         }
         log_prior(c) = lp;
       }
+}
+
+/// The action penalty's costs (acme's out-of-bounds penalty): out(c) = -||drawn(c) - clipped(c)||
+/// for the n sampled actions (N per state); returns the mean violation over the samples of real
+/// states (`mask`: one value per state, 0 for padding; nullptr: all real).
+template <ActionSpace Space, class S>
+double penalty_costs(const ActionBatch<Space, S>& drawn, const ActionBatch<Space, S>& clipped, Index n, int N,
+                     const S* mask, RowVectorXT<S>& out) {
+  out.resize(n);
+  double total = 0;
+  Index counted = 0;
+  for (Index c = 0; c < n; ++c) {
+    S sq = 0;
+    for (Index i = 0; i < drawn.continuous_rows(); ++i) {
+      const S v = drawn.continuous(i, c) - clipped.continuous(i, c);
+      sq += v * v;
+    }
+    out(c) = -std::sqrt(sq);
+    if (mask && mask[c / N] == S(0)) continue;
+    total -= static_cast<double>(out(c));
+    ++counted;
+  }
+  return total / static_cast<double>(counted);
 }
 
 /// The learner's sampled Q values as estep() reads them: the head of a row of its Q matrix.

@@ -124,8 +124,15 @@ class Learner {
     const S gamma = static_cast<S>(cfg_.discount), lambda = static_cast<S>(cfg_.retrace_lambda);
     UpdateStats st;
 
+    const bool masked = batch.action_masks.size() > 0;
+    if (masked) {
+      hympo::detail::check_dim("Learner::step", "action masks (rows)", batch.action_masks.rows(), shape_.logits());
+      hympo::detail::check_dim("Learner::step", "action masks (columns)", batch.action_masks.cols(), BT1);
+    }
+
     // ---- Targets: target policy, N samples per state, target critic.
     target_policy_.forward(obs_all, old_all_);
+    if (masked) old_all_.mask(batch.action_masks.leftCols(BT1), "Learner::step (target policy)");
     old_all_.sample(rng_, N, samples_);
     if (exact_) expand_discrete(old_all_, samples_, BT1, N, samples_x_, log_prior_);
     const ActionBatch<Space, S>& drawn = exact_ ? samples_x_ : samples_;
@@ -203,6 +210,7 @@ class Learner {
     if (Dc > 0) samples_now_.continuous = drawn.continuous.leftCols(BT * M);
     if (Dd > 0) samples_now_.discrete = drawn.discrete.leftCols(BT * M);
     policy_.forward(obs_now, cur_);
+    if (masked) cur_.mask(batch.action_masks.leftCols(BT), "Learner::step (online policy)");
     mstep_.compute(old_, cur_, samples_now_, M, weights_, duals_raw_, k_, cfg_, dual_grad_, st,
                    padded ? &batch.mask : nullptr);
     policy_.params().zero_grad();
@@ -285,22 +293,8 @@ class Learner {
   }
   // The action penalty's E-step: cost -||a - clip(a)|| per sample, weights added to the task's.
   void penalty_estep(Index BT, int N, const S* mask, const ActionBatch<Space, S>& drawn, UpdateStats& st) {
-    const Index n = BT * N, ip = duals_raw_.size() - 1;
-    penalty_q_.resize(n);
-    double total = 0;
-    Index counted = 0;
-    const Index Dc = shape_.continuous();
-    for (Index c = 0; c < n; ++c) {
-      S sq = 0;
-      for (Index i = 0; i < Dc; ++i) {
-        const S v = drawn.continuous(i, c) - samples_clip_.continuous(i, c);
-        sq += v * v;
-      }
-      penalty_q_(c) = -std::sqrt(sq);
-      if (mask && mask[c / N] == S(0)) continue;
-      total -= static_cast<double>(penalty_q_(c));
-      ++counted;
-    }
+    const Index ip = duals_raw_.size() - 1;
+    const double violation = penalty_costs(drawn, samples_clip_, BT * N, N, mask, penalty_q_);
     const S eta = dual_value(duals_raw_(ip));
     const S epsilon = static_cast<S>(cfg_.epsilon_penalty);
     const auto e = exact_ ? estep_with_prior(penalty_q_, log_prior_.data(), BT, N, eta, epsilon, penalty_weights_, mask)
@@ -308,7 +302,7 @@ class Learner {
     weights_ += penalty_weights_;
     dual_grad_(ip) = e.dual_grad * dual_slope(duals_raw_(ip));
     st.penalty_temperature = static_cast<double>(eta);
-    st.penalty_violation = total / static_cast<double>(counted);
+    st.penalty_violation = violation;
   }
   void attach_pool() {
     for (auto* p : {&policy_, &target_policy_}) p->set_pool(threads_.pool());

@@ -213,6 +213,8 @@ class PolicyNetwork {
 
   nn::Parameters<S>& params() { return params_; }
   const nn::Parameters<S>& params() const { return params_; }
+  /// The head (rows: means, std pre-activations, logits), e.g. to read its part of params().grad.
+  const nn::Linear<S>& head() const { return head_; }
   const PolicyConfig& config() const { return cfg_; }
   Index observation_dims() const { return torso_.input(); }
 

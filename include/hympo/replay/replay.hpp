@@ -49,6 +49,10 @@ struct SequenceBatch {
   RowVectorXT<S> discounts;            ///< B*T
   RowVectorXT<S> behaviour_log_probs;  ///< B*T
   RowVectorXT<S> mask;                 ///< B*T: 1 real, 0 padding
+  /// Optional per-state masks of the categorical choices (logits x B(T+1), the observations'
+  /// columns; empty: every choice valid). The learner masks the target and the online policy
+  /// with them, so the E-step, the M-step and Retrace see the valid choices only.
+  ActionMask action_masks;
 
   void resize(Index obs_dims, Index b, Index t) {
     batch = b;
