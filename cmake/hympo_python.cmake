@@ -8,11 +8,13 @@
 # 2-3 s at -O1), so the spaces build in parallel; the module's own file binds the classes.
 # Needs pybind11 (Debian: pybind11-dev) and Python's headers (python3-dev).
 set(HYMPO_PYTHON_SOURCE_DIR ${CMAKE_CURRENT_LIST_DIR}/../python)
-# The default registry: continuous 1-4 alone; 1-2 continuous with one 2- or 3-way choice (gears,
-# grippers, modes); one 2-, 3- or 5-way choice alone; 2 continuous with two 2-way choices; and the
-# spaces of the C++ environments in hympo.envs: 1 continuous with a 4-way choice (the lander), 3
-# continuous with a 2-way choice (peg-in-hole's modes).
-set(HYMPO_PYTHON_DEFAULT_SPACES "1;2;3;4;1,2;1,3;2,2;2,3;0,2;0,3;0,5;2,2,2;1,4;3,2")
+# The default registry: the spaces of the C++ environments in hympo.envs, which step in C++
+# only on their own compiled space: 1 continuous (Pendulum), 1 continuous with a 2-way choice
+# (PendulumGears), with a 4-way choice (the lander), 3 continuous with a 2-way choice
+# (peg-in-hole's modes). Every other shape runs on the run-time-sized space that every module
+# has (DynamicSpace: the same bits, a learner step within 5% of a compiled space's at the
+# benchmark's tiny, small and medium sizes, docs/benchmarks.md).
+set(HYMPO_PYTHON_DEFAULT_SPACES "1;1,2;1,4;3,2")
 function(hympo_add_python_module target)
   cmake_parse_arguments(ARG "" "MODULE" "SPACES" ${ARGN})
   if(NOT ARG_MODULE)

@@ -9,7 +9,8 @@ find_package(pybind11 2.6 CONFIG REQUIRED)
 include(hympo_python)
 
 # HYMPO_PYTHON_SPACES: the module's action spaces (hympo_add_python_module's SPACES), empty for
-# the default registry (HYMPO_PYTHON_DEFAULT_SPACES, 14 spaces, one translation unit each). CI
+# the default registry (HYMPO_PYTHON_DEFAULT_SPACES: the four spaces of hympo.envs, one
+# translation unit each, plus the run-time-sized space that serves every other shape). CI
 # builds the four shapes the tests use.
 set(HYMPO_PYTHON_SPACES "" CACHE STRING "Action spaces of the Python module, e.g. 1,2;0,3 (empty: the default set)")
 if(HYMPO_PYTHON_SPACES)

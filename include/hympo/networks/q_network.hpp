@@ -220,11 +220,17 @@ class QNetwork {
       for (Index j = 0; j < dd; ++j) z += wd.col(shape_.offset(static_cast<std::size_t>(j)) + actions.discrete(j, c));
     };
     if (dc <= fused_continuous_dims) {
+      // Up to 2 discrete dims, the compile-time path's one expression per column (a loop of
+      // separate additions cost 5% of a tiny step); beyond, one addition at a time.
+      const int fixed = dd <= 2 ? static_cast<int>(dd * (fused_continuous_dims + 1) + dc) : -1;
       torso_.forward_fused_first(
           params_, m,
           [&](Index c, auto& z) {
-            gather(c, z);
-            for (Index i = 0; i < dc; ++i) z += actions.continuous(i, c) * wc.col(i);
+            if (!fixed_fill(fixed, std::make_integer_sequence<int, 3 * (fused_continuous_dims + 1)>{}, c, z, n, actions,
+                            wd, wc)) {
+              gather(c, z);
+              for (Index i = 0; i < dc; ++i) z += actions.continuous(i, c) * wc.col(i);
+            }
           },
           output);
     } else {
@@ -238,6 +244,26 @@ class QNetwork {
       torso_.forward_fused_first(
           params_, m, [](Index, auto&) {}, output, gather_then_gemm);
     }
+  }
+
+  // z = obs + the DD one-hot columns + the DC scaled columns, as one expression (the fold of the
+  // compile-time path, so the same bits), for the case K = DD * (fused_continuous_dims + 1) + DC.
+  template <int... K, class Z, class Wd, class Wc>
+  bool fixed_fill(int which, std::integer_sequence<int, K...>, Index c, Z& z, int n,
+                  const ActionBatch<Space, S>& actions, const Wd& wd, const Wc& wc) const {
+    return (
+        (which == K &&
+         (fill_as<K / (fused_continuous_dims + 1), K % (fused_continuous_dims + 1)>(c, z, n, actions, wd, wc), true)) ||
+        ...);
+  }
+  template <int DD, int DC, class Z, class Wd, class Wc>
+  void fill_as(Index c, Z& z, int n, const ActionBatch<Space, S>& actions, const Wd& wd, const Wc& wc) const {
+    [&]<std::size_t... J, std::size_t... I>(std::index_sequence<J...>, std::index_sequence<I...>) {
+      z = ((obs_proj_.col(c / n) + ... + wd.col(shape_.offset(J) + actions.discrete(Index(J), c))) + ... +
+           (actions.continuous(Index(I), c) * wc.col(Index(I))));
+    }
+    (std::make_index_sequence<static_cast<std::size_t>(DD)>{},
+     std::make_index_sequence<static_cast<std::size_t>(DC)>{});
   }
 
   QConfig cfg_;
