@@ -7,26 +7,7 @@ import unittest
 import numpy as np
 
 import hympo
-
-
-class Discrete:
-    def __init__(self, n, start=0):
-        self.n, self.start = n, start
-
-
-class Box:
-    def __init__(self, low, high, shape):
-        self.low, self.high, self.shape = low, high, shape
-
-
-class Tuple:
-    def __init__(self, *spaces):
-        self.spaces = tuple(spaces)
-
-
-class Dict:
-    def __init__(self, **spaces):
-        self.spaces = dict(spaces)
+from gym_standins import Box, Dict, Discrete, Tuple
 
 
 class Recorder:

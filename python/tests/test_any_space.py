@@ -11,6 +11,7 @@ import unittest
 import numpy as np
 
 import hympo
+from gym_standins import Box, Dict, Discrete, MultiDiscrete, OneOf, Tuple
 
 try:
     import gymnasium.spaces as gs  # noqa: F401
@@ -18,38 +19,6 @@ try:
     HAVE_GYM = True
 except ImportError:
     HAVE_GYM = False
-
-
-class Discrete:
-    def __init__(self, n, start=0):
-        self.n, self.start = n, start
-
-
-class MultiDiscrete:
-    def __init__(self, nvec):
-        self.nvec = np.asarray(nvec, dtype=np.int64)
-
-
-class Box:
-    def __init__(self, low, high, shape):
-        self.low = np.broadcast_to(np.asarray(low, dtype=np.float64), shape)
-        self.high = np.broadcast_to(np.asarray(high, dtype=np.float64), shape)
-        self.shape = shape
-
-
-class Tuple:
-    def __init__(self, *spaces):
-        self.spaces = tuple(spaces)
-
-
-class Dict:
-    def __init__(self, **spaces):
-        self.spaces = dict(spaces)
-
-
-class OneOf:
-    def __init__(self, *spaces):
-        self.spaces = tuple(spaces)
 
 
 def tiny():
