@@ -21,7 +21,7 @@ struct AnyAgent {
   virtual hympo::TrainResult train(py::object env, py::object eval_env, std::int64_t steps,
                                    const hympo::TrainOptions& o, py::object callback) = 0;
   virtual double evaluate(py::object env, int episodes) = 0;
-  virtual py::tuple act(const py::object& obs) = 0;
+  virtual py::tuple act(const py::object& obs, const py::object& mask) = 0;
   virtual void save(const std::string& path) const = 0;
   virtual void export_policy(const std::string& path) const = 0;
   virtual const hympo::EnvSpec& spec() const = 0;
@@ -40,13 +40,34 @@ struct AnyAgent {
   std::rethrow_exception(cpp);
 }
 
+/// One observation's mask of the categorical choices (one entry per logit, nonzero: valid).
+using ChoiceMask = Eigen::Matrix<std::uint8_t, Eigen::Dynamic, 1>;
+
+/// act() for one observation or a batch (n, dims); `mask_in` (None, or one mask per observation:
+/// shape (logits,) or (n, logits), nonzero valid) restricts each observation's choices.
 template <class Sp>
-py::tuple act_batch(const py::object& obs_in, hympo::Index dims, const hympo::SpaceShape& shape,
-                    const std::function<hympo::Action<Sp>(const hympo::VectorX&)>& act) {
-  const py::ssize_t nc = shape.continuous(), nd = shape.discrete();
+py::tuple act_batch(const py::object& obs_in, const py::object& mask_in, hympo::Index dims,
+                    const hympo::SpaceShape& shape,
+                    const std::function<hympo::Action<Sp>(const hympo::VectorX&, const ChoiceMask*)>& act) {
+  const py::ssize_t nc = shape.continuous(), nd = shape.discrete(), nl = shape.logits();
+  py::array_t<std::int64_t, py::array::c_style | py::array::forcecast> masks;
+  if (!mask_in.is_none()) {
+    masks = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(mask_in);
+    if (!masks || masks.ndim() < 1 || masks.ndim() > 2 || masks.shape(masks.ndim() - 1) != nl)
+      throw hympo::DimensionError("act: the mask must have shape (" + std::to_string(nl) + ",) or (n, " +
+                                  std::to_string(nl) + "): one entry per choice of each categorical dimension");
+  }
+  ChoiceMask m(nl);
+  auto mask_of = [&](py::ssize_t i) -> const ChoiceMask* {
+    if (!masks) return nullptr;
+    const py::ssize_t row = masks.ndim() == 1 ? 0 : i;
+    if (masks.ndim() == 2 && masks.shape(0) <= i) throw hympo::DimensionError("act: fewer masks than observations");
+    for (py::ssize_t j = 0; j < nl; ++j) m(j) = masks.data()[row * nl + j] != 0 ? 1 : 0;
+    return &m;
+  };
   if (py::isinstance<py::dict>(obs_in)) {
     // One structured observation (a dict of arrays), flattened as in training.
-    return action_to_python<Sp>(act(observation_from(obs_in, dims, "act")));
+    return action_to_python<Sp>(act(observation_from(obs_in, dims, "act"), mask_of(0)));
   }
   auto obs = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obs_in);
   if (!obs) throw py::type_error("act: the observation is not a numeric array");
@@ -62,7 +83,7 @@ py::tuple act_batch(const py::object& obs_in, hympo::Index dims, const hympo::Sp
   hympo::VectorX x(dims);
   for (py::ssize_t i = 0; i < n; ++i) {
     for (hympo::Index j = 0; j < dims; ++j) x(j) = static_cast<Scalar>(obs.data()[i * dims + j]);
-    const auto a = act(x);
+    const auto a = act(x, mask_of(i));
     for (py::ssize_t j = 0; j < nc; ++j) cp[i * nc + j] = static_cast<double>(a.continuous(j));
     for (py::ssize_t j = 0; j < nd; ++j) dp[i * nd + j] = a.discrete[static_cast<std::size_t>(j)];
   }
@@ -123,9 +144,10 @@ class AgentImpl final : public AnyAgent {
     return r;
   }
 
-  py::tuple act(const py::object& obs) override {
-    return act_batch<Sp>(obs, agent_.spec().observation_dims, hympo::shape_value(agent_.learner().shape()),
-                         [&](const hympo::VectorX& x) { return agent_.act(x); });
+  py::tuple act(const py::object& obs, const py::object& mask) override {
+    return act_batch<Sp>(
+        obs, mask, agent_.spec().observation_dims, hympo::shape_value(agent_.learner().shape()),
+        [&](const hympo::VectorX& x, const ChoiceMask* m) { return m ? agent_.act(x, *m) : agent_.act(x); });
   }
   void save(const std::string& path) const override {
     // From a callback of a threaded train, save() parks the actor thread, which may be waiting
@@ -145,16 +167,18 @@ class AgentImpl final : public AnyAgent {
 
 struct AnyRunner {
   virtual ~AnyRunner() = default;
-  virtual py::tuple act(const py::object& obs) = 0;
+  virtual py::tuple act(const py::object& obs, const py::object& mask) = 0;
   virtual std::string space() const = 0;
 };
 template <class Sp>
 class RunnerImpl final : public AnyRunner {
  public:
   explicit RunnerImpl(const std::string& path) : runner_(hympo::PolicyRunner<Sp>::load(path)) {}
-  py::tuple act(const py::object& obs) override {
-    return act_batch<Sp>(obs, runner_.spec().observation_dims, hympo::shape_value(runner_.shape()),
-                         [&](const hympo::VectorX& x) { return runner_.act(x); });
+  py::tuple act(const py::object& obs, const py::object& mask) override {
+    return act_batch<Sp>(obs, mask, runner_.spec().observation_dims, hympo::shape_value(runner_.shape()),
+                         [&](const hympo::VectorX& x, const ChoiceMask* m) -> hympo::Action<Sp> {
+                           return m ? runner_.act(x, *m) : runner_.act(x);
+                         });
   }
   std::string space() const override { return runner_.shape().signature(); }
 

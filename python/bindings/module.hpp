@@ -244,8 +244,12 @@ inline void define_module(py::module_& m, const std::vector<Entry>& spaces) {
           },
           py::arg("env"), py::arg("episodes") = 50, "mean return of the policy mode over `episodes` episodes")
       .def(
-          "act", [](PyAgent& a, const py::object& obs) { return a.get("Agent.act").act(obs); }, py::arg("obs"),
-          "the policy mode: (continuous, discrete) arrays, for one observation or a batch (n, obs_dims)")
+          "act",
+          [](PyAgent& a, const py::object& obs, const py::object& mask) { return a.get("Agent.act").act(obs, mask); },
+          py::arg("obs"), py::arg("mask") = py::none(),
+          "the policy mode: (continuous, discrete) arrays, for one observation or a batch (n, obs_dims); mask: "
+          "None, or per observation one entry per choice of each categorical dimension (nonzero: valid), as in "
+          "SB3-contrib's action_masks()")
       .def(
           "save", [](const PyAgent& a, const std::string& p) { a.get("Agent.save").save(p); }, py::arg("path"))
       .def(
@@ -272,7 +276,8 @@ inline void define_module(py::module_& m, const std::vector<Entry>& spaces) {
            }),
            py::arg("path"))
       .def(
-          "act", [](PyRunner& r, const py::object& obs) { return r.r->act(obs); }, py::arg("obs"))
+          "act", [](PyRunner& r, const py::object& obs, const py::object& mask) { return r.r->act(obs, mask); },
+          py::arg("obs"), py::arg("mask") = py::none(), "the policy mode, among the choices `mask` allows")
       .def_property_readonly("space", [](const PyRunner& r) { return r.r->space(); });
 }
 

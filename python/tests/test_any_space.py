@@ -182,6 +182,32 @@ class AnySpaceTest(unittest.TestCase):
             back.train(env2, 200, progress_seconds=0)
             np.testing.assert_array_equal(agent.act(obs)[0], back.act(obs)[0])
 
+    def test_act_with_a_mask_picks_valid_choices_only(self):
+        env = Reach(Tuple(Box(-1, 1, (2,)), Discrete(3), Discrete(2)), lambda a: (a[0], a[1]), 2)
+        agent = hympo.Agent(env.observation_space, env.action_space, config=tiny(), seed=5)
+        agent.train(env, 300, progress_seconds=0)
+        obs = np.array([0.2, -0.4])
+        _, d = agent.act(obs)
+        # Mask the mode's choice of dimension 0 (logits: 3 of dimension 0, then 2 of dimension 1).
+        mask = np.ones(5, dtype=np.int64)
+        mask[d[0]] = 0
+        _, dm = agent.act(obs, mask=mask)
+        self.assertNotEqual(dm[0], d[0])
+        # A batch with one mask per observation, and the policy file's runner the same.
+        only_last = np.array([[0, 0, 1, 1, 1], [1, 0, 0, 0, 1]])
+        _, db = agent.act(np.stack([obs, obs]), mask=only_last)
+        np.testing.assert_array_equal(db[:, 0], [2, 0])
+        self.assertEqual(db[1, 1], 1)
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "p.policy")
+            agent.export_policy(path)
+            _, dr = hympo.PolicyRunner(path).act(np.stack([obs, obs]), mask=only_last)
+            np.testing.assert_array_equal(dr, db)
+        with self.assertRaisesRegex(RuntimeError, "categorical dimension 1"):
+            agent.act(obs, mask=[1, 1, 1, 0, 0])
+        with self.assertRaisesRegex(ValueError, r"shape \(5,\)"):
+            agent.act(obs, mask=[1, 1, 1])
+
     def test_bad_spaces_are_refused_naming_what_is_wrong(self):
         with self.assertRaisesRegex(ValueError, r"finite bounds"):
             hympo.Agent(Box(-1, 1, (2,)), Box(-np.inf, np.inf, (2,)))

@@ -261,6 +261,11 @@ TEST_CASE("DynamicSpace: an Agent trains, evaluates, checkpoints and exports as 
   const auto a2 = da.act(obs);
   CHECK(a1.continuous(0) == a2.continuous(0));
   CHECK(a1.discrete[0] == a2.discrete[0]);
+  // With a mask that leaves only the other gear, both pick it.
+  Eigen::Matrix<std::uint8_t, Eigen::Dynamic, 1> only(2);
+  only << (a1.discrete[0] == 0 ? 0 : 1), (a1.discrete[0] == 0 ? 1 : 0);
+  CHECK(sa.act(obs, only).discrete[0] == 1 - a1.discrete[0]);
+  CHECK(da.act(obs, only).discrete[0] == 1 - a1.discrete[0]);
 
   // A checkpoint resumes exactly: the loaded agent and the one that went on agree bit for bit.
   const std::string ck = (dir / "dyn.ckpt").string();

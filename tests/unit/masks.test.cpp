@@ -6,6 +6,7 @@
 // arm is masked in one of two states learns the best valid arm there (sampled and exact E-step).
 #include <catch2/catch.hpp>
 
+#include <hympo/io/policy.hpp>
 #include <hympo/mpo/learner.hpp>
 
 #include <cmath>
@@ -254,4 +255,36 @@ TEST_CASE("Masks: the learner's policy gradient never reaches a masked choice's 
         CHECK(largest > 1e-6);
     }
   }
+}
+
+TEST_CASE("Masks: PolicyRunner acts and samples among the valid choices only", "[masks][policy]") {
+  // A policy whose head favours choice 0 of dimension 0 (its bias), at any observation.
+  SpaceSpec spec;
+  spec.name = "masked-runner";
+  spec.observation_dims = 2;
+  spec.action_low = VectorX::Constant(1, -1.0f);
+  spec.action_high = VectorX::Constant(1, 1.0f);
+  PolicyConfig pc{.hidden = {8}};
+  pc.initial_probs = {{0.7, 0.1, 0.1, 0.1}, {}};
+  PolicyNetwork<Space> net(spec.observation_dims, pc);
+  Rng init(1);
+  net.init(init);
+  PolicyRunner<Space> runner(net, spec);
+  const VectorX obs = VectorX::Constant(2, 0.3f);
+  REQUIRE(runner.act(obs).discrete[0] == 0);
+  Eigen::Matrix<std::uint8_t, Eigen::Dynamic, 1> mask = Eigen::Matrix<std::uint8_t, Eigen::Dynamic, 1>::Ones(7);
+  mask(0) = 0;
+  CHECK(runner.act(obs, mask).discrete[0] != 0);
+  Rng rng(3);
+  int zeros = 0, unmasked_zeros = 0;
+  for (int k = 0; k < 10000; ++k) {
+    zeros += runner.sample(obs, rng, mask).discrete[0] == 0 ? 1 : 0;
+    unmasked_zeros += runner.sample(obs, rng).discrete[0] == 0 ? 1 : 0;
+  }
+  CHECK(zeros == 0);
+  CHECK(unmasked_zeros > 6000);  // p = 0.7 unmasked
+  mask.tail(3).setZero();        // dimension 1: nothing left
+  CHECK_THROWS_WITH(runner.act(obs, mask),
+                    Catch::Contains("PolicyRunner::act") && Catch::Contains("categorical dimension 1"));
+  CHECK_THROWS_AS(runner.act(obs, Eigen::Matrix<std::uint8_t, Eigen::Dynamic, 1>::Ones(6)), DimensionError);
 }

@@ -111,6 +111,12 @@ class Agent {
   Action<Space, S> act(const Obs& observation) {
     return act_mode(c_, observation);
   }
+  /// The mode among the choices `mask` allows (one entry per logit: every categorical
+  /// dimension's choices in order, 1 valid, 0 invalid); errors as PolicyRunner::act(obs, mask).
+  template <class Obs, class Mask>
+  Action<Space, S> act(const Obs& observation, const Mask& mask) {
+    return act_mode(c_, observation, mask);
+  }
 
   Learner<Space, S>& learner() { return c_.learner; }
   const Learner<Space, S>& learner() const { return c_.learner; }

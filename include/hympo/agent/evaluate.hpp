@@ -15,12 +15,15 @@ namespace hympo {
 
 /// The policy mode at one observation, clipped to the bounds; allocation-free. A NaN or
 /// infinite observation entry raises EnvironmentError, a non-finite action NumericalError.
-template <class Env, class Obs>
-Action<typename Env::action_space, Scalar> act_mode(AgentCore<Env>& a, const Obs& observation) {
+/// `mask` (one entry per logit, 1 valid; empty: all valid): the mode among the valid choices.
+template <class Env, class Obs, class Mask = ActionMask>
+Action<typename Env::action_space, Scalar> act_mode(AgentCore<Env>& a, const Obs& observation,
+                                                    const Mask& mask = Mask()) {
   load_observation(a.spec, "Agent::act", observation, a.obs);
   if (a.normalizing()) a.act_norm.apply(a.obs);
   a.act_policy.forward(a.obs, a.act_dist);
   a.act_dist.check_logits(a.spec.name, "Agent::act");
+  a.act_dist.mask(mask, "Agent::act");
   a.act_dist.mode(a.act_batch);
   Action<typename Env::action_space, Scalar> act = a.act_batch.get(0);
   clip_to_bounds(a.spec, act, "Agent::act");

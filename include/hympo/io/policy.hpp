@@ -185,11 +185,30 @@ class PolicyRunner {
     dist_.mode(batch_);
     return finish();
   }
+  /// The mode among the choices `mask` allows at this state (one entry per logit: every
+  /// categorical dimension's choices in order, 1 valid, 0 invalid), e.g. no high gear at low
+  /// speed. Throws DimensionError for a mask of another size, EnvironmentError when a dimension
+  /// has no valid choice.
+  template <class Obs, class Mask>
+  const action_type& act(const Obs& observation, const Mask& mask) {
+    forward(observation);
+    dist_.mask(mask, "PolicyRunner::act");
+    dist_.mode(batch_);
+    return finish();
+  }
 
   /// One action drawn from the policy with `rng`, clipped to the action bounds.
   template <class Obs>
   const action_type& sample(const Obs& observation, Rng& rng) {
     forward(observation);
+    dist_.sample(rng, 1, batch_);
+    return finish();
+  }
+  /// One action drawn among the choices `mask` allows (as act(observation, mask)).
+  template <class Obs, class Mask>
+  const action_type& sample(const Obs& observation, Rng& rng, const Mask& mask) {
+    forward(observation);
+    dist_.mask(mask, "PolicyRunner::sample");
     dist_.sample(rng, 1, batch_);
     return finish();
   }
