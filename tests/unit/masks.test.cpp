@@ -38,7 +38,7 @@ ActionMask mask_for_three() {
 }
 }  // namespace
 
-TEST_CASE("Masks: a masked choice is never sampled nor the mode; the valid ones keep their odds", "[masks]") {
+TEST_CASE("Masks: a masked choice is never sampled nor the mode, and the valid ones keep their odds", "[masks]") {
   HybridDistribution<Space> d = three_states();
   const MatrixX logits = d.logits;
   const ActionMask m = mask_for_three();
@@ -79,7 +79,7 @@ TEST_CASE("Masks: a masked choice is never sampled nor the mode; the valid ones 
   CHECK(a.discrete(1, 1) == 2);
 }
 
-TEST_CASE("Masks: KL and entropy over the valid choices, in closed form; finite", "[masks]") {
+TEST_CASE("Masks: KL and entropy over the valid choices, finite and in closed form", "[masks]") {
   HybridDistribution<Space> old = three_states(), cur = three_states();
   cur.logits.row(1).array() += 0.7f;  // dimension 0's choice 1 more likely
   cur.logits.row(5).array() -= 0.4f;
@@ -120,7 +120,8 @@ TEST_CASE("Masks: KL and entropy over the valid choices, in closed form; finite"
   }
 }
 
-TEST_CASE("Masks: a dimension with every choice masked is an error naming it; a mask of another size too", "[masks]") {
+TEST_CASE("Masks: a dimension with every choice masked is an error naming it, and so is a mask of another size",
+          "[masks]") {
   HybridDistribution<Space> d = three_states();
   ActionMask m = ActionMask::Ones(7, 3);
   m.block(4, 2, 3, 1).setZero();
