@@ -297,3 +297,22 @@ TEST_CASE("DynamicSpace: an Agent trains, evaluates, checkpoints and exports as 
   CHECK_THROWS_WITH((PolicyRunner<HybridSpace<Continuous<1>, Categorical<3>>>::load(pd)), Catch::Contains("c1;d2"));
   std::filesystem::remove_all(dir);
 }
+
+TEST_CASE("DynamicSpace: the threaded loop trains a run-time space as it does the compile-time one") {
+  // Threaded mode's actor thread acts on its own copy of the policy (a DynamicSpace network and
+  // distribution sized at construction); the learner steps beside it. The two runs differ in
+  // their interleaving, so the check is that both train and that the actions stay in the space.
+  AgentConfig cfg = toy::tiny_config(16, 16, 100, 4000);
+  DynamicPointMass de;
+  Agent<DynamicPointMass> da(de.spec(), cfg, 6, toy::quiet(true));
+  const TrainResult r = da.train(de, 800);
+  CHECK(r.env_steps == 800);
+  CHECK(r.learner_steps > 0);
+  VectorX obs(2);
+  obs << -0.2f, 0.4f;
+  const Action<DynamicSpace> a = da.act(obs);
+  CHECK(a.continuous.size() == 1);
+  REQUIRE(a.discrete.size() == 1);
+  CHECK((a.discrete[0] == 0 || a.discrete[0] == 1));
+  CHECK(std::isfinite(da.evaluate(de, 2)));
+}
