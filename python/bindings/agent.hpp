@@ -93,8 +93,10 @@ py::tuple act_batch(const py::object& obs_in, const py::object& mask_in, hympo::
 template <class Sp>
 class AgentImpl final : public AnyAgent {
  public:
-  AgentImpl(const hympo::EnvSpec& spec, const hympo::AgentConfig& cfg, std::uint64_t seed) : agent_(spec, cfg, seed) {}
-  explicit AgentImpl(hympo::Agent<PyEnv<Sp>>&& a) : agent_(std::move(a)) {}
+  AgentImpl(const hympo::EnvSpec& spec, const hympo::AgentConfig& cfg, std::uint64_t seed)
+      : agent_(spec, cfg, seed), shape_(hympo::shape_value(agent_.learner().shape())) {}
+  explicit AgentImpl(hympo::Agent<PyEnv<Sp>>&& a)
+      : agent_(std::move(a)), shape_(hympo::shape_value(agent_.learner().shape())) {}
 
   hympo::TrainResult train(py::object env, py::object eval_env, std::int64_t steps, const hympo::TrainOptions& o,
                            py::object callback) override {
@@ -146,7 +148,7 @@ class AgentImpl final : public AnyAgent {
 
   py::tuple act(const py::object& obs, const py::object& mask) override {
     return act_batch<Sp>(
-        obs, mask, agent_.spec().observation_dims, hympo::shape_value(agent_.learner().shape()),
+        obs, mask, agent_.spec().observation_dims, shape_,
         [&](const hympo::VectorX& x, const ChoiceMask* m) { return m ? agent_.act(x, *m) : agent_.act(x); });
   }
   void save(const std::string& path) const override {
@@ -163,6 +165,7 @@ class AgentImpl final : public AnyAgent {
 
  private:
   hympo::Agent<PyEnv<Sp>> agent_;
+  hympo::SpaceShape shape_;  ///< the agent's, as values (act() needs it per call)
 };
 
 struct AnyRunner {
@@ -173,9 +176,10 @@ struct AnyRunner {
 template <class Sp>
 class RunnerImpl final : public AnyRunner {
  public:
-  explicit RunnerImpl(const std::string& path) : runner_(hympo::PolicyRunner<Sp>::load(path)) {}
+  explicit RunnerImpl(const std::string& path)
+      : runner_(hympo::PolicyRunner<Sp>::load(path)), shape_(hympo::shape_value(runner_.shape())) {}
   py::tuple act(const py::object& obs, const py::object& mask) override {
-    return act_batch<Sp>(obs, mask, runner_.spec().observation_dims, hympo::shape_value(runner_.shape()),
+    return act_batch<Sp>(obs, mask, runner_.spec().observation_dims, shape_,
                          [&](const hympo::VectorX& x, const ChoiceMask* m) -> hympo::Action<Sp> {
                            return m ? runner_.act(x, *m) : runner_.act(x);
                          });
@@ -184,6 +188,7 @@ class RunnerImpl final : public AnyRunner {
 
  private:
   hympo::PolicyRunner<Sp> runner_;
+  hympo::SpaceShape shape_;
 };
 
 }  // namespace hympo_python

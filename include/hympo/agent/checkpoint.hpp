@@ -62,11 +62,10 @@ AgentCore<Env> load_checkpoint(std::string_view bytes, const std::string& name) 
   using S = Scalar;
   io::Reader r(io::unseal(bytes, io::Kind::checkpoint, name), "checkpoint " + name);
   const std::string sig = r.str("action space signature", 1 << 20);
-  std::vector<int> choices;
+  SpaceShape file_shape;  // DynamicSpace: the shape the file declares
   if constexpr (is_dynamic_space<Space>) {
     try {
-      const SpaceShape shape = SpaceShape::parse(sig);
-      choices.assign(shape.choice_list().begin(), shape.choice_list().end());
+      file_shape = SpaceShape::parse(sig);
     } catch (const ConfigError& e) {
       r.fail(e.what());
     }
@@ -75,7 +74,8 @@ AgentCore<Env> load_checkpoint(std::string_view bytes, const std::string& name) 
   }
   if (r.template get<std::uint32_t>("scalar size") != sizeof(S)) r.fail("was written with another scalar type");
   EnvSpec spec = io::get_env_spec(r);
-  spec.action_choices = choices;  // DynamicSpace: from the signature (the spec's binary form has none)
+  // DynamicSpace: from the signature (the spec's binary form has none)
+  spec.action_choices.assign(file_shape.choice_list().begin(), file_shape.choice_list().end());
   const AgentConfig cfg = io::get_config(r);
   try {
     cfg.validate();
@@ -84,16 +84,15 @@ AgentCore<Env> load_checkpoint(std::string_view bytes, const std::string& name) 
     r.fail(std::string("holds an invalid configuration: ") + e.what());
   }
   if constexpr (is_dynamic_space<Space>) {
-    if (SpaceShape::parse(sig).continuous() != spec.action_low.size())
+    if (file_shape.continuous() != spec.action_low.size())
       r.fail("declares action space \"" + sig + "\" and " + std::to_string(spec.action_low.size()) +
              " continuous action bounds");
   }
   const double obs = static_cast<double>(spec.observation_dims);
   const auto shape = space_shape<Space>(spec);
   const double dc = shape.continuous(), l = shape.logits();
-  r.need(sizeof(S) * (io::mlp_weight_count(obs, cfg.policy.hidden, 2 * dc + l) +
-                      io::mlp_weight_count(obs + dc + l, cfg.critic.hidden, 1.0)),
-         "the networks' parameters");
+  const auto weights = io::network_weights(obs, dc, l, cfg.policy.hidden, cfg.critic.hidden);
+  r.need(sizeof(S) * (weights.policy + weights.critic), "the networks' parameters");
   AgentCore<Env> a = [&] {
     try {
       return AgentCore<Env>(spec, cfg, 0);

@@ -63,8 +63,7 @@ MemoryEstimate estimate_memory(const EnvSpec& spec, const AgentConfig& cfg) {
   const auto shape = space_shape<Space>(spec);
   const double obs = static_cast<double>(spec.observation_dims);
   const double dc = shape.continuous(), l = shape.logits();
-  const double policy = io::mlp_weight_count(obs, cfg.policy.hidden, 2 * dc + l);
-  const double critic = io::mlp_weight_count(obs + dc + l, cfg.critic.hidden, 1.0);
+  const auto [policy, critic] = io::network_weights(obs, dc, l, cfg.policy.hidden, cfg.critic.hidden);
   const double bt = static_cast<double>(cfg.batch_size) * static_cast<double>(cfg.replay.sequence_length);
   const double rows = bt * (static_cast<double>(cfg.mpo.action_samples) + 1);
   MemoryEstimate m;

@@ -64,6 +64,20 @@ HYMPO_DEF std::string seal(Kind kind, const std::string& payload, std::uint32_t 
 /// A lower bound on the parameters of an MLP in -> hidden... -> out (its weights alone).
 HYMPO_DEF double mlp_weight_count(double in, const std::vector<Index>& hidden, double out);
 
+/// The weights of an agent's two networks for `obs` observation dims, `continuous` action dims
+/// and `logits` categorical choices: the policy (obs -> policy_hidden -> 2 continuous + logits)
+/// and the critic (obs + continuous + logits -> critic_hidden -> 1). The one formula behind the
+/// memory estimate and the size checks of checkpoints and policy files.
+struct NetworkWeights {
+  double policy = 0, critic = 0;
+};
+inline NetworkWeights network_weights(double obs, double continuous, double logits,
+                                      const std::vector<Index>& policy_hidden,
+                                      const std::vector<Index>& critic_hidden = {}) {
+  return {mlp_weight_count(obs, policy_hidden, 2 * continuous + logits),
+          mlp_weight_count(obs + continuous + logits, critic_hidden, 1.0)};
+}
+
 /// The payload of a sealed file, after checking magic, version, kind, size and checksum;
 /// `version` (optional) receives the file's format version.
 HYMPO_DEF std::string_view unseal(std::string_view file, Kind kind, const std::string& path,

@@ -126,8 +126,9 @@ class PolicyRunner {
       if (h < 1 || h > (1 << 16)) r.fail("holds an impossible hidden size " + std::to_string(h));
     if (!(cfg.min_std >= 0) || !std::isfinite(cfg.min_std)) r.fail("holds an invalid min std");
     cfg.init_std = cfg.min_std + 1;  // unused at inference; keeps validate() content
-    r.need(sizeof(S) * io::mlp_weight_count(static_cast<double>(spec.observation_dims), cfg.hidden,
-                                            2.0 * file_shape.continuous() + file_shape.logits()),
+    r.need(sizeof(S) * io::network_weights(static_cast<double>(spec.observation_dims), file_shape.continuous(),
+                                           file_shape.logits(), cfg.hidden)
+                           .policy,
            "the policy network's parameters");
     PolicyRunner p(std::move(spec), cfg);
     r.matrix(p.net_.params().value, "policy parameters");
