@@ -72,7 +72,7 @@ struct PendulumProtocol {
     for (int e = 0; e < episodes; ++e) {
       hympo::TimeStep ts = env.reset(rng);
       while (!ts.last()) {
-        ts = env.step(runner.act(ts.observation));
+        ts = env.step(runner.act(ts.observation, ts.action_mask));
         total += ts.reward;
       }
     }

@@ -52,7 +52,7 @@ Evaluation evaluate_protocol(Actor& actor, Env& env, std::uint64_t seed, int epi
   for (int k = 0; k < episodes; ++k) {
     hympo::TimeStep ts = env.reset(rng);
     while (!ts.last()) {
-      ts = env.step(actor.act(ts.observation));
+      ts = env.step(actor.act(ts.observation, ts.action_mask));
       e.mean_return += ts.reward;
     }
     e.goal_rate += course(env).reached_goal() ? 1.0 : 0.0;

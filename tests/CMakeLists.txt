@@ -31,7 +31,7 @@ set(HYMPO_UNIT_TESTS
 # The tests that train or load whole agents share one executable, compiled as two unity
 # translation units of four files: each file alone paid about 10 s for the same learner and
 # networks.
-set(HYMPO_AGENT_TESTS agent loops checkpoint hostile policy meta hw learner learner_threads)
+set(HYMPO_AGENT_TESTS agent loops checkpoint hostile policy meta hw learner learner_threads env_masks)
 # Unit tests build at -O1 (about a third less compile time than -O3; no unit test measures
 # speed: the benchmarks and experiment programs do, at the build type's level).
 # hympo_unit_test(<target> <prefix> <sources>...)

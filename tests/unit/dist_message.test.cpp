@@ -146,6 +146,7 @@ TEST_CASE("a chunk that declares more transitions than it holds is refused befor
   w.put<double>(0);
   w.put<std::int64_t>(0);
   w.put<std::int64_t>(500000);  // transitions, none of them in the message
+  w.put<std::uint8_t>(0);       // no action masks
   CHECK_THAT(what_of(io::seal(io::Kind::chunk, w.data())), Contains("too short for the transitions"));
   // A policy file is not a chunk.
   CHECK_THAT(what_of(io::seal(io::Kind::policy, w.data())), Contains("expected a chunk file"));

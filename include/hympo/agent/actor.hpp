@@ -8,6 +8,9 @@
 /// bookkeeping of an aborted episode (EpisodeAborted: the episode ends in replay at its last
 /// good observation, the failed step is not counted; HardwareError after 10 in a row).
 ///
+/// An environment's action masks (TimeStep::action_mask) restrict the sample to the valid
+/// choices and go to replay with their observations.
+///
 /// Replay writes go through a `Sink` (begin_episode, add, end_episode), so the threaded loop
 /// can hold its lock around them and nothing else; the sink also updates the observation
 /// statistics and normalises the acting policy's input (normalize).
@@ -85,11 +88,12 @@ class Actor {
       if (need_reset_) {
         ts_ = env.reset(env_rng_);
         validate_timestep(spec_, ts_, env_steps, true);
-        sink.begin_episode(ts_.observation);
+        validate_action_mask(spec_, policy_.shape().choice_list(), ts_, env_steps);
+        sink.begin_episode(ts_.observation, ts_.action_mask);
         need_reset_ = false;
         ep_ = EpisodeInfo{};
       }
-      explore(ts_.observation, sink);
+      explore(ts_.observation, ts_.action_mask, sink);
       applied_ = sampled_;
       clip_to_bounds(spec_, applied_, "the acting policy");
       ts_ = env.step(applied_);
@@ -103,7 +107,8 @@ class Actor {
     guard_.ok();
     ++env_steps;
     validate_timestep(spec_, ts_, env_steps, false);
-    sink.add(sampled_, ts_.reward, ts_.discount, logp_, ts_.observation);
+    validate_action_mask(spec_, policy_.shape().choice_list(), ts_, env_steps);
+    sink.add(sampled_, ts_.reward, ts_.discount, logp_, ts_.observation, ts_.action_mask);
     out.stepped = true;
     ++ep_.length;
     ep_.episode_return += ts_.reward;
@@ -138,14 +143,16 @@ class Actor {
   const AbortGuard& aborts() const { return guard_; }
 
  private:
-  // The unclipped sample of the acting policy and its log-prob; the observation passed the
-  // checks of validate_timestep, and load_observation also refuses one that overflows S.
+  // The unclipped sample of the acting policy among the valid choices (`mask`, the time
+  // step's) and its log-prob under that masked policy; the observation passed the checks of
+  // validate_timestep, and load_observation also refuses one that overflows S.
   template <class Obs, class Sink>
-  void explore(const Obs& observation, Sink& sink) {
+  void explore(const Obs& observation, const ChoiceMask& mask, Sink& sink) {
     load_observation(spec_, "the acting policy", observation, obs_);
     sink.normalize(obs_);
     policy_.forward(obs_, dist_);
     dist_.check_logits(spec_.name, "the acting policy");
+    dist_.mask(mask, "the acting policy");
     dist_.sample(rng_, 1, batch_);
     dist_.log_prob(batch_, 1, logp_batch_);
     batch_.get(0, sampled_);

@@ -1,9 +1,10 @@
 /// @file checkpoint.hpp
 /// An agent's checkpoint (docs/design.md section 7): everything needed to resume exactly, sealed as
-/// kind "checkpoint" (format version 3, core/serialize.hpp), written atomically:
+/// kind "checkpoint" (format version 4; 3 still loads; core/file.hpp), written atomically:
 ///   action-space signature, scalar size, the EnvSpec, the AgentConfig field by field with
 ///   names (visit_fields), the learner (networks, targets, Adam states, duals, RNG,
-///   counters), the acting and evaluation policies, the replay contents, the rate limiter,
+///   counters), the acting and evaluation policies, the replay contents (with the action
+///   masks the environment gave), the rate limiter,
 ///   the observation normalizer's statistics,
 ///   the four RNG streams (env, actor, evaluation, replay sampling) and the run state (env
 ///   steps, episodes, the last returns, the update budget, the latest evaluation).
@@ -60,7 +61,8 @@ template <class Env>
 AgentCore<Env> load_checkpoint(std::string_view bytes, const std::string& name) {
   using Space = typename Env::action_space;
   using S = Scalar;
-  io::Reader r(io::unseal(bytes, io::Kind::checkpoint, name), "checkpoint " + name);
+  std::uint32_t version = 0;
+  io::Reader r(io::unseal(bytes, io::Kind::checkpoint, name, &version), "checkpoint " + name);
   const std::string sig = r.str("action space signature", 1 << 20);
   SpaceShape file_shape;  // DynamicSpace: the shape the file declares
   if constexpr (is_dynamic_space<Space>) {
@@ -107,7 +109,7 @@ AgentCore<Env> load_checkpoint(std::string_view bytes, const std::string& name) 
   if (!a.learner.policy().params().value.allFinite() || !a.learner.critic().params().value.allFinite() ||
       !a.actor.policy().params().value.allFinite() || !a.act_policy.params().value.allFinite())
     r.fail("holds non-finite network parameters");
-  a.replay.load_state(r);
+  a.replay.load_state(r, version);
   a.limiter.load_state(r);
   a.norm.load_state(r);
   a.refresh_eval_statistics();

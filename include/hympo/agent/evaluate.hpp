@@ -30,7 +30,8 @@ Action<typename Env::action_space, Scalar> act_mode(AgentCore<Env>& a, const Obs
   return act;
 }
 
-/// Mean return over `episodes` episodes; an aborted episode (EpisodeAborted) is not counted
+/// Mean return over `episodes` episodes, each action the mode among the choices the time
+/// step's action_mask allows; an aborted episode (EpisodeAborted) is not counted
 /// and is run again, HardwareError after 10 in a row.
 template <class Env>
 double evaluate_policy(AgentCore<Env>& a, Env& env, int episodes) {
@@ -43,11 +44,13 @@ double evaluate_policy(AgentCore<Env>& a, Env& env, int episodes) {
       double ret = 0;
       TimeStep ts = env.reset(a.eval_rng);
       validate_timestep(a.spec, ts, 0, true);
+      validate_action_mask(a.spec, a.act_policy.shape().choice_list(), ts, 0);
       std::int64_t t = 0;
       while (!ts.last()) {
-        const auto act = act_mode(a, ts.observation);
+        const auto act = act_mode(a, ts.observation, ts.action_mask);
         ts = env.step(act);
         validate_timestep(a.spec, ts, ++t, false);
+        validate_action_mask(a.spec, a.act_policy.shape().choice_list(), ts, t);
         ret += ts.reward;
       }
       total += ret;

@@ -23,13 +23,13 @@ template <class Env>
 struct DirectSink {
   AgentCore<Env>& a;
   template <class Obs>
-  void begin_episode(const Obs& o) {
-    a.replay.begin_episode(o);
+  void begin_episode(const Obs& o, const ChoiceMask& mask) {
+    a.replay.begin_episode(o, mask);
     observe(o);
   }
   template <class Act, class Obs>
-  void add(const Act& act, double reward, double discount, double logp, const Obs& o) {
-    a.replay.add(act, reward, discount, logp, o);
+  void add(const Act& act, double reward, double discount, double logp, const Obs& o, const ChoiceMask& mask) {
+    a.replay.add(act, reward, discount, logp, o, mask);
     a.limiter.inserted();
     observe(o);
   }

@@ -64,16 +64,16 @@ struct LockedSink {
   Shared& sh;
   const std::int64_t& steps;
   template <class Obs>
-  void begin_episode(const Obs& o) {
+  void begin_episode(const Obs& o, const ChoiceMask& mask) {
     std::lock_guard<std::mutex> lk(sh.m);
-    a.replay.begin_episode(o);
+    a.replay.begin_episode(o, mask);
     if (a.normalizing()) a.norm.update(o);
   }
   template <class Act, class Obs>
-  void add(const Act& act, double reward, double discount, double logp, const Obs& o) {
+  void add(const Act& act, double reward, double discount, double logp, const Obs& o, const ChoiceMask& mask) {
     {
       std::lock_guard<std::mutex> lk(sh.m);
-      a.replay.add(act, reward, discount, logp, o);
+      a.replay.add(act, reward, discount, logp, o, mask);
       a.limiter.inserted();
       if (a.normalizing()) a.norm.update(o);
       sh.steps = steps;

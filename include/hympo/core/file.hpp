@@ -50,12 +50,16 @@ HYMPO_DEF const char* kind_name(std::uint32_t k);
 /// only (the run options are not stored); 3 = padded replay sequences (every stored transition
 /// starts one), the action penalty's temperature among the duals and the observation
 /// normalizer. Policy files: 1; 2 = an optional observation normalizer after the parameters
-/// (version-1 policy files still load: they have none). Chunk and params messages: 1.
+/// (version-1 policy files still load: they have none). Checkpoints 4 = the replay's action
+/// masks (a flag, then the masks of the used slots; version 3 still loads: it has none). Chunk
+/// messages 2 = the observations' action masks; params messages: 1.
 inline constexpr std::uint32_t format_version(Kind k) {
-  return k == Kind::checkpoint ? 3u : k == Kind::policy ? 2u : 1u;
+  return k == Kind::checkpoint ? 4u : k == Kind::policy ? 2u : k == Kind::chunk ? 2u : 1u;
 }
 /// The oldest version of the kind that this hympo still reads.
-inline constexpr std::uint32_t oldest_readable_version(Kind k) { return k == Kind::checkpoint ? 3u : 1u; }
+inline constexpr std::uint32_t oldest_readable_version(Kind k) {
+  return k == Kind::checkpoint ? 3u : k == Kind::chunk ? 2u : 1u;
+}
 
 /// Header + payload, in the kind's current format version (or `version`, to write an older
 /// one whose payload the caller built, e.g. in compatibility tests).
@@ -158,11 +162,14 @@ HYMPO_DEF std::string_view unseal(std::string_view file, Kind kind, const std::s
     throw CheckpointError(ctx + ": is a " + kind_name(k) + " file, expected a " +
                           kind_name(static_cast<std::uint32_t>(kind)) + " file");
   if (version < oldest_readable_version(kind) || version > format_version(kind))
-    throw CheckpointError(ctx + ": " + kind_name(k) + " format version " + std::to_string(version) +
-                          ", this hympo reads version " + std::to_string(format_version(kind)) +
-                          (kind == Kind::checkpoint && version < format_version(kind)
-                               ? " (a checkpoint of an older hympo: train anew, or resume with the hympo that wrote it)"
-                               : ""));
+    throw CheckpointError(
+        ctx + ": " + kind_name(k) + " format version " + std::to_string(version) + ", this hympo reads version " +
+        (oldest_readable_version(kind) < format_version(kind) ? std::to_string(oldest_readable_version(kind)) + " to "
+                                                              : std::string()) +
+        std::to_string(format_version(kind)) +
+        (kind == Kind::checkpoint && version < format_version(kind)
+             ? " (a checkpoint of an older hympo: train anew, or resume with the hympo that wrote it)"
+             : ""));
   if (size != file.size() - kHeaderBytes)
     throw CheckpointError(ctx + ": payload of " + std::to_string(file.size() - kHeaderBytes) +
                           " bytes, the header says " + std::to_string(size) + " (truncated or appended to)");

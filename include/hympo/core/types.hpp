@@ -35,6 +35,9 @@ using RowVectorX = RowVectorXT<Scalar>;
 /// Per-state masks of the categorical choices: one row per logit (every categorical dimension's
 /// choices in order), one column per state; 1 valid, 0 invalid. Empty: every choice valid.
 using ActionMask = Eigen::Matrix<std::uint8_t, Eigen::Dynamic, Eigen::Dynamic>;
+/// One state's mask (TimeStep::action_mask, Agent::act(obs, mask)): an entry per logit, in the
+/// same order; nonzero valid, 0 invalid. Empty: every choice valid.
+using ChoiceMask = Eigen::Matrix<std::uint8_t, Eigen::Dynamic, 1>;
 
 /// Read-only and writable views of a column-major matrix (or a column block of one).
 template <class S>

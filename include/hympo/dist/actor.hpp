@@ -83,15 +83,14 @@ struct ChunkSink {
   bool ended = false;                           ///< end_episode() was called since the last chunk went out
   bool open = false;                            ///< an episode is open: its end, at least, is still to be sent
   template <class Obs>
-  void begin_episode(const Obs& o) {
-    chunk.starts_episode = true;
-    chunk.first_observation = o.template cast<Scalar>();
+  void begin_episode(const Obs& o, const ChoiceMask& mask) {
+    chunk.begin(o, mask);
     ended = false;
     open = true;
   }
   template <class Act, class Obs>
-  void add(const Act& a, double reward, double discount, double logp, const Obs& o) {
-    chunk.add(a, reward, discount, logp, o);
+  void add(const Act& a, double reward, double discount, double logp, const Obs& o, const ChoiceMask& mask) {
+    chunk.add(a, reward, discount, logp, o, mask);
   }
   void end_episode() { ended = true; }
   template <class M>

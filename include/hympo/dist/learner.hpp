@@ -141,14 +141,14 @@ LearnResult learn(MPI_Comm comm, Agent<Env>& agent, Env* eval_env, std::int64_t 
   };
   auto insert = [&](Peer& peer, ChunkEnd end, bool& stop) {
     const auto& first = peer.staged.front();
-    a.replay.begin_episode(first.first_observation);
+    a.replay.begin_episode(first.first_observation, first.first_mask);
     if (a.normalizing()) a.norm.update(first.first_observation);
     std::int64_t n = 0;
     for (const auto& c : peer.staged)
       for (std::int64_t i = 0; i < c.size(); ++i, ++n) {
         a.replay.add(c.actions[static_cast<std::size_t>(i)], c.rewards[static_cast<std::size_t>(i)],
                      c.discounts[static_cast<std::size_t>(i)], c.log_probs[static_cast<std::size_t>(i)],
-                     c.next_observation(i));
+                     c.next_observation(i), c.next_mask(i));
         if (a.normalizing()) a.norm.update(c.next_observation(i));
       }
     a.replay.end_episode();

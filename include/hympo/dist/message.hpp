@@ -13,8 +13,9 @@
 /// (open: more chunks of this episode follow; finished: the environment ended the episode;
 /// abandoned: the actor stopped or an EpisodeAborted cut it, so it ends at its last good
 /// observation and is not counted as an episode), the finished episode's return and length,
-/// then n transitions (continuous action, discrete action, reward, discount, behaviour
-/// log-prob, next observation).
+/// whether the chunk carries action masks, then n transitions (continuous action, discrete
+/// action, reward, discount, behaviour log-prob, next observation, and its mask when masked;
+/// the first observation's mask follows it likewise).
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
@@ -27,6 +28,7 @@
 #include "hympo/core/file.hpp"
 #include "hympo/core/serialize.hpp"
 #include "hympo/core/types.hpp"
+#include "hympo/distributions/categorical.hpp"
 #include "hympo/nn/parameters.hpp"
 #include "hympo/spaces/action.hpp"
 #include "hympo/spaces/hybrid.hpp"
@@ -54,6 +56,12 @@ struct Chunk {
   std::vector<Action<Space, S>> actions;
   std::vector<double> rewards, discounts, log_probs;
   MatrixXT<S> next_observations;  ///< obs_dims x n (grown by add())
+  /// Action masks (TimeStep::action_mask): `masked` once an observation of the chunk had one;
+  /// then `first_mask` (when starts_episode; empty: all valid) and a column of `next_masks`
+  /// per transition (logits x n, grown by add()) hold them.
+  bool masked = false;
+  ChoiceMask first_mask;
+  ActionMask next_masks;
 
   std::int64_t size() const { return static_cast<std::int64_t>(actions.size()); }
   /// Starts a new chunk (keeps the storage).
@@ -66,22 +74,58 @@ struct Chunk {
     rewards.clear();
     discounts.clear();
     log_probs.clear();
+    masked = false;
+    first_mask.resize(0);
     filled = 0;
   }
+  /// The episode's first observation (this chunk starts it) and its mask.
   template <class Obs>
-  void add(const Action<Space, S>& a, double reward, double discount, double logp, const Obs& next) {
+  void begin(const Obs& first, const ChoiceMask& mask = {}) {
+    starts_episode = true;
+    first_observation = first.template cast<S>();
+    first_mask = mask;
+    if (mask.size() > 0) mark_masked();
+  }
+  template <class Obs>
+  void add(const Action<Space, S>& a, double reward, double discount, double logp, const Obs& next,
+           const ChoiceMask& next_mask = {}) {
     if (next_observations.cols() <= filled || next_observations.rows() != next.size())
       next_observations.conservativeResize(next.size(), std::max<Index>(16, 2 * next_observations.cols()));
+    if (next_mask.size() > 0) mark_masked();
+    if (masked) {
+      if (next_masks.cols() < next_observations.cols()) {
+        const Index old = next_masks.cols();
+        next_masks.conservativeResize(logits, next_observations.cols());
+        next_masks.rightCols(next_masks.cols() - old).setOnes();
+      }
+      if (next_mask.size() > 0)
+        next_masks.col(filled) = next_mask;
+      else
+        next_masks.col(filled).setOnes();
+    }
     next_observations.col(filled++) = next.template cast<S>();
     actions.push_back(a);
     rewards.push_back(reward);
     discounts.push_back(discount);
     log_probs.push_back(logp);
   }
-  /// Column i of the next observations.
+  /// Column i of the next observations, and its mask (empty when the chunk has none).
   auto next_observation(std::int64_t i) const { return next_observations.col(static_cast<Index>(i)); }
+  auto next_mask(std::int64_t i) const {
+    return next_masks.col(static_cast<Index>(i)).head(masked ? next_masks.rows() : 0);
+  }
 
   Index filled = 0;  ///< the columns of next_observations in use
+  static constexpr Index logits = Space::logits_dims;
+
+ private:
+  // The transitions before the first mask had every choice valid.
+  void mark_masked() {
+    if (masked) return;
+    masked = true;
+    next_masks.resize(logits, std::max<Index>(next_observations.cols(), 1));
+    next_masks.setOnes();
+  }
 };
 
 /// The chunk's sealed bytes.
@@ -98,7 +142,14 @@ std::string encode(const Chunk<Space, S>& c, Index observation_dims) {
   w.put<double>(c.episode_return);
   w.put<std::int64_t>(c.episode_length);
   w.put<std::int64_t>(c.size());
+  w.put<std::uint8_t>(c.masked ? 1 : 0);
   if (c.starts_episode) w.matrix(c.first_observation);
+  if (c.starts_episode && c.masked) {
+    if (c.first_mask.size() > 0)
+      w.matrix(c.first_mask);
+    else
+      w.matrix(ChoiceMask::Ones(c.logits));
+  }
   for (std::int64_t i = 0; i < c.size(); ++i) {
     const auto& a = c.actions[static_cast<std::size_t>(i)];
     if constexpr (Chunk<Space, S>::Dc > 0) w.matrix(a.continuous);
@@ -107,6 +158,7 @@ std::string encode(const Chunk<Space, S>& c, Index observation_dims) {
     w.put<double>(c.discounts[static_cast<std::size_t>(i)]);
     w.put<double>(c.log_probs[static_cast<std::size_t>(i)]);
     w.matrix(c.next_observation(i));
+    if (c.masked) w.matrix(c.next_masks.col(static_cast<Index>(i)));
   }
   return io::seal(io::Kind::chunk, w.data());
 }
@@ -135,13 +187,16 @@ Chunk<Space, S> decode_chunk(std::string_view bytes, Index observation_dims, con
   c.episode_return = r.get<double>("episode return");
   c.episode_length = r.get<std::int64_t>("episode length");
   const auto n = r.get<std::int64_t>("transition count");
-  if (starts > 1 || end > 2) r.fail("has an invalid episode flag");
+  const auto masked = r.get<std::uint8_t>("mask flag");
+  if (starts > 1 || end > 2 || masked > 1) r.fail("has an invalid episode or mask flag");
   if (c.sequence < 0 || c.policy_version < 0 || c.episode_length < 0) r.fail("has a negative counter");
   if (n < 0 || n > C::max_transitions) r.fail("declares " + std::to_string(n) + " transitions");
   if (!std::isfinite(c.episode_return)) r.fail("has a non-finite episode return");
   c.starts_episode = starts == 1;
   c.end = static_cast<ChunkEnd>(end);
-  const double per = sizeof(S) * static_cast<double>(C::Dc + observation_dims) + 4.0 * C::Dd + 24.0;
+  c.masked = masked == 1;
+  const double per =
+      sizeof(S) * static_cast<double>(C::Dc + observation_dims) + 4.0 * C::Dd + 24.0 + (c.masked ? C::logits : 0);
   r.need(per * static_cast<double>(n) + (c.starts_episode ? sizeof(S) * static_cast<double>(observation_dims) : 0.0),
          "the transitions");
   if (c.starts_episode) {
@@ -149,6 +204,17 @@ Chunk<Space, S> decode_chunk(std::string_view bytes, Index observation_dims, con
     r.matrix(c.first_observation, "first observation");
     if (!c.first_observation.allFinite()) r.fail("holds a non-finite observation");
   }
+  // A mask of 0/1 entries with a valid choice in each dimension.
+  auto read_mask = [&](auto&& m, const char* field) {
+    ChoiceMask v(C::logits);
+    r.matrix(v, field);
+    if ((v.array() > 1).any()) r.fail(std::string("holds an ") + field + " entry other than 0 or 1");
+    if (const int j = categorical::all_masked_dimension(v, 0, Space::choices, logits_offsets<Space>); j >= 0)
+      r.fail(std::string("holds an ") + field + " with no valid choice in dimension " + std::to_string(j));
+    m = v;
+  };
+  if (c.starts_episode && c.masked) read_mask(c.first_mask, "action mask");
+  if (c.masked) c.next_masks.resize(C::logits, static_cast<Index>(n));
   c.actions.resize(static_cast<std::size_t>(n));
   c.rewards.resize(static_cast<std::size_t>(n));
   c.discounts.resize(static_cast<std::size_t>(n));
@@ -168,6 +234,12 @@ Chunk<Space, S> decode_chunk(std::string_view bytes, Index observation_dims, con
       if (d < 0 || d >= Space::choices[static_cast<std::size_t>(j)])
         r.fail("holds discrete action " + std::to_string(d) + " in dimension " + std::to_string(j) + ", which has " +
                std::to_string(Space::choices[static_cast<std::size_t>(j)]) + " choices");
+      // The mask of the observation the action left (known unless it is in another chunk).
+      const Index at = logits_offsets<Space>[static_cast<std::size_t>(j)] + d;
+      if (c.masked && ((i > 0 && c.next_masks(at, static_cast<Index>(i - 1)) == 0) ||
+                       (i == 0 && c.starts_episode && c.first_mask(at) == 0)))
+        r.fail("holds discrete action " + std::to_string(d) + " in dimension " + std::to_string(j) +
+               ", which its state's action mask forbids");
       a.discrete[static_cast<std::size_t>(j)] = d;
     }
     c.rewards[k] = r.get<double>("reward");
@@ -178,6 +250,7 @@ Chunk<Space, S> decode_chunk(std::string_view bytes, Index observation_dims, con
     r.matrix(o, "next observation");
     if (!o.allFinite()) r.fail("holds a non-finite observation");
     c.next_observations.col(static_cast<Index>(i)) = o;
+    if (c.masked) read_mask(c.next_masks.col(static_cast<Index>(i)), "action mask");
   }
   r.expect_end();
   return c;

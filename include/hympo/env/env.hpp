@@ -19,6 +19,7 @@
 #include <concepts>
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -49,11 +50,19 @@ inline const char* to_string(StepType t) {
 /// What reset() and step() return. `discount` is 0 at a true terminal (the episode ended
 /// because of the state) and 1 everywhere else, including a time-limit cut (StepType::last
 /// with discount 1: the learner bootstraps from the final observation).
+///
+/// `action_mask` (optional) says which categorical choices are valid at this observation:
+/// one entry per choice of each categorical dimension in order (the logits' layout: a gear of
+/// 5 then a gripper of 2 is 7 entries), nonzero valid, 0 invalid; empty, every choice is. The
+/// agent then samples, learns and evaluates among the valid choices only, and replay keeps
+/// the mask with the observation. A mask of another size, or one that leaves a dimension no
+/// valid choice, is an EnvironmentError naming the step and the dimension.
 struct TimeStep {
   StepType type = StepType::first;
   double reward = 0.0;    ///< reward of the transition into this observation (0 at first)
   double discount = 1.0;  ///< 0 at a true terminal, else 1
   VectorX observation;
+  ChoiceMask action_mask{};  ///< the valid categorical choices here (empty: all)
 
   bool first() const { return type == StepType::first; }
   bool mid() const { return type == StepType::mid; }
@@ -111,6 +120,12 @@ constexpr bool check_environment() {
 /// return StepType::first. `step` is the environment step counter, for the message.
 HYMPO_DEF void validate_timestep(const EnvSpec& spec, const TimeStep& ts, std::int64_t step, bool expect_first);
 
+/// Throws EnvironmentError when `ts.action_mask` is not empty and is not a mask of the action
+/// space whose categorical dimensions have `choices`: another size, or a dimension with every
+/// choice masked (named, with its number of choices). `step` as in validate_timestep.
+HYMPO_DEF void validate_action_mask(const EnvSpec& spec, std::span<const int> choices, const TimeStep& ts,
+                                    std::int64_t step);
+
 /// Throws ConfigError when `got` (an environment's spec) is not the spec an agent was made for
 /// (`want`): another name, observation size or action bounds, e.g. a checkpoint of one task
 /// resumed on another. `who` starts the message.
@@ -152,6 +167,35 @@ HYMPO_DEF void validate_timestep(const EnvSpec& spec, const TimeStep& ts, std::i
          ", beyond the float range that the replay stores (|reward| <= 3.40282e+38)");
   if (!(ts.discount >= 0.0 && ts.discount <= 1.0))
     fail("discount is " + hympo::detail::number_text(ts.discount) + ", allowed [0, 1]");
+}
+
+HYMPO_DEF void validate_action_mask(const EnvSpec& spec, std::span<const int> choices, const TimeStep& ts,
+                                    std::int64_t step) {
+  const Index n = ts.action_mask.size();
+  if (n == 0) return;
+  auto fail = [&](const std::string& what) {
+    throw EnvironmentError(spec.name + " at step " + std::to_string(step) + " (" + to_string(ts.type) +
+                           "): action_mask " + what);
+  };
+  Index logits = 0;
+  std::string layout;
+  for (const int k : choices) {
+    layout += (layout.empty() ? "" : " + ") + std::to_string(k);
+    logits += k;
+  }
+  if (choices.empty()) fail("is given, but the action space has no categorical dimension");
+  if (n != logits)
+    fail("has " + std::to_string(n) + " entries, the action space's categorical choices are " + layout + " = " +
+         std::to_string(logits) + " (one entry per choice, each dimension's in order)");
+  Index at = 0;
+  for (std::size_t j = 0; j < choices.size(); ++j) {
+    bool any = false;
+    for (int a = 0; a < choices[j]; ++a) any = any || ts.action_mask(at + a) != 0;
+    if (!any)
+      fail("masks every choice of categorical dimension " + std::to_string(j) + " (" + std::to_string(choices[j]) +
+           " choices); a state needs a valid choice in each");
+    at += choices[j];
+  }
 }
 
 HYMPO_DEF void check_same_spec(const SpaceSpec& want, const SpaceSpec& got, const std::string& who) {

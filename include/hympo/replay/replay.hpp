@@ -27,7 +27,9 @@
 #include "hympo/core/error.hpp"
 #include "hympo/core/rng.hpp"
 #include "hympo/core/types.hpp"
+#include "hympo/replay/batch.hpp"
 #include "hympo/replay/config.hpp"
+#include "hympo/replay/contents.hpp"
 #include "hympo/replay/rate_limiter.hpp"
 #include "hympo/spaces/action.hpp"
 #include "hympo/spaces/concepts.hpp"
@@ -35,42 +37,6 @@
 #include "hympo/spaces/shape.hpp"
 
 namespace hympo {
-
-/// B sequences of T transitions in time-major layout: observation column t*B + b for
-/// t = 0..T (T+1 observations), every other column t*B + b for t = 0..T-1. `mask` is 1 for a
-/// real transition and 0 for padding past an episode's end (resize() sets it to 1: a batch
-/// filled by hand is all real).
-template <ActionSpace Space, class S = Scalar>
-struct SequenceBatch {
-  Index batch = 0, length = 0;
-  MatrixXT<S> observations;            ///< obs_dims x B(T+1)
-  ActionBatch<Space, S> actions;       ///< B*T
-  RowVectorXT<S> rewards;              ///< B*T
-  RowVectorXT<S> discounts;            ///< B*T
-  RowVectorXT<S> behaviour_log_probs;  ///< B*T
-  RowVectorXT<S> mask;                 ///< B*T: 1 real, 0 padding
-  /// Optional per-state masks of the categorical choices (logits x B(T+1), the observations'
-  /// columns; empty: every choice valid). The learner masks the target and the online policy
-  /// with them, so the E-step, the M-step and Retrace see the valid choices only.
-  ActionMask action_masks;
-
-  void resize(Index obs_dims, Index b, Index t) {
-    batch = b;
-    length = t;
-    observations.resize(obs_dims, b * (t + 1));
-    actions.resize(b * t);
-    rewards.resize(b * t);
-    discounts.resize(b * t);
-    behaviour_log_probs.resize(b * t);
-    mask.setOnes(b * t);
-  }
-  /// Real transitions in the batch (the sum of the mask).
-  Index real_transitions() const {
-    Index n = 0;
-    for (Index c = 0; c < mask.size(); ++c) n += mask(c) != S(0) ? 1 : 0;
-    return n;
-  }
-};
 
 template <ActionSpace Space, class S = Scalar>
 class SequenceReplay {
@@ -103,32 +69,44 @@ class SequenceReplay {
     episode_.assign(static_cast<std::size_t>(cap_), -1);
   }
 
-  /// Starts an episode with its first observation.
-  template <class Obs>
-  void begin_episode(const Obs& observation) {
+  /// Starts an episode with its first observation and, optionally, the choices valid there
+  /// (`mask`: an entry per logit, nonzero valid; empty: all valid).
+  template <class Obs, class M = ChoiceMask>
+  void begin_episode(const Obs& observation, const M& mask = M()) {
+    check_mask(mask);
     ++episode_id_;
     open_ = true;
-    push_observation(observation);
+    push_observation(observation, mask);
   }
 
-  /// Records the transition leaving the latest observation and the observation it led to.
-  template <class Obs>
+  /// Records the transition leaving the latest observation and the observation it led to
+  /// (with its mask, as begin_episode).
+  template <class Obs, class M = ChoiceMask>
   void add(const Action<Space, S>& action, double reward, double discount, double behaviour_log_prob,
-           const Obs& next_observation) {
+           const Obs& next_observation, const M& next_mask = M()) {
     if (!open_) throw Error("SequenceReplay::add: call begin_episode() first");
+    check_mask(next_mask);
     const Index slot = static_cast<Index>((head_ - 1) % cap_);
     if constexpr (is_dynamic_space<Space>) {
       detail::check_dim("SequenceReplay::add", "action (continuous)", action.continuous.size(), shape_.continuous());
       detail::check_dim("SequenceReplay::add", "action (discrete)", static_cast<long>(action.discrete.size()),
                         shape_.discrete());
     }
+    if (masked_)  // the actor samples among the valid choices: anything else is a caller's bug
+      for (int j = 0; j < shape_.discrete(); ++j) {
+        const int d = action.discrete[static_cast<std::size_t>(j)];
+        if (d < 0 || d >= shape_.choices(static_cast<std::size_t>(j)) ||
+            masks_(shape_.offsets()[static_cast<std::size_t>(j)] + d, slot) == 0)
+          throw Error("SequenceReplay::add: discrete action " + std::to_string(d) + " in dimension " +
+                      std::to_string(j) + " is not a valid choice at its observation (action mask)");
+      }
     if (shape_.continuous() > 0) cont_.col(slot) = action.continuous;
     for (int j = 0; j < shape_.discrete(); ++j) disc_(j, slot) = action.discrete[static_cast<std::size_t>(j)];
     reward_(slot) = static_cast<S>(reward);
     discount_(slot) = static_cast<S>(discount);
     logp_(slot) = static_cast<S>(behaviour_log_prob);
     ++transitions_added_;
-    push_observation(next_observation);
+    push_observation(next_observation, next_mask);
   }
 
   /// Marks the episode finished (the last observation has no transition). Its last T starts,
@@ -150,7 +128,11 @@ class SequenceReplay {
   Index sequence_length() const { return len_; }
   Index observation_dims() const { return obs_dims_; }
   const ShapeOf<Space>& shape() const { return shape_; }
-  /// Bytes of storage per observation slot (= per stored transition).
+  /// True once an observation came with an action mask: from then on every slot has one (an
+  /// observation without a mask has all choices valid) and sample() fills action_masks.
+  bool masked() const { return masked_; }
+  /// Bytes of storage per observation slot (= per stored transition), without masks (they add
+  /// one byte per logit, allocated at the first mask).
   static std::size_t bytes_per_slot(Index observation_dims, const ShapeOf<Space>& shape = {}) {
     return sizeof(S) * static_cast<std::size_t>(observation_dims + shape.continuous() + 3) +
            sizeof(int) * static_cast<std::size_t>(shape.discrete()) + sizeof(std::int64_t);
@@ -185,9 +167,12 @@ class SequenceReplay {
     w.matrix(discount_.leftCols(used));
     w.matrix(logp_.leftCols(used));
     w.bytes(episode_.data(), sizeof(std::int64_t) * static_cast<std::size_t>(used));
+    w.template put<std::uint8_t>(masked_ ? 1 : 0);  // checkpoint format 4
+    if (masked_) w.matrix(masks_.leftCols(used));
   }
+  /// `version`: the checkpoint's format (3 has no masks).
   template <class R>
-  void load_state(R& r) {
+  void load_state(R& r, std::uint32_t version = 4) {
     const auto od = r.template get<std::int64_t>("replay observation size"),
                cap = r.template get<std::int64_t>("replay capacity"),
                len = r.template get<std::int64_t>("replay sequence length");
@@ -216,44 +201,15 @@ class SequenceReplay {
     r.matrix(lp, "replay behaviour log-probs");
     std::vector<std::int64_t> e(static_cast<std::size_t>(used));
     r.bytes(e.data(), sizeof(std::int64_t) * e.size(), "replay episode ids");
-    // Every stored value against what the rest of the file declares: a file with a valid
-    // checksum can still hold anything.
-    if (!o.allFinite()) r.fail("the replay holds a non-finite observation");
-    // A slot holds a transition when the next slot is of the same episode (an episode's last
-    // observation has none, and its storage is never written): those are checked.
-    const std::int64_t first = head - static_cast<std::int64_t>(used);
-    for (std::int64_t g = first; g + 1 < head; ++g) {
-      const Index k = static_cast<Index>(g % cap_);
-      if (e[static_cast<std::size_t>(k)] != e[static_cast<std::size_t>((g + 1) % cap_)]) continue;
-      if (shape_.continuous() > 0)
-        if (!c.col(k).allFinite()) r.fail("the replay holds a non-finite continuous action");
-      for (int j = 0; j < shape_.discrete(); ++j)
-        if (d(j, k) < 0 || d(j, k) >= shape_.choices(static_cast<std::size_t>(j)))
-          r.fail("the replay holds discrete action " + std::to_string(d(j, k)) + " in dimension " + std::to_string(j) +
-                 ", which has " + std::to_string(shape_.choices(static_cast<std::size_t>(j))) + " choices");
-      if (!std::isfinite(rw(k)) || !std::isfinite(lp(k))) r.fail("the replay holds a non-finite reward or log-prob");
-      if (!(dc(k) >= S(0) && dc(k) <= S(1))) r.fail("the replay holds a discount outside [0, 1]");
+    const auto has_masks = version >= 4 ? r.template get<std::uint8_t>("replay mask flag") : std::uint8_t{0};
+    if (has_masks > 1) r.fail("has an invalid replay mask flag");
+    ActionMask m;
+    if (has_masks) {
+      r.need(static_cast<double>(shape_.logits()) * static_cast<double>(used), "the replay's action masks");
+      m.resize(shape_.logits(), used);
+      r.matrix(m, "replay action masks");
     }
-    // Episode ids rise along the stored slots (oldest first) up to the latest episode.
-    const std::int64_t lo = head - static_cast<std::int64_t>(used);
-    for (std::int64_t g = lo; g < head; ++g) {
-      const std::int64_t id = e[static_cast<std::size_t>(g % cap_)];
-      if (id < 0 || id > ep || (g > lo && id < e[static_cast<std::size_t>((g - 1) % cap_)]))
-        r.fail("the replay's episode ids are inconsistent with its slots");
-    }
-    if (used > 0 && e[static_cast<std::size_t>((head - 1) % cap_)] != ep)
-      r.fail("the replay's latest slot is not of its latest episode");
-    // The stored count of sampleable sequences is recomputed from the slots (sampling relies on
-    // it): a file whose count disagrees with its slots is refused.
-    std::int64_t count = 0;
-    for (std::int64_t g = lo; g + 1 < head; ++g) {
-      const std::int64_t id = e[static_cast<std::size_t>(g % cap_)];
-      if (id != e[static_cast<std::size_t>((g + 1) % cap_)]) continue;  // an episode's last slot
-      count += (g + len_ < head || open == 0 || id != ep) ? 1 : 0;
-    }
-    if (count != valid)
-      r.fail("the replay declares " + std::to_string(valid) + " sampleable sequences, its slots hold " +
-             std::to_string(count));
+    detail::check_replay_contents(r, shape_, cap_, len_, head, ep, valid, open != 0, o, c, d, rw, dc, lp, e, m);
     head_ = head;
     episode_id_ = ep;
     valid_ = valid;
@@ -266,6 +222,13 @@ class SequenceReplay {
     discount_.leftCols(used) = dc;
     logp_.leftCols(used) = lp;
     std::copy(e.begin(), e.end(), episode_.begin());
+    masked_ = has_masks != 0;
+    if (masked_) {
+      masks_.setOnes(shape_.logits(), cap_);
+      masks_.leftCols(used) = m;
+    } else {
+      masks_.resize(0, 0);
+    }
   }
 
   /// Fills `out` with `batch` sequences sampled uniformly (with replacement) among the valid
@@ -277,6 +240,10 @@ class SequenceReplay {
         out.actions.set_shape(shape_);
     }
     out.resize(obs_dims_, batch, len_);
+    if (masked_)
+      out.action_masks.resize(shape_.logits(), batch * (len_ + 1));
+    else
+      out.action_masks.resize(0, 0);
     const bool has_c = shape_.continuous() > 0, has_d = shape_.discrete() > 0;
     const std::int64_t lo = head_ - static_cast<std::int64_t>(size());
     const std::uint64_t span = static_cast<std::uint64_t>(head_ - 1 - lo);
@@ -291,6 +258,7 @@ class SequenceReplay {
       for (Index t = 0; t <= len_; ++t) {
         const Index s = idx(g + std::min(t, real));
         out.observations.col(t * batch + b) = obs_.col(s);
+        if (masked_) out.action_masks.col(t * batch + b) = masks_.col(s);
         if (t == len_) break;
         const Index c = t * batch + b;
         if (t < real) {
@@ -317,14 +285,26 @@ class SequenceReplay {
   /// Slot g (stored) holds a transition: the next slot is stored and of the same episode.
   bool is_transition(std::int64_t g) const { return g + 1 < head_ && episode_[idx(g)] == episode_[idx(g + 1)]; }
 
-  template <class Obs>
-  void push_observation(const Obs& o) {
+  template <class M>
+  void check_mask(const M& m) const {
+    if (m.size() > 0) hympo::detail::check_dim("SequenceReplay", "action mask (size)", m.size(), shape_.logits());
+  }
+  template <class Obs, class M>
+  void push_observation(const Obs& o, const M& m) {
     hympo::detail::check_dim("SequenceReplay", "observation (size)", o.size(), obs_dims_);
     const std::int64_t g = head_;
     // Evict slot g - cap: the sequence starting there disappears.
     if (g >= cap_ && valid_start(g - cap_)) --valid_;
     const Index s = idx(g);
     obs_.col(s) = o.template cast<S>();
+    if (m.size() > 0 && !masked_) {  // the first mask: storage for all slots, every choice valid so far
+      masks_.setOnes(shape_.logits(), cap_);
+      masked_ = true;
+    }
+    if (m.size() > 0)
+      for (Index i = 0; i < m.size(); ++i) masks_(i, s) = m(i) != 0 ? 1 : 0;
+    else if (masked_)
+      masks_.col(s).setOnes();
     episode_[static_cast<std::size_t>(s)] = episode_id_;
     ++head_;
     // The sequence of T transitions ending at slot g (starting at g - T) becomes complete; in
@@ -340,9 +320,10 @@ class SequenceReplay {
   Eigen::Matrix<S, Dc, Eigen::Dynamic> cont_;
   Eigen::Matrix<int, Dd, Eigen::Dynamic> disc_;
   RowVectorXT<S> reward_, discount_, logp_;
+  ActionMask masks_;  ///< logits x capacity once masked_
   std::vector<std::int64_t> episode_;
   std::int64_t head_ = 0, episode_id_ = -1, valid_ = 0, transitions_added_ = 0;
-  bool open_ = false;
+  bool open_ = false, masked_ = false;
 };
 
 }  // namespace hympo
