@@ -4,6 +4,7 @@
 # stderr, curve.csv, a last stdout line that is one JSON object).
 #   quickstart.cpp        the cart with a force and a gearbox (docs/getting-started.md, section 4)
 #   gearbox.cpp           a custom environment whose gear must follow the state, with a gear prior
+#   masked_gearbox.cpp    action masks: a car whose valid gears the speed decides (tasks/classic/gearbox.hpp)
 #   deploy_policy.cpp     export a policy file, run it with PolicyRunner, time act()
 #   hardware_adapter.cpp  a robot driver behind hympo::hw: adapter, task, safety limits, timeouts
 find_package(CLI11 CONFIG QUIET)
@@ -12,7 +13,7 @@ if(NOT CLI11_FOUND OR NOT TARGET hympo::json)
   return()
 endif()
 
-foreach(name quickstart gearbox deploy_policy hardware_adapter)
+foreach(name quickstart gearbox masked_gearbox deploy_policy hardware_adapter)
   add_executable(hympo_${name} ${name}.cpp)
   target_link_libraries(hympo_${name} PRIVATE hympo::json hympo::tasks_classic CLI11::CLI11)
   hympo_target_defaults(hympo_${name} NATIVE)
@@ -21,12 +22,17 @@ endforeach()
 if(HYMPO_BUILD_TESTS)
   # Each example runs its --quick run (a few seconds at most) with its files under --out and
   # must end with the conventions' JSON line; a config file's typo is refused, naming the key.
-  foreach(name quickstart gearbox deploy_policy hardware_adapter)
+  foreach(name quickstart gearbox masked_gearbox deploy_policy hardware_adapter)
     add_test(NAME "examples: hympo_${name} --quick runs and ends with the JSON line"
              COMMAND hympo_${name} --quick --seed 2 --out ${CMAKE_CURRENT_BINARY_DIR}/${name}_out)
     set_tests_properties("examples: hympo_${name} --quick runs and ends with the JSON line" PROPERTIES
                          PASS_REGULAR_EXPRESSION "\\{[^\n]*\"eval_return\":[^\n]*\"wall_s\":[^\n]*\\}\n*$")
   endforeach()
+  # The masked gearbox never engages a gear its state masks, in training or evaluation.
+  add_test(NAME "examples: hympo_masked_gearbox --quick never chooses a masked gear"
+           COMMAND hympo_masked_gearbox --quick --seed 3)
+  set_tests_properties("examples: hympo_masked_gearbox --quick never chooses a masked gear" PROPERTIES
+                       PASS_REGULAR_EXPRESSION "\"invalid_gears_eval\":0,\"invalid_gears_train\":0,")
   add_test(NAME "examples: hympo_gearbox --config names an unknown key"
            COMMAND hympo_gearbox --quick --config ${PROJECT_SOURCE_DIR}/tests/data/bad_key.json)
   set_tests_properties("examples: hympo_gearbox --config names an unknown key" PROPERTIES

@@ -3,7 +3,7 @@
 # use the tasks through these targets; a task includes only include/ and its own folder (the
 # layer check, cmake/check_layers.cmake). Users include them as <tasks/pamdp/goal.hpp>.
 #
-#   hympo::tasks_classic  classic/  the pendulum swing-up (gym Pendulum-v1 dynamics), no engine
+#   hympo::tasks_classic  classic/  the pendulum swing-up (gym Pendulum-v1 dynamics) and the masked gearbox, no engine
 #   hympo::tasks_pamdp    pamdp/    Platform, Robot Soccer Goal, Hard Goal, Hard Move(n), Moving and Sliding: plain C++
 #   hympo::tasks_box2d    box2d/    cartpole, reacher, acrobot, swimmer6, lunar lander (Box2D 2.4)
 #   hympo::tasks_ode      ode/      the Furuta pendulum, reach-grasp-lift, peg-in-hole and the Sawyer
@@ -44,6 +44,7 @@ find_package(Catch2 2 REQUIRED)
 include(Catch)
 
 # Each model's Catch2 test (cmake/hympo_warnings.cmake: hympo_catch_test).
+hympo_catch_test(test_gearbox classic/gearbox.test.cpp PREFIX gearbox LIBS hympo::tasks_classic)
 hympo_catch_test(test_platform pamdp/platform.test.cpp PREFIX platform LIBS hympo::tasks_pamdp)
 hympo_catch_test(test_goal "pamdp/goal.test.cpp;pamdp/goal_rules.test.cpp;pamdp/hard_goal.test.cpp" PREFIX goal
                  LIBS hympo::tasks_pamdp)

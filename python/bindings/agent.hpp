@@ -40,9 +40,6 @@ struct AnyAgent {
   std::rethrow_exception(cpp);
 }
 
-/// One observation's mask of the categorical choices (one entry per logit, nonzero: valid).
-using ChoiceMask = Eigen::Matrix<std::uint8_t, Eigen::Dynamic, 1>;
-
 /// act() for one observation or a batch (n, dims); `mask_in` (None, or one mask per observation:
 /// shape (logits,) or (n, logits), nonzero valid) restricts each observation's choices.
 template <class Sp>

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "action_layout.hpp"
+#include "masks.hpp"
 
 namespace hympo_python {
 
@@ -39,7 +40,9 @@ std::vector<std::function<bool(py::handle, NativeHooks<Sp>&)>>& native_probes() 
 /// gymnasium's API: reset(seed=...) -> (obs, info); step(action) -> (obs, reward, terminated,
 /// truncated, info), the action as (continuous float64 array, discrete int64 array), or in the
 /// layout of the environment's declared action_space (ActionLayout).
-/// `terminated` ends the episode with discount 0, `truncated` with discount 1. Not copyable
+/// `terminated` ends the episode with discount 0, `truncated` with discount 1. Action masks
+/// (SB3-contrib's convention): info["action_mask"] of reset() and step(), else the
+/// environment's action_masks() method after each, flat or structured (masks.hpp). Not copyable
 /// (a copy would share the Python object): periodic evaluation needs an eval_env.
 template <class Sp>
 class PyEnv {
@@ -54,8 +57,9 @@ class PyEnv {
       }
     if (!native) {
       const hympo::SpaceShape shape = hympo::shape_value(hympo::space_shape<Sp>(spec_));
-      layout_ = ActionLayout::of(env_, shape.continuous(),
-                                 std::vector<int>(shape.choice_list().begin(), shape.choice_list().end()));
+      choices_.assign(shape.choice_list().begin(), shape.choice_list().end());
+      layout_ = ActionLayout::of(env_, shape.continuous(), choices_);
+      masks_method_ = py::hasattr(env_, "action_masks");
     }
   }
   PyEnv(const PyEnv&) = delete;
@@ -74,17 +78,19 @@ class PyEnv {
     py::gil_scoped_acquire gil;
     return guarded("reset", [&] {
       py::object out = env_.attr("reset")(py::arg("seed") = seed);
-      py::handle obs = out;
+      py::handle obs = out, info = py::none();
       if (py::isinstance<py::tuple>(out)) {
         auto t = out.cast<py::tuple>();
         if (t.size() != 2)
           throw hympo::EnvironmentError(spec_.name + ": reset() must return (obs, info), got a tuple of " +
                                         std::to_string(t.size()));
         obs = t[0];
+        info = t[1];
       }
       hympo::TimeStep ts;
       ts.type = hympo::StepType::first;
       ts.observation = observation_from(obs, spec_.observation_dims, spec_.name + ": reset()");
+      ts.action_mask = read_mask(info, "reset()");
       return ts;
     });
   }
@@ -114,11 +120,25 @@ class PyEnv {
       ts.reward = r;
       ts.discount = terminated ? 0.0 : 1.0;
       ts.type = terminated || truncated ? hympo::StepType::last : hympo::StepType::mid;
+      ts.action_mask = read_mask(t[4], "step()");
       return ts;
     });
   }
 
  private:
+  // The mask of the observation just returned: info["action_mask"], else action_masks().
+  ChoiceMask read_mask(const py::handle& info, const char* call) {
+    if (py::isinstance<py::dict>(info)) {
+      const auto d = py::reinterpret_borrow<py::dict>(info);
+      if (d.contains("action_mask"))
+        return mask_from_python(d["action_mask"], layout_, choices_,
+                                spec_.name + ": " + call + " info[\"action_mask\"]");
+    }
+    if (masks_method_)
+      return mask_from_python(env_.attr("action_masks")(), layout_, choices_, spec_.name + ": action_masks()");
+    return {};
+  }
+
   // A Python exception is kept for train() to re-raise, and ends training as a C++ error.
   template <class F>
   hympo::TimeStep guarded(const char* call, F&& f) {
@@ -136,10 +156,23 @@ class PyEnv {
   std::shared_ptr<PyErrorSlot> slot_;
   NativeHooks<Sp> native_;
   ActionLayout layout_;
+  std::vector<int> choices_;
+  bool masks_method_ = false;
 
  public:
   bool native = false;  ///< a C++ environment (hympo.envs.*), stepped directly
 };
+
+/// A C++ environment's info dict: its action mask, when the time step has one.
+inline py::dict info_of(const hympo::TimeStep& ts) {
+  py::dict info;
+  if (ts.action_mask.size() > 0) {
+    py::array_t<bool> m(ts.action_mask.size());
+    for (hympo::Index i = 0; i < ts.action_mask.size(); ++i) m.mutable_at(i) = ts.action_mask(i) != 0;
+    info["action_mask"] = m;
+  }
+  return info;
+}
 
 /// A C++ environment with its own random stream (seeded by reset(seed=...)).
 template <class Env>
@@ -160,7 +193,7 @@ void bind_native(py::module_& m, const char* name, const char* doc) {
           [](Native<Env>& n, std::optional<std::uint64_t> seed) {
             if (seed) n.rng = hympo::Rng(*seed);
             const hympo::TimeStep ts = n.env.reset(n.rng);
-            return py::make_tuple(to_numpy(ts.observation), py::dict());
+            return py::make_tuple(to_numpy(ts.observation), info_of(ts));
           },
           py::arg("seed") = py::none())
       .def(
@@ -168,7 +201,7 @@ void bind_native(py::module_& m, const char* name, const char* doc) {
           [](Native<Env>& n, const py::object& action) {
             const hympo::TimeStep ts = n.env.step(action_from_python<Sp>(action));
             const bool end = ts.last(), terminated = end && ts.discount == 0.0;
-            return py::make_tuple(to_numpy(ts.observation), ts.reward, terminated, end && !terminated, py::dict());
+            return py::make_tuple(to_numpy(ts.observation), ts.reward, terminated, end && !terminated, info_of(ts));
           },
           py::arg("action"))
       .def_property_readonly("name", [](const Native<Env>& n) { return n.env.spec().name; })

@@ -23,6 +23,8 @@ class Box:
 
 class Tuple:
     def __init__(self, *spaces):
+        if len(spaces) == 1 and isinstance(spaces[0], (tuple, list)):  # gymnasium's Tuple((a, b))
+            spaces = spaces[0]
         self.spaces = tuple(spaces)
 
 
