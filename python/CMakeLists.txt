@@ -71,6 +71,12 @@ if(HYMPO_BUILD_TESTS)
                          ENVIRONMENT "${py_env}"
                          TIMEOUT 300)
   endforeach()
+  # The masked gearbox from Python: a short run never sends a masked gear to the environment.
+  add_test(NAME "python: examples/masked_gearbox.py --quick never sends a masked gear"
+           COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/examples/masked_gearbox.py --quick --seed 2)
+  set_tests_properties("python: examples/masked_gearbox.py --quick never sends a masked gear" PROPERTIES
+                       ENVIRONMENT "${py_env}" TIMEOUT 300
+                       PASS_REGULAR_EXPRESSION "\"invalid_gears_train\": 0, \"invalid_gears_eval\": 0}")
   # Three 30k-step training runs (issue 17's acceptance): the longest Python test, started first.
   if(TEST "python: test_solve")
     set_tests_properties("python: test_solve" PROPERTIES TIMEOUT 1200 COST 3000)
