@@ -44,6 +44,7 @@ struct ForgedReplay {
     w.matrix(RowVectorXT<float>::Ones(used));
     w.matrix(RowVectorXT<float>::Constant(used, -1.0f));
     w.bytes(ids.data(), sizeof(std::int64_t) * ids.size());
+    w.put<std::uint8_t>(0);  // no action masks (checkpoint format 4)
     return w.data();
   }
 };
