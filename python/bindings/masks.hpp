@@ -69,7 +69,8 @@ inline ChoiceMask mask_from_python(const py::handle& m, const ActionLayout& l, c
     const auto d = py::reinterpret_borrow<py::object>(m);
     for (const auto& s : l.slots) {
       const py::object key = py::str(s.key);
-      slot_part(s, d.attr("__contains__")(key).cast<bool>() ? d[key] : py::none(), "['" + s.key + "']");
+      const py::object part = d.attr("__contains__")(key).cast<bool>() ? py::object(d[key]) : py::object(py::none());
+      slot_part(s, part, "['" + s.key + "']");
     }
   } else if (structured_tuple) {
     for (std::size_t i = 0; i < l.slots.size(); ++i)

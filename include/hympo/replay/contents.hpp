@@ -12,7 +12,6 @@
 #include <vector>
 
 #include "hympo/core/types.hpp"
-#include "hympo/distributions/categorical.hpp"
 
 namespace hympo::detail {
 
@@ -27,8 +26,11 @@ void check_replay_contents(R& r, const Shape& shape, Index cap, Index len, std::
   const Index used = static_cast<Index>(e.size());
   for (Index k = 0; k < m.cols(); ++k) {
     if ((m.col(k).array() > 1).any()) r.fail("the replay holds an action mask entry other than 0 or 1");
-    if (const int j = categorical::all_masked_dimension(m, k, shape.choice_list(), shape.offsets()); j >= 0)
-      r.fail("the replay holds an action mask with no valid choice in dimension " + std::to_string(j));
+    for (int j = 0; j < shape.discrete(); ++j)
+      if (m.col(k)
+              .segment(shape.offsets()[static_cast<std::size_t>(j)], shape.choices(static_cast<std::size_t>(j)))
+              .isZero())
+        r.fail("the replay holds an action mask with no valid choice in dimension " + std::to_string(j));
   }
   // Every stored value against what the rest of the file declares: a file with a valid
   // checksum can still hold anything.
