@@ -76,7 +76,7 @@ if(HYMPO_BUILD_TESTS)
            COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/examples/masked_gearbox.py --quick --seed 2)
   set_tests_properties("python: examples/masked_gearbox.py --quick never sends a masked gear" PROPERTIES
                        ENVIRONMENT "${py_env}" TIMEOUT 300
-                       PASS_REGULAR_EXPRESSION "\"invalid_gears_train\": 0, \"invalid_gears_eval\": 0}")
+                       PASS_REGULAR_EXPRESSION "\"invalid_gears_train\": 0, \"invalid_gears_eval\": 0, \"scripted_return\"")
   # Three 30k-step training runs (issue 17's acceptance): the longest Python test, started first.
   if(TEST "python: test_solve")
     set_tests_properties("python: test_solve" PROPERTIES TIMEOUT 1200 COST 3000)

@@ -15,18 +15,20 @@ import sys
 import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests"))
+import numpy as np  # noqa: E402
+
 import hympo  # noqa: E402
-from gearbox_env import Gearbox  # noqa: E402
+from gearbox_env import Gearbox, scripted  # noqa: E402
 
 
 def evaluate(act, episodes, seed):
-    """Mean return of act(obs, mask) over `episodes` episodes, and the invalid gears chosen."""
+    """Mean return of act(obs, mask, env) over `episodes` episodes, and the invalid gears chosen."""
     env, total = Gearbox(), 0.0
     for i in range(episodes):
         obs, info = env.reset(seed=seed * 1000 + i)
         while True:
-            c, d = act(obs, info["action_mask"])
-            obs, r, term, trunc, info = env.step((c, int(d[0])))
+            c, d = act(obs, info["action_mask"], env)
+            obs, r, term, trunc, info = env.step((c, int(np.asarray(d).reshape(-1)[0])))
             total += r
             if term or trunc:
                 break
@@ -45,9 +47,10 @@ def main():
         a.steps = 3000
     if a.evaluate:
         runner = hympo.PolicyRunner(a.evaluate)
-        ret, invalid = evaluate(lambda o, m: runner.act(o, mask=m), 20, a.seed)
+        ret, invalid = evaluate(lambda o, m, e: runner.act(o, mask=m), 20, a.seed)
+        scripted_return, _ = evaluate(lambda o, m, e: scripted(e), 20, a.seed)
         print(json.dumps({"example": "python-masked-gearbox", "policy": a.evaluate, "eval_return": ret,
-                          "invalid_gears_eval": invalid}))
+                          "invalid_gears_eval": invalid, "scripted_return": scripted_return}))
         return
     cfg = hympo.AgentConfig.small()
     cfg.warmup_steps = 1000
@@ -60,13 +63,14 @@ def main():
     t0 = time.perf_counter()
     r = agent.train(env, steps=a.steps, eval_env=Gearbox(), eval_every=max(a.steps // 6, 1), eval_episodes=5,
                     csv_path=csv)
-    ret, invalid_eval = evaluate(lambda o, m: agent.act(o, mask=m), 20, a.seed)
+    ret, invalid_eval = evaluate(lambda o, m, e: agent.act(o, mask=m), 20, a.seed)
+    scripted_return, _ = evaluate(lambda o, m, e: scripted(e), 20, a.seed)
     if a.out:
         agent.export_policy(os.path.join(a.out, "gearbox.policy"))
     print(json.dumps({"example": "python-masked-gearbox", "seed": a.seed, "eval_return": ret,
                       "env_steps": r.env_steps, "learner_steps": r.learner_steps,
                       "wall_s": time.perf_counter() - t0, "invalid_gears_train": env.invalid_gears,
-                      "invalid_gears_eval": invalid_eval}))
+                      "invalid_gears_eval": invalid_eval, "scripted_return": scripted_return}))
 
 
 if __name__ == "__main__":

@@ -77,3 +77,19 @@ class Gearbox:
         if self.t % CHANGE_EVERY == 0:
             self.target = float(self.rng.uniform(MIN_TARGET, MAX_TARGET))
         return self._obs(), reward, False, self.t >= STEPS, self._info()
+
+
+def scripted(env):
+    """tasks/classic/gearbox.hpp's hand-written driver: the pedal proportional to the speed error
+    (plus what holds the speed); while accelerating the valid gear of the most drive force, else
+    the highest valid gear."""
+    e = env.target - env.v
+    best, top, most = 0, 0, -1.0
+    for g in range(5):
+        if not valid(g, env.v):
+            continue
+        top = g
+        f = torque(max(rpm(g, env.v), STALL_RPM)) * RATIO[g]
+        if f > most:
+            most, best = f, g
+    return np.array([min(1.0, max(-1.0, 0.3 * e + 0.15))]), best if e > 1.0 else top
