@@ -33,6 +33,12 @@ if(HYMPO_BUILD_TESTS)
            COMMAND hympo_masked_gearbox --quick --seed 3)
   set_tests_properties("examples: hympo_masked_gearbox --quick never chooses a masked gear" PROPERTIES
                        PASS_REGULAR_EXPRESSION "\"invalid_gears_eval\":0,\"invalid_gears_train\":0,")
+  # docs/results-validation.md's masked gearbox row, from its committed policy (seed 1).
+  add_test(NAME "examples: hympo_masked_gearbox --evaluate the committed seed-1 policy reproduces its row"
+           COMMAND hympo_masked_gearbox --evaluate
+                   ${PROJECT_SOURCE_DIR}/docs/results/policies/gearbox_masked_60k_seed1.policy)
+  set_tests_properties("examples: hympo_masked_gearbox --evaluate the committed seed-1 policy reproduces its row"
+                       PROPERTIES PASS_REGULAR_EXPRESSION "\"eval_return\":-140\\.5[0-9]*,[^\n]*\"invalid_gears_eval\":0,")
   add_test(NAME "examples: hympo_gearbox --config names an unknown key"
            COMMAND hympo_gearbox --quick --config ${PROJECT_SOURCE_DIR}/tests/data/bad_key.json)
   set_tests_properties("examples: hympo_gearbox --config names an unknown key" PROPERTIES
