@@ -9,7 +9,7 @@ The build is CMake's (the target hympo_python of python/CMakeLists.txt, with the
 once there): this file only passes the knobs below and places the module where pip wants it.
 Each action space compiles in its own translation unit, on every core (CMAKE_BUILD_PARALLEL_LEVEL
 or the machine's count). Environment knobs: HYMPO_PYTHON_SPACES="1,2;0,3" builds those action
-spaces instead of the default set (as CMake's option of that name), HYMPO_OPT="-O1" the
+spaces too (the default: none, the run-time-sized space serves every shape; as CMake's option of that name), HYMPO_OPT="-O1" the
 optimisation level (default -O2), HYMPO_NATIVE=0 a portable build (CI's packaging test uses all
 three to keep it short), HYMPO_DEBUG_INFO=1 debug information (-g), HYMPO_PYTHON_ENVS=0 leaves
 the Box2D and ODE environments out of hympo.envs (otherwise they come with the engines CMake

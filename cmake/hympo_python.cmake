@@ -8,13 +8,12 @@
 # 2-3 s at -O1), so the spaces build in parallel; the module's own file binds the classes.
 # Needs pybind11 (Debian: pybind11-dev) and Python's headers (python3-dev).
 set(HYMPO_PYTHON_SOURCE_DIR ${CMAKE_CURRENT_LIST_DIR}/../python)
-# The default registry: the spaces of the C++ environments in hympo.envs, which step in C++
-# only on their own compiled space: 1 continuous (Pendulum), 1 continuous with a 2-way choice
-# (PendulumGears), with a 4-way choice (the lander), 3 continuous with a 2-way choice
-# (peg-in-hole's modes). Every other shape runs on the run-time-sized space that every module
-# has (DynamicSpace: the same bits, a learner step within 5% of a compiled space's at the
-# benchmark's tiny, small and medium sizes, docs/benchmarks.md).
-set(HYMPO_PYTHON_DEFAULT_SPACES "1;1,2;1,4;3,2")
+# The default registry: no compiled space. Every agent runs on the run-time-sized space that
+# every module has (DynamicSpace: the same bits as a compiled space, a learner step within 5% of
+# one at the benchmark's tiny, small and medium sizes, docs/benchmarks.md), and so do the C++
+# environments of hympo.envs (bind_native converts their actions). Compiling the four spaces
+# of hympo.envs as well took the module's build from 96 to 205 CPU-s (docs/python.md).
+set(HYMPO_PYTHON_DEFAULT_SPACES "")
 function(hympo_add_python_module target)
   cmake_parse_arguments(ARG "" "MODULE" "SPACES" ${ARGN})
   if(NOT ARG_MODULE)

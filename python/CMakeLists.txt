@@ -9,10 +9,10 @@ find_package(pybind11 2.6 CONFIG REQUIRED)
 include(hympo_python)
 
 # HYMPO_PYTHON_SPACES: the module's action spaces (hympo_add_python_module's SPACES), empty for
-# the default registry (HYMPO_PYTHON_DEFAULT_SPACES: the four spaces of hympo.envs, one
-# translation unit each, plus the run-time-sized space that serves every other shape). CI
-# builds the four shapes the tests use.
-set(HYMPO_PYTHON_SPACES "" CACHE STRING "Action spaces of the Python module, e.g. 1,2;0,3 (empty: the default set)")
+# the default registry (HYMPO_PYTHON_DEFAULT_SPACES: none; the run-time-sized space, which
+# every module has, serves every shape). CI compiles four shapes as well, so that the tests
+# cover both paths.
+set(HYMPO_PYTHON_SPACES "" CACHE STRING "Action spaces of the Python module, e.g. 1,2;0,3 (empty: none, the run-time-sized space only)")
 if(HYMPO_PYTHON_SPACES)
   hympo_add_python_module(hympo_python MODULE hympo SPACES ${HYMPO_PYTHON_SPACES})
 else()

@@ -55,6 +55,18 @@ class PyEnv {
         native = true;
         break;
       }
+    if constexpr (hympo::is_dynamic_space<Sp>) {
+      // On the run-time-sized space any C++ environment is stepped directly: its shape must be
+      // the agent's.
+      if (native) {
+        const hympo::EnvSpec n = native_.spec();
+        if (n.action_low.size() != spec_.action_low.size() || n.action_choices != spec_.action_choices)
+          throw hympo::DimensionError("the C++ environment " + n.name + " has the action space " +
+                                      shape_text(static_cast<int>(n.action_low.size()), n.action_choices) +
+                                      "; this agent has " +
+                                      shape_text(static_cast<int>(spec_.action_low.size()), spec_.action_choices));
+      }
+    }
     if (!native) {
       const hympo::SpaceShape shape = hympo::shape_value(hympo::space_shape<Sp>(spec_));
       choices_.assign(shape.choice_list().begin(), shape.choice_list().end());
@@ -216,6 +228,25 @@ void bind_native(py::module_& m, const char* name, const char* doc) {
     k.spec = [n] { return hympo::EnvSpec(n->env.spec()); };
     k.reset = [n](hympo::Rng& r) { return n->env.reset(r); };
     k.step = [n](const hympo::Action<Sp>& a) { return n->env.step(a); };
+    return true;
+  });
+  // The same environment under the run-time-sized space (a module without Sp compiled): the
+  // action converted to Sp's, the same bits (the shape is checked when the PyEnv is made).
+  native_probes<hympo::DynamicSpace>().push_back([](py::handle h, NativeHooks<hympo::DynamicSpace>& k) {
+    if (!py::isinstance<Native<Env>>(h)) return false;
+    Native<Env>* n = h.cast<Native<Env>*>();
+    k.spec = [n] {
+      hympo::EnvSpec s(n->env.spec());
+      s.action_choices = choices_of<Sp>();
+      return s;
+    };
+    k.reset = [n](hympo::Rng& r) { return n->env.reset(r); };
+    k.step = [n](const hympo::Action<hympo::DynamicSpace>& a) {
+      hympo::Action<Sp> b;
+      if constexpr (Sp::continuous_dims > 0) b.continuous = a.continuous;
+      for (std::size_t j = 0; j < static_cast<std::size_t>(Sp::discrete_dims); ++j) b.discrete[j] = a.discrete[j];
+      return n->env.step(b);
+    };
     return true;
   });
 }

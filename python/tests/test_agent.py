@@ -60,7 +60,6 @@ class SpaceTest(unittest.TestCase):
         c, d = agent.act(np.zeros(3))
         self.assertEqual((c.shape, d.shape), ((7,), (2,)))
         self.assertTrue(all(0 <= k < 9 for k in d))
-        self.assertIn((1, [2]), hympo.supported_spaces())
 
     def test_an_invalid_space_is_refused_naming_it(self):
         with self.assertRaisesRegex(ValueError, r"choices\[1\] = 1"):

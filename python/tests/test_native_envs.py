@@ -84,8 +84,7 @@ class PegInHoleTest(unittest.TestCase):
                 self.assertAlmostEqual(obs[3] * 0.07, speed, delta=0.02 * speed, msg=f"{env.name} mode {mode}")
 
     def test_a_short_run_trains_on_it(self):
-        if (3, [2]) not in hympo.supported_spaces():
-            self.skipTest("the module lacks the space 3,2")
+        # On the module's compiled 3,2 space if it has one, else on the run-time-sized space.
         cfg = hympo.AgentConfig.small()
         cfg.batch_size = 16
         cfg.warmup_steps = 100
@@ -95,6 +94,15 @@ class PegInHoleTest(unittest.TestCase):
         self.assertEqual((r.env_steps, r.learner_steps), (300, 201))
         cont, disc = agent.act(env.reset(seed=1)[0])
         self.assertEqual((cont.shape, disc.shape), ((3,), (1,)))
+
+
+class AnyModuleTest(unittest.TestCase):
+    def test_an_agent_of_another_shape_is_refused_naming_both(self):
+        # A C++ environment steps in C++ on any module (its compiled space or the run-time-sized
+        # one); an agent of another shape is refused before the first step.
+        agent = hympo.Agent(obs_dims=3, continuous=1, choices=[3])
+        with self.assertRaisesRegex(ValueError, r"choices=\[2\]; this agent has continuous=1, choices=\[3\]"):
+            agent.train(hympo.envs.PendulumGears(), steps=10, progress_seconds=0)
 
 
 @unittest.skipUnless(hasattr(hympo.envs, "LunarLander"), "the module was built without Box2D")
