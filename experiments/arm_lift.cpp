@@ -124,7 +124,7 @@ std::map<std::string, double> evaluate_file(const std::string& file, Env env, st
           {"eval_return", e.mean_return}};
 }
 std::map<std::string, double> evaluate(const std::string& file, const std::string& task, const std::string& variant,
-                                       std::uint64_t seed, int episodes) {
+                                       std::uint64_t seed, int episodes, const std::string&) {
   if (variant == "continuous") return evaluate_file(file, task_env(task), seed, episodes);
   if (variant == "discrete") return evaluate_file(file, DiscreteGripper{task_env(task)}, seed, episodes);
   if (variant == "repeat") return evaluate_file(file, repeat_env(task), seed, episodes);

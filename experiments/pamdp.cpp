@@ -59,7 +59,7 @@ hympo_examples::RunResult dispatch(const hympo_examples::RunArgs& a) {
 }
 
 std::map<std::string, double> evaluate(const std::string& file, const std::string& task, const std::string& variant,
-                                       std::uint64_t seed, int episodes) {
+                                       std::uint64_t seed, int episodes, const std::string&) {
   if (task == "moving" || task == "sliding") return evaluate_moving(file, task, variant, seed, episodes);
   if (task == "hard-goal") return evaluate_hard_goal(file, variant, seed, episodes);
   if (task == "hard-move-4") return evaluate_hard_move<4>(file, variant, seed, episodes);

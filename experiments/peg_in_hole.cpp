@@ -95,10 +95,12 @@ hympo_examples::RunResult dispatch(const hympo_examples::RunArgs& a) {
 
 // --evaluate: the protocol with a PolicyRunner on the policy file, no training.
 template <class Env>
-std::map<std::string, double> evaluate_file(const std::string& file, Env env, std::uint64_t seed, int episodes) {
+std::map<std::string, double> evaluate_file(const std::string& file, Env env, std::uint64_t seed, int episodes,
+                                            const std::string& record) {
   auto runner = hympo::PolicyRunner<typename Env::action_space>::load(file);
   hympo_examples::warn_if_other_task(runner.spec(), env.spec(), file);
-  const peg_in_hole::Evaluation e = peg_in_hole::evaluate_protocol(runner, env, protocol_seed(seed), episodes);
+  const peg_in_hole::Evaluation e =
+      peg_in_hole::evaluate_protocol(runner, env, protocol_seed(seed), episodes, 200, record);
   std::map<std::string, double> m{
       {"successes", e.successes},         {"early_terminations", e.early_terminations}, {"episodes", e.episodes},
       {"mean_return_200", e.mean_return}, {"steps_to_insert", e.mean_steps_to_insert},  {"eval_return", e.mean_return}};
@@ -106,12 +108,12 @@ std::map<std::string, double> evaluate_file(const std::string& file, Env env, st
   return m;
 }
 std::map<std::string, double> evaluate(const std::string& file, const std::string& task, const std::string& variant,
-                                       std::uint64_t seed, int episodes) {
+                                       std::uint64_t seed, int episodes, const std::string& record) {
   const peg_in_hole::Params p = arm(variant, task);
   const std::string v = base_variant(variant);
-  if (v == "hybrid") return evaluate_file(file, hybrid_env(p), seed, episodes);
-  if (v == "coarse") return evaluate_file(file, PegInHole{p}, seed, episodes);
-  return evaluate_file(file, fine_env(p), seed, episodes);
+  if (v == "hybrid") return evaluate_file(file, hybrid_env(p), seed, episodes, record);
+  if (v == "coarse") return evaluate_file(file, PegInHole{p}, seed, episodes, record);
+  return evaluate_file(file, fine_env(p), seed, episodes, record);
 }
 
 }  // namespace
@@ -134,6 +136,7 @@ int main(int argc, char** argv) {
   spec.group_of = [](const std::string&) { return std::string("comparison"); };
   spec.before_threads = [] { ode_support::init(); };
   spec.evaluate = evaluate;
+  spec.can_record = true;
   spec.has_protocol = true;
   spec.robots = {{"arm", "-sawyer", "the articulated Sawyer arm, examples/ode/arm.hpp"},
                  {"flange", "", "the Cartesian flange with no arm behind it, about 4x faster to simulate"}};

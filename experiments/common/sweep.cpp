@@ -97,6 +97,12 @@ int run_sweep(int argc, char** argv, const SweepSpec& spec) {
                      "episodes of the task's evaluation protocol after training and in --evaluate")
           ->capture_default_str()
           ->check(CLI::Range(1, 100000));
+    std::string record;
+    if (spec.can_record)
+      app.add_option("--record", record,
+                     "with --evaluate: write the evaluation's first 10 episodes to this file as a recording "
+                     "(the scene, the bodies' poses, the actions and choices, the task's signals) for the "
+                     "viewer; the figures printed do not change");
     if (spec.evaluate)
       app.add_option("--evaluate", evaluate,
                      "run the evaluation protocol from this policy file (<variant>_seed<k>.policy, as every run "
@@ -111,6 +117,7 @@ int run_sweep(int argc, char** argv, const SweepSpec& spec) {
     }
     if (o.quick && app.count("--task") == 0 && !spec.quick_task.empty()) task = spec.quick_task;
     task = robot_task(spec, task, robot);
+    if (!record.empty() && evaluate.empty()) throw hympo::ConfigError("--record needs --evaluate FILE");
     if (!evaluate.empty()) {
       // The variant and seed from the file's name unless given.
       std::string stem = fs::path(evaluate).stem().string();
@@ -153,7 +160,7 @@ int run_sweep(int argc, char** argv, const SweepSpec& spec) {
       const auto t0 = std::chrono::steady_clock::now();
       std::map<std::string, double> m;
       try {
-        m = spec.evaluate(evaluate, task, variant, s, protocol_episodes);
+        m = spec.evaluate(evaluate, task, variant, s, protocol_episodes, record);
       } catch (const hympo::DimensionError& e) {
         if (spec.robots.empty()) throw;
         std::string names;
@@ -167,6 +174,7 @@ int run_sweep(int argc, char** argv, const SweepSpec& spec) {
       j["variant"] = variant;
       j["seed"] = s;
       j["policy"] = evaluate;
+      if (!record.empty()) j["recording"] = record;
       for (const auto& [k, v] : m) j[k] = v;
       j["env_steps"] = 0;
       j["learner_steps"] = 0;

@@ -41,9 +41,14 @@ struct SweepSpec {
   /// every run exports to <out>/<task>/runs/<variant>_seed<k>.policy) with PolicyRunner, no
   /// training; returns its figures (e.g. successes, early_terminations, episodes) and must
   /// set "eval_return". Empty: the program has no --evaluate mode.
+  /// `record`: --record FILE's path (empty: none), for a program with `can_record`.
   std::function<std::map<std::string, double>(const std::string& file, const std::string& task,
-                                              const std::string& variant, std::uint64_t seed, int episodes)>
+                                              const std::string& variant, std::uint64_t seed, int episodes,
+                                              const std::string& record)>
       evaluate;
+  /// --record FILE with --evaluate: the evaluation's first episodes written as a recording for
+  /// the viewer (include/hympo/io/recording.hpp); the printed figures do not change.
+  bool can_record = false;
   bool has_protocol = false;  ///< the program has its own evaluation protocol (--protocol-episodes)
   /// --evaluate FILE also reads the task from the file's name when it is
   /// <task>_<variant>_seed<k>.policy for one of `tasks` (as the committed policies are named);

@@ -30,10 +30,15 @@
 
 #include <array>
 #include <cmath>
+#include <optional>
+#include <span>
 #include <string>
+#include <type_traits>
+#include <vector>
 
 #include "arm_hand.hpp"
 #include "gripper.hpp"
+#include "recording.hpp"
 
 namespace peg_in_hole {
 
@@ -138,6 +143,8 @@ class PegInHole {
     return 0.5 * (0.4 * robot::tanh_reward(d, 0.1) + 0.3 * align + 0.3 * align * depth);
   }
   robot::Vec3 wrist_force() const { return p_.arm ? arm_.force() : flange_.force(); }
+  /// The collision space (every geom of the scene; a recording draws it), after a reset.
+  dSpaceID space() const { return scene_.space(); }
   /// The arm (when Params::arm), for tests and logs.
   const sawyer::ArmHand& arm() const { return arm_; }
 
@@ -246,18 +253,57 @@ struct Evaluation {
   double mean_steps_to_insert = 0;  ///< steps to the first full reward, over the successful episodes (0: none)
 };
 
+/// `record` (a path, optional): the first `record_episodes` episodes are written there as a
+/// recording (include/hympo/io/recording.hpp): the scene, the bodies' poses, the velocity
+/// command, the mode (with ModeSelect) and the wrist force. Recording changes no figure.
 template <class Agent, class Env>
-Evaluation evaluate_protocol(Agent& agent, Env& env, std::uint64_t seed, int episodes = 100, int steps = 200) {
+Evaluation evaluate_protocol(Agent& agent, Env& env, std::uint64_t seed, int episodes = 100, int steps = 200,
+                             const std::string& record = {}, int record_episodes = 10) {
   Evaluation e;
   e.episodes = episodes;
   hympo::Rng rng(seed);
   double total = 0, steps_to_insert = 0;
+  std::optional<hympo::rec::Recording> rec;
+  ode_support::RecordedScene scene;
+  std::vector<hympo::rec::Pose> poses;
+  auto peg = [&]() -> const PegInHole& {
+    if constexpr (std::is_same_v<Env, PegInHole>)
+      return env;
+    else
+      return env.inner();
+  };
+  using Space = typename Env::action_space;
   for (int k = 0; k < episodes; ++k) {
     hympo::TimeStep ts = env.reset(rng);
+    const bool recording = !record.empty() && k < record_episodes;
+    if (recording) {
+      scene = ode_support::scene_of(peg().space(), peg().params().arm ? "peg-in-hole (Sawyer arm)" : "peg-in-hole");
+      if (!rec) {
+        hympo::rec::Channels ch;
+        ch.continuous = {"vx", "vy", "vz"};
+        if constexpr (Space::discrete_dims > 0) ch.categorical = {{"mode", {"coarse", "fine"}}};
+        ch.signals = {"force_x", "force_y", "force_z"};
+        rec.emplace(scene.scene, ch, PegInHole::dt);
+      }
+      rec->begin_episode();
+      ode_support::poses_of(scene.bodies, poses);
+      rec->frame(poses);
+    }
     bool success = false;
     for (int t = 0; t < steps; ++t) {
-      ts = env.step(agent.act(ts.observation));
+      const auto& a = agent.act(ts.observation);
+      ts = env.step(a);
       total += ts.reward;
+      if (recording) {
+        const double c[3] = {a.continuous(0), a.continuous(1), a.continuous(2)};
+        int m[1] = {0};
+        if constexpr (Space::discrete_dims > 0) m[0] = a.discrete[0];
+        const robot::Vec3 f = peg().wrist_force();
+        const double sig[3] = {f.x, f.y, f.z};
+        rec->step(ts.reward, c, std::span<const int>(m, Space::discrete_dims > 0 ? 1 : 0), sig);
+        ode_support::poses_of(scene.bodies, poses);
+        rec->frame(poses);
+      }
       if (!success && ts.reward >= 1.0) steps_to_insert += t + 1;
       success = success || ts.reward >= 1.0;
       if (ts.last()) {
@@ -269,6 +315,7 @@ Evaluation evaluate_protocol(Agent& agent, Env& env, std::uint64_t seed, int epi
   }
   e.mean_return = total / episodes;
   e.mean_steps_to_insert = e.successes > 0 ? steps_to_insert / e.successes : 0.0;
+  if (rec) rec->save(record);
   return e;
 }
 
