@@ -189,6 +189,15 @@ if(ODE_FOUND)
              COMMAND hympo_peg_in_hole --task peg-in-hole-sawyer --robot flange --steps 10)
     set_tests_properties("experiment: hympo_peg_in_hole --task peg-in-hole-sawyer --robot flange is refused, naming both"
                          PROPERTIES PASS_REGULAR_EXPRESSION "peg-in-hole-sawyer is the task on the arm; --robot flange")
+    # --record: the same figures, and a recording the viewer's format tests read (node, when found).
+    find_program(HYMPO_NODE node)
+    add_test(NAME "experiment: hympo_peg_in_hole --evaluate --record changes no figure and writes a recording the viewer reads"
+             COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_peg_in_hole>
+                     -DFILE=${PROJECT_SOURCE_DIR}/docs/results/policies/peg_hybrid_seed1.policy
+                     "-DARGS=--robot flange --experiments hybrid --seed 1 --episodes 12"
+                     -DOUT=${CMAKE_CURRENT_BINARY_DIR}/peg_recording.json -DNODE=${HYMPO_NODE}
+                     -DVIEWER=${PROJECT_SOURCE_DIR}/viewer
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_recording.cmake)
     # The committed hybrid peg-in-hole policy shows the successes docs/results-robotics.md reports.
     add_test(NAME "experiment: the committed hybrid peg-in-hole policy (seed 1) inserts in 100 of 100 protocol episodes"
              COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_peg_in_hole>

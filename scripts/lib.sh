@@ -9,7 +9,7 @@ JOBS="${JOBS:-$(nproc 2>/dev/null || echo 2)}"
 # Everything the library, tests, examples and benchmarks use, all from Debian 12.
 HYMPO_PACKAGES=(g++ clang cmake make pkg-config libeigen3-dev catch2 libbenchmark-dev
                 libcli11-dev nlohmann-json3-dev libbox2d-dev libode-dev gnuplot-nox libclang-rt-14-dev
-                clang-format-14 ccache ninja-build libsodium-dev pybind11-dev python3-dev python3-numpy)
+                clang-format-14 ccache ninja-build libsodium-dev pybind11-dev python3-dev python3-numpy nodejs)
 
 # Distributed training (include/hympo/dist, hympo_mpi_train): only scripts/test installs MPI;
 # without it everything else builds and tests.

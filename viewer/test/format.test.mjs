@@ -1,0 +1,72 @@
+// SPDX-License-Identifier: Apache-2.0
+// The recording format's parser (viewer/src/format.js): a recording written by the build
+// (HYMPO_RECORDING: hympo_peg_in_hole --evaluate ... --record, made by ctest) parses, its
+// bodies move and its mode track has the switches the file holds; a hand-made recording
+// round-trips; every kind of broken file is refused naming the field.
+import { test } from "node:test";
+import assert from "node:assert/strict";
+import { readFileSync } from "node:fs";
+import { parse, pose, switches } from "../src/format.js";
+
+function tiny() {
+  return {
+    format: "hympo-recording", version: 1, name: "tiny", planar: false, dt: 0.1,
+    bodies: ["cube"],
+    shapes: [
+      { type: "plane", size: [2, 2, 0], color: [1, 1, 1, 1], body: -1, pos: [0, 0, 0], quat: [1, 0, 0, 0] },
+      { type: "box", size: [0.1, 0.1, 0.1], color: [1, 0, 0, 1], body: 0, pos: [0, 0, 0], quat: [1, 0, 0, 0] },
+    ],
+    continuous: ["push"], categorical: [{ name: "gear", choices: ["low", "high"] }], signals: [],
+    episodes: [{
+      frames: 3, return: 2,
+      poses: [0, 0, 0, 1, 0, 0, 0, 0.1, 0, 0, 1, 0, 0, 0, 0.3, 0, 0, 1, 0, 0, 0],
+      reward: [1, 1], continuous: [[0.5, 0.5]], categorical: [[0, 1]], signals: [],
+    }],
+  };
+}
+
+test("a hand-made recording parses, with poses and switches", () => {
+  const r = parse(JSON.stringify(tiny()));
+  assert.equal(r.episodes.length, 1);
+  assert.deepEqual(pose(r, 0, 2, 0).pos, [0.3, 0, 0]);
+  assert.deepEqual(switches(r, 0, 0), [{ step: 1, choice: 1 }]);
+});
+
+test("broken recordings are refused, naming what is wrong", () => {
+  const cases = [
+    [(r) => { r.format = "other"; }, /"format"/],
+    [(r) => { r.version = 2; }, /version 2/],
+    [(r) => { r.shapes[1].type = "mesh"; }, /shapes\[1\]\.type "mesh"/],
+    [(r) => { r.shapes[1].body = 3; }, /shapes\[1\]\.body 3/],
+    [(r) => { r.episodes[0].poses.pop(); }, /episodes\[0\]\.poses has 20 entries, expected 21/],
+    [(r) => { r.episodes[0].categorical[0][1] = 2; }, /categorical\[0\]\[1\] = 2 is not a choice of 2/],
+    [(r) => { r.episodes[0].reward = [1]; }, /episodes\[0\]\.reward has 1 entries, expected 2/],
+  ];
+  for (const [breakIt, message] of cases) {
+    const r = tiny();
+    breakIt(r);
+    assert.throws(() => parse(JSON.stringify(r)), message);
+  }
+  assert.throws(() => parse("{not json"), /not JSON/);
+});
+
+test("a peg-in-hole recording made by the build parses, moves and has its mode track",
+  { skip: process.env.HYMPO_RECORDING ? false : "HYMPO_RECORDING is not set (ctest sets it)" }, () => {
+  const text = readFileSync(process.env.HYMPO_RECORDING, "utf8");
+  const r = parse(text);
+  assert.ok(r.bodies.length >= 1);
+  assert.ok(r.shapes.some((s) => s.body >= 0), "some shape moves with a body");
+  assert.ok(r.shapes.some((s) => s.body === -1), "the hole's block is static");
+  assert.deepEqual(r.categorical.map((c) => c.name), ["mode"]);
+  assert.deepEqual(r.continuous, ["vx", "vy", "vz"]);
+  const e = r.episodes[0];
+  const first = pose(r, 0, 0, 0).pos, last = pose(r, 0, e.frames - 1, 0).pos;
+  assert.ok(Math.hypot(first[0] - last[0], first[1] - last[1], first[2] - last[2]) > 1e-3, "the first body moved");
+  const perEpisode = text.length / r.episodes.length;
+  assert.ok(perEpisode < 1e6, "an episode takes " + perEpisode + " bytes");
+  // The file's own mode choices, counted independently of switches().
+  const c = e.categorical[0];
+  let changes = 0;
+  for (let t = 1; t < c.length; ++t) changes += c[t] !== c[t - 1] ? 1 : 0;
+  assert.equal(switches(r, 0, 0).length, changes);
+});
