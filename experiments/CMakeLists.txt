@@ -193,8 +193,8 @@ if(ODE_FOUND)
     find_program(HYMPO_NODE node)
     add_test(NAME "experiment: hympo_peg_in_hole --evaluate --record changes no figure and writes a recording the viewer reads"
              COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_peg_in_hole>
-                     -DFILE=${PROJECT_SOURCE_DIR}/docs/results/policies/peg_hybrid_seed1.policy
-                     "-DARGS=--robot flange --experiments hybrid --seed 1 --episodes 12"
+                     -DFILE=${PROJECT_SOURCE_DIR}/docs/results/policies/peg_sawyer_hybrid_seed2.policy
+                     "-DARGS=--task peg-in-hole-sawyer --experiments hybrid --seed 2 --episodes 12"
                      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/peg_recording.json -DNODE=${HYMPO_NODE}
                      -DVIEWER=${PROJECT_SOURCE_DIR}/viewer
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_recording.cmake)

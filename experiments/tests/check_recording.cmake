@@ -19,7 +19,7 @@ endif()
 file(SIZE ${OUT} bytes)
 message(STATUS "${OUT}: ${bytes} bytes; the figures: ${plain}")
 if(NODE)
-  execute_process(COMMAND ${CMAKE_COMMAND} -E env HYMPO_RECORDING=${OUT} ${NODE} --test ${VIEWER}/test/format.test.mjs
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env HYMPO_RECORDING=${OUT} HYMPO_EXPECT_SWITCHES=1 ${NODE} --test ${VIEWER}/test/format.test.mjs
                   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE out)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "the viewer's format tests failed on ${OUT}:\n${out}")

@@ -69,4 +69,6 @@ test("a peg-in-hole recording made by the build parses, moves and has its mode t
   let changes = 0;
   for (let t = 1; t < c.length; ++t) changes += c[t] !== c[t - 1] ? 1 : 0;
   assert.equal(switches(r, 0, 0).length, changes);
+  // The Sawyer's hybrid policy switches between coarse and fine within its first episode.
+  if (process.env.HYMPO_EXPECT_SWITCHES) assert.ok(changes > 0, "the mode never switches in episode 1");
 });
