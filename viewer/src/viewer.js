@@ -65,7 +65,8 @@ function build(rec) {
       box.expandByPoint(new THREE.Vector3(e.poses[o], e.poses[o + 1], e.poses[o + 2]));
     }
   if (box.isEmpty()) box.setFromObject(state.root);
-  const centre = box.getCenter(new THREE.Vector3()), size = Math.max(box.getSize(new THREE.Vector3()).length(), 0.1);
+  // At least 0.3 (m): a peg moves by centimetres, its block and the arm are around it.
+  const centre = box.getCenter(new THREE.Vector3()), size = Math.max(box.getSize(new THREE.Vector3()).length(), 0.3);
   if (controls) controls.dispose();
   if (rec.planar) {
     camera = new THREE.OrthographicCamera(-1, 1, 1, -1, -100, 100);
