@@ -198,6 +198,17 @@ if(ODE_FOUND)
                      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/peg_recording.json -DNODE=${HYMPO_NODE}
                      -DVIEWER=${PROJECT_SOURCE_DIR}/viewer
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_recording.cmake)
+    set_tests_properties("experiment: hympo_peg_in_hole --evaluate --record changes no figure and writes a recording the viewer reads"
+                         PROPERTIES FIXTURES_SETUP peg_recording)
+    # The viewer in headless chromium on that recording (viewer/test/browser.test.mjs; skipped
+    # without chromium or `npm ci` unless HYMPO_REQUIRE_BROWSER is set, as scripts/test does).
+    if(HYMPO_NODE)
+      add_test(NAME "viewer: headless chromium draws the recorded peg insertion, plays it and shows its mode switch, no console error"
+               COMMAND ${HYMPO_NODE} --test ${PROJECT_SOURCE_DIR}/viewer/test/browser.test.mjs)
+      set_tests_properties("viewer: headless chromium draws the recorded peg insertion, plays it and shows its mode switch, no console error"
+                           PROPERTIES FIXTURES_REQUIRED peg_recording TIMEOUT 180
+                           ENVIRONMENT "HYMPO_RECORDING=${CMAKE_CURRENT_BINARY_DIR}/peg_recording.json")
+    endif()
     # The committed hybrid peg-in-hole policy shows the successes docs/results-robotics.md reports.
     add_test(NAME "experiment: the committed hybrid peg-in-hole policy (seed 1) inserts in 100 of 100 protocol episodes"
              COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_peg_in_hole>

@@ -9,11 +9,14 @@ JOBS="${JOBS:-$(nproc 2>/dev/null || echo 2)}"
 # Everything the library, tests, examples and benchmarks use, all from Debian 12.
 HYMPO_PACKAGES=(g++ clang cmake make pkg-config libeigen3-dev catch2 libbenchmark-dev
                 libcli11-dev nlohmann-json3-dev libbox2d-dev libode-dev gnuplot-nox libclang-rt-14-dev
-                clang-format-14 ccache ninja-build libsodium-dev pybind11-dev python3-dev python3-numpy nodejs)
+                clang-format-14 ccache ninja-build libsodium-dev pybind11-dev python3-dev python3-numpy)
 
 # Distributed training (include/hympo/dist, hympo_mpi_train): only scripts/test installs MPI;
 # without it everything else builds and tests.
 HYMPO_MPI_PACKAGES=(libopenmpi-dev openmpi-bin)
+# The viewer's tests (viewer/test: the format parser under node, the page in headless chromium):
+# only scripts/test installs them (and npm, when the machine's node has none).
+HYMPO_VIEWER_PACKAGES=(nodejs chromium)
 # The Python module's packaging test (pip install into a venv): only scripts/test installs them.
 HYMPO_PIP_PACKAGES=(python3-venv python3-setuptools python3-wheel python3-pip)
 

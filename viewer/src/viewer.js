@@ -103,6 +103,8 @@ function show(frame) {
 
 const PALETTE = ["#4e79a7", "#f28e2b", "#59a14f", "#e15759", "#b07aa1", "#76b7b2", "#edc948", "#ff9da7"];
 
+state.show = show;  // for the browser tests
+
 function drawTimeline() {
   const cv = $("timeline"), ctx = cv.getContext("2d");
   const W = (cv.width = cv.clientWidth * devicePixelRatio), H = (cv.height = cv.clientHeight * devicePixelRatio);
