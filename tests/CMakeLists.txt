@@ -27,7 +27,7 @@ set(HYMPO_UNIT_TESTS
   rng spaces action gaussian categorical hybrid_distribution
   gemm linear layer_norm activations mlp adam parameters thread_pool
   policy_network q_network no_alloc
-  retrace estep replay env normalizer dist_message config_rules dynamic_space masks)
+  retrace estep replay env normalizer dist_message config_rules dynamic_space masks recording)
 # The tests that train or load whole agents share one executable, compiled as two unity
 # translation units of four files: each file alone paid about 10 s for the same learner and
 # networks.
