@@ -84,11 +84,9 @@ inline ChoiceMask mask_from_python(const py::handle& m, const ActionLayout& l, c
     flat(m, "");
   }
   if (static_cast<int>(v.size()) != logits) {
-    std::string layout;
-    for (int k : choices) layout += (layout.empty() ? "" : " + ") + std::to_string(k);
     throw hympo::EnvironmentError(who + ": the action mask has " + std::to_string(v.size()) +
                                   " entries, the action space's categorical choices are " +
-                                  (layout.empty() ? std::string("none") : layout) + " = " + std::to_string(logits) +
+                                  hympo::choice_layout_text(choices) +
                                   (l.text.empty() ? std::string() : " (" + l.text + ")"));
   }
   out.resize(logits);

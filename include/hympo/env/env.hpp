@@ -126,6 +126,10 @@ HYMPO_DEF void validate_timestep(const EnvSpec& spec, const TimeStep& ts, std::i
 HYMPO_DEF void validate_action_mask(const EnvSpec& spec, std::span<const int> choices, const TimeStep& ts,
                                     std::int64_t step);
 
+/// "4 + 2 = 6": the categorical choices per dimension and their sum (a mask's length), or "none"
+/// for a space without a categorical dimension. The messages about masks use it.
+HYMPO_DEF std::string choice_layout_text(std::span<const int> choices);
+
 /// Throws ConfigError when `got` (an environment's spec) is not the spec an agent was made for
 /// (`want`): another name, observation size or action bounds, e.g. a checkpoint of one task
 /// resumed on another. `who` starts the message.
@@ -169,6 +173,17 @@ HYMPO_DEF void validate_timestep(const EnvSpec& spec, const TimeStep& ts, std::i
     fail("discount is " + hympo::detail::number_text(ts.discount) + ", allowed [0, 1]");
 }
 
+HYMPO_DEF std::string choice_layout_text(std::span<const int> choices) {
+  if (choices.empty()) return "none";
+  std::string layout;
+  int logits = 0;
+  for (const int k : choices) {
+    layout += (layout.empty() ? "" : " + ") + std::to_string(k);
+    logits += k;
+  }
+  return layout + " = " + std::to_string(logits);
+}
+
 HYMPO_DEF void validate_action_mask(const EnvSpec& spec, std::span<const int> choices, const TimeStep& ts,
                                     std::int64_t step) {
   const Index n = ts.action_mask.size();
@@ -177,16 +192,13 @@ HYMPO_DEF void validate_action_mask(const EnvSpec& spec, std::span<const int> ch
     throw EnvironmentError(spec.name + " at step " + std::to_string(step) + " (" + to_string(ts.type) +
                            "): action_mask " + what);
   };
-  Index logits = 0;
-  std::string layout;
-  for (const int k : choices) {
-    layout += (layout.empty() ? "" : " + ") + std::to_string(k);
-    logits += k;
-  }
   if (choices.empty()) fail("is given, but the action space has no categorical dimension");
+  Index logits = 0;
+  for (const int k : choices) logits += k;
+  // This runs on every masked step: the layout text is built only when the check fails.
   if (n != logits)
-    fail("has " + std::to_string(n) + " entries, the action space's categorical choices are " + layout + " = " +
-         std::to_string(logits) + " (one entry per choice, each dimension's in order)");
+    fail("has " + std::to_string(n) + " entries, the action space's categorical choices are " +
+         choice_layout_text(choices) + " (one entry per choice, each dimension's in order)");
   Index at = 0;
   for (std::size_t j = 0; j < choices.size(); ++j) {
     bool any = false;
