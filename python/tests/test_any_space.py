@@ -11,6 +11,7 @@ import unittest
 import numpy as np
 
 import hympo
+from tiny_config import tiny_config
 from gym_standins import Box, Dict, Discrete, MultiDiscrete, OneOf, Tuple
 
 try:
@@ -22,12 +23,7 @@ except ImportError:
 
 
 def tiny():
-    cfg = hympo.AgentConfig.small()
-    cfg.batch_size = 16
-    cfg.warmup_steps = 100
-    cfg.policy.hidden = [16, 16]
-    cfg.critic.hidden = [16, 16]
-    return cfg
+    return tiny_config(width=16, batch=16, warmup=100)
 
 
 class Reach:

@@ -10,16 +10,12 @@ import unittest
 import numpy as np
 
 import hympo
+from tiny_config import tiny_config
 from gym_standins import Box, Dict, Discrete, MultiDiscrete, Tuple
 
 
 def tiny():
-    cfg = hympo.AgentConfig.small()
-    cfg.batch_size = 32
-    cfg.warmup_steps = 200
-    cfg.policy.hidden = [32, 32]
-    cfg.critic.hidden = [32, 32]
-    return cfg
+    return tiny_config(width=32, batch=32, warmup=200)
 
 
 class MaskedArms:
