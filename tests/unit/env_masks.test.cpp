@@ -240,10 +240,11 @@ TEST_CASE("A checkpoint of format version 3 (no masks) still loads and resumes",
   CHECK(a.total_env_steps() == 320);
   CHECK_FALSE(a.core().replay.masked());
   CHECK(a.core().replay.transitions_added() == 320);
-  // Saved again it is a version-4 file that loads to the same state: both continue alike.
+  // Saved again it is a file of the current version that loads to the same state: both
+  // continue alike.
   const fs::path dir = testfiles::temp_dir("v3");
-  a.save((dir / "v4.hympo").string());
-  Agent<toy::PointMass> b = Agent<toy::PointMass>::load((dir / "v4.hympo").string(), toy::quiet());
+  a.save((dir / "current.hympo").string());
+  Agent<toy::PointMass> b = Agent<toy::PointMass>::load((dir / "current.hympo").string(), toy::quiet());
   toy::PointMass ea, eb;
   a.train(ea, 160);
   b.train(eb, 160);
@@ -279,4 +280,152 @@ TEST_CASE("An MPI chunk carries the masks, and one whose action its mask forbids
   dist::Chunk<Space> plain;
   plain.add(a, 1.0, 1.0, -1.0, VectorX::Ones(2));
   CHECK_FALSE(dist::decode_chunk<Space>(dist::encode(plain, 2), 2, "test").masked);
+}
+
+// --- Uniform exploration (AgentConfig::uniform_exploration), which draws among the valid
+// choices: the actor's draws and the behaviour log-prob it stores.
+namespace {
+/// What the actor hands to replay, kept.
+struct KeepingSink {
+  std::vector<Action<MaskedArms::action_space>> actions;
+  std::vector<double> logps;
+  std::vector<VectorX> observations;  ///< the observation each action was taken at
+  std::vector<ChoiceMask> masks;      ///< and its mask
+  VectorX last_obs;
+  ChoiceMask last_mask;
+  template <class O, class M>
+  void begin_episode(const O& o, const M& m) {
+    last_obs = o;
+    last_mask = m;
+  }
+  template <class O, class M>
+  void add(const Action<MaskedArms::action_space>& a, double, double, double logp, const O& o, const M& m) {
+    actions.push_back(a);
+    logps.push_back(logp);
+    observations.push_back(last_obs);
+    masks.push_back(last_mask);
+    last_obs = o;
+    last_mask = m;
+  }
+  void end_episode() {}
+  template <class O>
+  void normalize(O&) {}
+};
+
+KeepingSink explore_arms(double uniform, int steps) {
+  MaskedArms env;
+  Actor<MaskedArms> actor(env.spec(), arms_config().policy, 21, uniform);
+  KeepingSink sink;
+  std::int64_t n = 0;
+  for (int i = 0; i < steps; ++i) actor.step(env, sink, n, false);
+  return sink;
+}
+}  // namespace
+
+TEST_CASE("Uniform exploration: draws are uniform within the bounds and among the valid choices only",
+          "[masks][exploration]") {
+  // e = 0.999: a thousandth of the draws are the policy's (an untrained one, near the middle).
+  const int n = 6000;
+  const KeepingSink s = explore_arms(0.999, n);
+  REQUIRE(s.actions.size() == static_cast<std::size_t>(n));
+  double sum = 0, sq = 0;
+  std::vector<int> count(4, 0);
+  int masked = 0;
+  for (std::size_t i = 0; i < s.actions.size(); ++i) {
+    const double c = s.actions[i].continuous(0);
+    CHECK((c >= -1.0 && c <= 1.0));
+    sum += c;
+    sq += c * c;
+    const int arm = s.actions[i].discrete[0];
+    ++count[static_cast<std::size_t>(arm)];
+    masked += s.masks[i](arm) == 0;
+  }
+  CHECK(masked == 0);
+  // U(-1, 1): mean 0 and variance 1/3; the sample mean's sd is 0.577 / sqrt(6000) = 0.0075,
+  // the variance's about 0.0038: 5 sd.
+  CHECK(std::abs(sum / n) < 0.04);
+  CHECK(std::abs(sq / n - 1.0 / 3.0) < 0.02);
+  // Each state masks one arm: arms 0 and 3 are valid in one state each (half the steps, a
+  // third of those: 1/6), arms 1 and 2 in both (1/3). sd of a share about 0.006: 0.03 is 5.
+  CHECK(std::abs(count[0] / double(n) - 1.0 / 6.0) < 0.03);
+  CHECK(std::abs(count[3] / double(n) - 1.0 / 6.0) < 0.03);
+  CHECK(std::abs(count[1] / double(n) - 1.0 / 3.0) < 0.03);
+  CHECK(std::abs(count[2] / double(n) - 1.0 / 3.0) < 0.03);
+}
+
+TEST_CASE("Uniform exploration: the stored behaviour log-prob is the mixture's, computed independently",
+          "[masks][exploration]") {
+  const double e = 0.4;
+  const KeepingSink s = explore_arms(e, 400);
+  // The acting policy never changes here (no learner): its density at each action, from a copy
+  // made the same way, under the state's mask.
+  MaskedArms env;
+  PolicyNetwork<MaskedArms::action_space> policy(space_shape<MaskedArms::action_space>(env.spec()), 2,
+                                                 arms_config().policy);
+  Actor<MaskedArms> fresh(env.spec(), arms_config().policy, 21, e);
+  policy.params().value = fresh.policy().params().value;
+  policy.set_training(false);
+  HybridDistribution<MaskedArms::action_space> d;
+  d.set_shape(policy.shape());
+  ActionBatch<MaskedArms::action_space> b;
+  b.set_shape(policy.shape());
+  b.resize(1);
+  RowVectorX lp;
+  int beyond = 0, mixed = 0;
+  for (std::size_t i = 0; i < s.actions.size(); ++i) {
+    MatrixX o = s.observations[i];
+    policy.forward(o, d);
+    d.mask(s.masks[i]);
+    b.set(0, s.actions[i]);
+    d.log_prob(b, 1, lp);
+    const double pi = std::exp(static_cast<double>(lp(0)));
+    const double c = s.actions[i].continuous(0);
+    // u: 1/2 per unit of the command in [-1, 1], 1/3 per valid arm (each state masks one of 4).
+    const bool inside = c >= -1.0 && c <= 1.0;
+    const double u = inside ? 0.5 / 3.0 : 0.0;
+    beyond += !inside;
+    mixed += inside;
+    const double want = std::log((1 - e) * pi + e * u);
+    CHECK(s.logps[i] == Approx(want).epsilon(1e-4));
+  }
+  CHECK(mixed > 300);  // most draws are inside the bounds; a policy sample beyond them has u = 0
+  INFO("beyond the bounds: " << beyond);
+}
+
+TEST_CASE("Uniform exploration: a value outside [0, 1) or infinite action bounds are refused, naming them",
+          "[masks][exploration]") {
+  AgentConfig c = arms_config();
+  c.uniform_exploration = 1.0;
+  CHECK_THROWS_WITH(c.validate(), Contains("AgentConfig.uniform_exploration = 1 is invalid; allowed: [0, 1)"));
+  c.uniform_exploration = -0.1;
+  CHECK_THROWS_AS(c.validate(), ConfigError);
+  MaskedArms env;
+  EnvSpec spec = env.spec();
+  spec.action_high(0) = std::numeric_limits<float>::infinity();
+  CHECK_THROWS_WITH((Actor<MaskedArms>(spec, c.policy, 1, 0.1)),
+                    Contains("uniform_exploration is 0.1") && Contains("dimension 0 has the bounds [-1, inf]"));
+  CHECK_NOTHROW((Actor<MaskedArms>(spec, c.policy, 1, 0.0)));
+}
+
+TEST_CASE("Uniform exploration: a checkpoint keeps the setting and resumes bit for bit", "[masks][exploration]") {
+  AgentConfig c = arms_config();
+  c.uniform_exploration = 0.25;
+  MaskedArms ea, eb;
+  Agent<MaskedArms> a(ea.spec(), c, 5, toy::quiet());
+  a.train(ea, 400);
+  const fs::path dir = testfiles::temp_dir("explore");
+  a.save((dir / "a.hympo").string());
+  Agent<MaskedArms> b = Agent<MaskedArms>::load((dir / "a.hympo").string(), toy::quiet());
+  CHECK(b.config().uniform_exploration == 0.25);
+  eb = ea;
+  a.train(ea, 300);
+  b.train(eb, 300);
+  CHECK(a.core().learner.policy().params().value == b.core().learner.policy().params().value);
+  // And the setting is used: without it the same seed acts otherwise.
+  c.uniform_exploration = 0.0;
+  MaskedArms ez;
+  Agent<MaskedArms> z(ez.spec(), c, 5, toy::quiet());
+  z.train(ez, 700);
+  CHECK(z.core().learner.policy().params().value != a.core().learner.policy().params().value);
+  fs::remove_all(dir);
 }

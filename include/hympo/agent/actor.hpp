@@ -11,12 +11,19 @@
 /// An environment's action masks (TimeStep::action_mask) restrict the sample to the valid
 /// choices and go to replay with their observations.
 ///
+/// Uniform exploration (AgentConfig::uniform_exploration = e > 0): with probability e the
+/// action is drawn uniformly instead (each continuous dimension within its bounds, each
+/// categorical dimension among its valid choices), and the stored behaviour log-prob is the
+/// mixture's, log((1 - e) pi(a) + e u(a)), which Retrace's importance weights correct for.
+///
 /// Replay writes go through a `Sink` (begin_episode, add, end_episode), so the threaded loop
 /// can hold its lock around them and nothing else; the sink also updates the observation
 /// statistics and normalises the acting policy's input (normalize).
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <string>
@@ -67,11 +74,21 @@ class Actor {
   };
 
   Actor() = default;
-  Actor(const EnvSpec& spec, const PolicyConfig& policy, std::uint64_t seed)
+  /// `uniform_exploration`: AgentConfig's, in [0, 1); above 0 the action bounds must be finite.
+  Actor(const EnvSpec& spec, const PolicyConfig& policy, std::uint64_t seed, double uniform_exploration = 0.0)
       : spec_(spec),
         policy_(space_shape<Space>(spec), spec.observation_dims, policy),
         env_rng_(seed, 0xe4),
-        rng_(seed, 0xac) {
+        rng_(seed, 0xac),
+        uniform_(uniform_exploration) {
+    if (uniform_ > 0.0)
+      for (Index i = 0; i < spec.action_low.size(); ++i)
+        if (!std::isfinite(static_cast<double>(spec.action_low(i))) ||
+            !std::isfinite(static_cast<double>(spec.action_high(i))))
+          throw ConfigError(spec.name + ": AgentConfig.uniform_exploration is " + detail::number_text(uniform_) +
+                            ", but continuous action dimension " + std::to_string(i) + " has the bounds [" +
+                            detail::number_text(spec.action_low(i)) + ", " + detail::number_text(spec.action_high(i)) +
+                            "]; a uniform draw needs finite bounds");
     policy_.set_training(false);
     obs_.resize(spec.observation_dims, 1);
     dist_.set_shape(policy_.shape());
@@ -157,6 +174,55 @@ class Actor {
     dist_.log_prob(batch_, 1, logp_batch_);
     batch_.get(0, sampled_);
     logp_ = static_cast<double>(logp_batch_(0));
+    if (uniform_ > 0.0) mix_uniform(mask);
+  }
+
+  // Uniform exploration (see the file's comment): one draw decides, a uniform action replaces
+  // the sample, and logp_ becomes the mixture's log-density at the action taken.
+  void mix_uniform(const ChoiceMask& mask) {
+    const auto choices = policy_.shape().choice_list();
+    auto valid = [&](Index at, int a) { return mask.size() == 0 || mask(at + a) != 0; };
+    if (rng_.uniform() < uniform_) {
+      for (Index i = 0; i < sampled_.continuous.size(); ++i)
+        sampled_.continuous(i) = static_cast<S>(rng_.uniform(spec_.action_low(i), spec_.action_high(i)));
+      Index at = 0;
+      for (std::size_t j = 0; j < choices.size(); ++j) {
+        int n = 0;
+        for (int a = 0; a < choices[j]; ++a) n += valid(at, a);
+        auto pick = static_cast<int>(rng_.uniform_int(static_cast<std::uint64_t>(n)));
+        for (int a = 0; a < choices[j]; ++a)
+          if (valid(at, a) && pick-- == 0) {
+            sampled_.discrete[j] = a;
+            break;
+          }
+        at += choices[j];
+      }
+      batch_.set(0, sampled_);
+      dist_.log_prob(batch_, 1, logp_batch_);  // the policy's log-density at the uniform action
+    }
+    const double log_pi = static_cast<double>(logp_batch_(0));
+    double log_u = 0.0;
+    bool inside = true;  // a Gaussian sample beyond the bounds has uniform density 0
+    for (Index i = 0; i < sampled_.continuous.size(); ++i) {
+      const double v = static_cast<double>(sampled_.continuous(i));
+      const double lo = static_cast<double>(spec_.action_low(i)), hi = static_cast<double>(spec_.action_high(i));
+      inside = inside && v >= lo && v <= hi;
+      log_u -= std::log(hi - lo);
+    }
+    Index at = 0;
+    for (std::size_t j = 0; j < choices.size(); ++j) {
+      int n = 0;
+      for (int a = 0; a < choices[j]; ++a) n += valid(at, a);
+      log_u -= std::log(static_cast<double>(n));
+      at += choices[j];
+    }
+    const double a = std::log1p(-uniform_) + log_pi;
+    if (!inside) {
+      logp_ = a;
+      return;
+    }
+    const double b = std::log(uniform_) + log_u, m = std::max(a, b);
+    logp_ = m + std::log(std::exp(a - m) + std::exp(b - m));
   }
 
   EnvSpec spec_;
@@ -168,6 +234,7 @@ class Actor {
   EpisodeInfo ep_;
   Action<Space, S> sampled_, applied_;
   double logp_ = 0;
+  double uniform_ = 0.0;  ///< AgentConfig::uniform_exploration
   MatrixXT<S> obs_;
   HybridDistribution<Space, S> dist_;
   ActionBatch<Space, S> batch_;

@@ -1,6 +1,6 @@
 /// @file checkpoint.hpp
 /// An agent's checkpoint (docs/design.md section 7): everything needed to resume exactly, sealed as
-/// kind "checkpoint" (format version 4; 3 still loads; core/file.hpp), written atomically:
+/// kind "checkpoint" (format version 5; 3 and 4 still load; core/file.hpp), written atomically:
 ///   action-space signature, scalar size, the EnvSpec, the AgentConfig field by field with
 ///   names (visit_fields), the learner (networks, targets, Adam states, duals, RNG,
 ///   counters), the acting and evaluation policies, the replay contents (with the action
@@ -78,7 +78,7 @@ AgentCore<Env> load_checkpoint(std::string_view bytes, const std::string& name) 
   EnvSpec spec = io::get_env_spec(r);
   // DynamicSpace: from the signature (the spec's binary form has none)
   spec.action_choices.assign(file_shape.choice_list().begin(), file_shape.choice_list().end());
-  const AgentConfig cfg = io::get_config(r);
+  const AgentConfig cfg = io::get_config(r, version);
   try {
     cfg.validate();
     validate_spec<Space>(spec);

@@ -42,6 +42,13 @@ struct AgentConfig {
   /// checkpoints and policy files. Off by default (the paper does not use it).
   bool normalize_observations = false;
   double normalization_clip = 10.0;
+  /// The probability that the actor takes a uniform random action instead of its policy's
+  /// sample: each continuous dimension uniform within its bounds, each categorical dimension
+  /// uniform among its valid choices (Actor, actor.hpp). The behaviour log-prob stored is the
+  /// mixture's, so Retrace corrects for it; evaluation never explores. 0 (the default, and the
+  /// paper's) is the policy alone. Not in the paper: it is the epsilon-uniform exploration of
+  /// the parameterised-action literature (MP-DQN draws uniform parameters with its epsilon).
+  double uniform_exploration = 0.0;
 
   /// The CPU preset for small tasks (pendulum-sized): 64x64 networks, 64 sequences of 5, looser
   /// trust regions, faster targets; trains the pendulum in well under a minute of learner time.
@@ -97,6 +104,14 @@ struct AgentConfig {
        .hi_open = true,
        .allowed = "(0, inf)",
        .meaning = "normalised observations are clipped to +-this"},
+      {.name = "uniform_exploration",
+       .lo = 0,
+       .hi = 1,
+       .hi_open = true,
+       .allowed = "[0, 1)",
+       .meaning = "probability of a uniform random action instead of the policy's sample while training (continuous "
+                  "dimensions within their bounds, categorical among the valid choices); Retrace corrects for it "
+                  "(not in the paper)"},
   };
 
   /// The rule of a field by its dotted name as visit_fields gives it ("mpo.epsilon",
@@ -121,6 +136,7 @@ HYMPO_DEF void AgentConfig::validate() const {
   check("updates_per_step", updates_per_step);
   check("actor_update_period", static_cast<double>(actor_update_period));
   check("normalization_clip", normalization_clip);
+  check("uniform_exploration", uniform_exploration);
 }
 
 HYMPO_DEF const FieldRule* AgentConfig::field_rule(std::string_view dotted) {
@@ -197,12 +213,18 @@ void visit_fields(C& c, V&& v) {
   v(std::string("actor_update_period"), c.actor_update_period);
   v(std::string("normalize_observations"), c.normalize_observations);
   v(std::string("normalization_clip"), c.normalization_clip);
+  v(std::string("uniform_exploration"), c.uniform_exploration);  // checkpoint format 5 on
 }
+
+/// The checkpoint format version that added a field (absent: version 3's fields); a file of an
+/// older version does not hold it, and loading leaves its default.
+inline std::uint32_t config_field_since(std::string_view name) { return name == "uniform_exploration" ? 5u : 3u; }
 
 namespace io {
 HYMPO_DEF void put_config(Writer& w, const AgentConfig& c);
 
-HYMPO_DEF AgentConfig get_config(Reader& r);
+/// `version`: the checkpoint's format version (the fields it holds: config_field_since).
+HYMPO_DEF AgentConfig get_config(Reader& r, std::uint32_t version);
 }  // namespace io
 
 /// The name of the first field in which `a` and `b` differ (bit for bit), or "" when none.
@@ -217,9 +239,10 @@ HYMPO_DEF void io::put_config(Writer& w, const AgentConfig& c) {
   });
 }
 
-HYMPO_DEF AgentConfig io::get_config(Reader& r) {
+HYMPO_DEF AgentConfig io::get_config(Reader& r, std::uint32_t version) {
   AgentConfig c;
   visit_fields(c, [&](const std::string& name, auto& x) {
+    if (config_field_since(name) > version) return;  // not in this file: the default
     const std::string got = r.str("configuration field name", 256);
     if (got != name)
       r.fail("configuration field \"" + got + "\" where \"" + name + "\" was expected (another hympo version?)");
