@@ -196,6 +196,7 @@ if(ODE_FOUND)
                      -DFILE=${PROJECT_SOURCE_DIR}/docs/results/policies/peg_sawyer_hybrid_seed2.policy
                      "-DARGS=--task peg-in-hole-sawyer --experiments hybrid --seed 2 --episodes 12"
                      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/peg_recording.json -DNODE=${HYMPO_NODE}
+                     -DCATEGORICAL=mode -DCONTINUOUS=vx,vy,vz
                      -DVIEWER=${PROJECT_SOURCE_DIR}/viewer
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_recording.cmake)
     set_tests_properties("experiment: hympo_peg_in_hole --evaluate --record changes no figure and writes a recording the viewer reads"
@@ -324,6 +325,30 @@ if(hympo_example_tests)
                    -DFILE=${PROJECT_SOURCE_DIR}/docs/results/policies/goal-kick-xy_hybrid_seed1.policy
                    "-DARGS=--task goal-kick-xy --experiments hybrid --seed 1 --episodes 100"
                    "-DEXPECT=goal_probability=1;episodes=100" -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_committed_policy.cmake)
+  # --record: the same figures, and a planar recording (the committed hybrid Goal policy of
+  # seed 2 at 300k) that the viewer's format tests read and headless chromium draws.
+  find_program(HYMPO_NODE node)
+  add_test(NAME "experiment: hympo_pamdp --evaluate --record changes no figure and writes a Goal recording the viewer reads"
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_pamdp>
+                   -DFILE=${PROJECT_SOURCE_DIR}/docs/results/policies/goal_hybrid_300k_seed2.policy "-DARGS=--episodes 100"
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/goal_recording.json -DNODE=${HYMPO_NODE} -DCATEGORICAL=action
+                   "-DCONTINUOUS=kick-to x,kick-to y,shoot-left y,shoot-right y"
+                   -DVIEWER=${PROJECT_SOURCE_DIR}/viewer -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_recording.cmake)
+  set_tests_properties("experiment: hympo_pamdp --evaluate --record changes no figure and writes a Goal recording the viewer reads"
+                       PROPERTIES FIXTURES_SETUP goal_recording)
+  if(HYMPO_NODE)
+    add_test(NAME "viewer: headless chromium draws a recorded Goal episode in 2-D, plays it and shows its action track, no console error"
+             COMMAND ${HYMPO_NODE} --test ${PROJECT_SOURCE_DIR}/viewer/test/browser_planar.test.mjs)
+    set_tests_properties("viewer: headless chromium draws a recorded Goal episode in 2-D, plays it and shows its action track, no console error"
+                         PROPERTIES FIXTURES_REQUIRED goal_recording TIMEOUT 180
+                         ENVIRONMENT "HYMPO_PLANAR_RECORDING=${CMAKE_CURRENT_BINARY_DIR}/goal_recording.json")
+  endif()
+  # --record on a task without a scene is refused, naming the ones that have one.
+  add_test(NAME "experiment: hympo_pamdp --record on Hard Move is refused, naming the tasks that record"
+           COMMAND hympo_pamdp --evaluate ${PROJECT_SOURCE_DIR}/docs/results/policies/hard-move-8_hybrid_seed1.policy
+                   --record ${CMAKE_CURRENT_BINARY_DIR}/hard_move_recording.json)
+  set_tests_properties("experiment: hympo_pamdp --record on Hard Move is refused, naming the tasks that record"
+                       PROPERTIES PASS_REGULAR_EXPRESSION "task hard-move-8 has no scene to record \\(platform, goal")
   # docs/results-pamdp.md: the committed hybrid policy of the benchmark's Goal (seed 2, 100k
   # steps) scores in 23 of 100 protocol episodes; task, variant and seed come from the name.
   add_test(NAME "experiment: the committed hybrid Goal policy (the benchmark's rule, seed 2) scores in 23 of 100 protocol episodes"

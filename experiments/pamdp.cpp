@@ -59,15 +59,15 @@ hympo_examples::RunResult dispatch(const hympo_examples::RunArgs& a) {
 }
 
 std::map<std::string, double> evaluate(const std::string& file, const std::string& task, const std::string& variant,
-                                       std::uint64_t seed, int episodes, const std::string&) {
-  if (task == "moving" || task == "sliding") return evaluate_moving(file, task, variant, seed, episodes);
-  if (task == "hard-goal") return evaluate_hard_goal(file, variant, seed, episodes);
-  if (task == "hard-move-4") return evaluate_hard_move<4>(file, variant, seed, episodes);
-  if (task == "hard-move-6") return evaluate_hard_move<6>(file, variant, seed, episodes);
-  if (task == "hard-move-8") return evaluate_hard_move<8>(file, variant, seed, episodes);
-  if (task == "hard-move-10") return evaluate_hard_move<10>(file, variant, seed, episodes);
-  if (task != "platform") return evaluate_goal(file, task, variant, seed, episodes);
-  return evaluate_task<Platform>(file, variant, seed, episodes);
+                                       std::uint64_t seed, int episodes, const std::string& record) {
+  if (task == "moving" || task == "sliding") return evaluate_moving(file, task, variant, seed, episodes, record);
+  if (task == "hard-goal") return evaluate_hard_goal(file, variant, seed, episodes, record);
+  if (task == "hard-move-4") return evaluate_hard_move<4>(file, variant, seed, episodes, record);
+  if (task == "hard-move-6") return evaluate_hard_move<6>(file, variant, seed, episodes, record);
+  if (task == "hard-move-8") return evaluate_hard_move<8>(file, variant, seed, episodes, record);
+  if (task == "hard-move-10") return evaluate_hard_move<10>(file, variant, seed, episodes, record);
+  if (task != "platform") return evaluate_goal(file, task, variant, seed, episodes, record);
+  return evaluate_task<Platform>(file, variant, seed, episodes, record);
 }
 
 }  // namespace
@@ -92,5 +92,6 @@ int main(int argc, char** argv) {
   spec.group_of = [](const std::string&) { return std::string("comparison"); };
   spec.evaluate = evaluate;
   spec.has_protocol = true;
+  spec.can_record = true;
   return hympo_examples::run_sweep(argc, argv, spec);
 }

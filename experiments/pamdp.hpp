@@ -13,6 +13,7 @@
 #include <tasks/pamdp/goal.hpp>
 #include <tasks/pamdp/hard_goal.hpp>
 #include <tasks/pamdp/platform.hpp>
+#include <tasks/pamdp/recording.hpp>
 #include "common/cli.hpp"
 #include "common/experiment.hpp"
 
@@ -29,9 +30,9 @@ inline constexpr bool is_goal =
 
 inline std::uint64_t protocol_seed(std::uint64_t seed) { return 7919 * seed + 101; }
 
-/// The task under any meta-action wrappers.
+/// The task under any meta-action wrappers (const if `e` is).
 template <class E>
-const auto& course(const E& e) {
+auto& course(E& e) {
   if constexpr (requires { e.inner(); })
     return course(e.inner());
   else
@@ -44,22 +45,42 @@ struct Evaluation {
 };
 
 /// The protocol: `episodes` episodes of the policy mode (an Agent or a PolicyRunner's act()).
+/// `record` (a path, optional): the first `record_episodes` are written there as a recording
+/// for the viewer (tasks/pamdp/recording.hpp); recording changes no figure.
 template <class Actor, class Env>
-Evaluation evaluate_protocol(Actor& actor, Env& env, std::uint64_t seed, int episodes) {
-  hympo::Rng rng(seed);
-  Evaluation e;
-  e.episodes = episodes;
-  for (int k = 0; k < episodes; ++k) {
-    hympo::TimeStep ts = env.reset(rng);
-    while (!ts.last()) {
-      ts = env.step(actor.act(ts.observation, ts.action_mask));
-      e.mean_return += ts.reward;
+Evaluation evaluate_protocol(Actor& actor, Env& env, std::uint64_t seed, int episodes, const std::string& record = {},
+                             int record_episodes = 10) {
+  auto run = [&](auto* rec) {
+    hympo::Rng rng(seed);
+    Evaluation e;
+    e.episodes = episodes;
+    for (int k = 0; k < episodes; ++k) {
+      hympo::TimeStep ts = env.reset(rng);
+      if (rec) rec->begin_episode();
+      while (!ts.last()) {
+        ts = env.step(actor.act(ts.observation, ts.action_mask));
+        if (rec) rec->after_step(ts.reward);
+        e.mean_return += ts.reward;
+      }
+      e.goal_rate += course(env).reached_goal() ? 1.0 : 0.0;
     }
-    e.goal_rate += course(env).reached_goal() ? 1.0 : 0.0;
+    e.mean_return /= episodes;
+    e.goal_rate /= episodes;
+    return e;
+  };
+  using Task = std::remove_reference_t<decltype(course(env))>;
+  if constexpr (pamdp_recording::Recordable<Task>) {
+    if (!record.empty()) {
+      pamdp_recording::PamdpRecorder<Task> rec(course(env), record, record_episodes);
+      const Evaluation e = run(&rec);
+      rec.save();
+      return e;
+    }
+  } else if (!record.empty()) {
+    throw hympo::ConfigError("hympo_pamdp: --record: task " + env.spec().name +
+                             " has no scene to record (platform, goal, goal-kick-xy and hard-goal have)");
   }
-  e.mean_return /= episodes;
-  e.goal_rate /= episodes;
-  return e;
+  return run(static_cast<pamdp_recording::NoRecorder*>(nullptr));
 }
 
 struct Protocol {
@@ -86,10 +107,10 @@ hympo_examples::RunResult dispatch_task(const hympo_examples::RunArgs& a) {
 }
 template <class Env>
 std::map<std::string, double> evaluate_file(const std::string& file, Env env, std::uint64_t seed, int episodes,
-                                            bool goal) {
+                                            bool goal, const std::string& record) {
   auto runner = hympo::PolicyRunner<typename Env::action_space>::load(file);
   hympo_examples::warn_if_other_task(runner.spec(), env.spec(), file);
-  const Evaluation e = evaluate_protocol(runner, env, protocol_seed(seed), episodes);
+  const Evaluation e = evaluate_protocol(runner, env, protocol_seed(seed), episodes, record);
   std::map<std::string, double> m = {{"protocol_return", e.mean_return},
                                      {"goal_rate", e.goal_rate},
                                      {"episodes", e.episodes},
@@ -99,11 +120,11 @@ std::map<std::string, double> evaluate_file(const std::string& file, Env env, st
 }
 template <class Task>
 std::map<std::string, double> evaluate_task(const std::string& file, const std::string& variant, std::uint64_t seed,
-                                            int episodes) {
+                                            int episodes, const std::string& record) {
   constexpr bool goal = is_goal<Task>;
-  if (variant == "hybrid") return evaluate_file(file, Task{}, seed, episodes, goal);
-  if (variant == "argmax") return evaluate_file(file, hympo::ArgmaxRelax<Task>{Task{}}, seed, episodes, goal);
-  return evaluate_file(file, hympo::Discretize<Task, 5>{Task{}}, seed, episodes, goal);
+  if (variant == "hybrid") return evaluate_file(file, Task{}, seed, episodes, goal, record);
+  if (variant == "argmax") return evaluate_file(file, hympo::ArgmaxRelax<Task>{Task{}}, seed, episodes, goal, record);
+  return evaluate_file(file, hympo::Discretize<Task, 5>{Task{}}, seed, episodes, goal, record);
 }
 /// Defined in pamdp_hard_move_<N>.cpp (one translation unit per N, compiled in parallel): the
 /// task "hard-move-<N>".
@@ -111,18 +132,20 @@ template <int N>
 hympo_examples::RunResult dispatch_hard_move(const hympo_examples::RunArgs& a);
 template <int N>
 std::map<std::string, double> evaluate_hard_move(const std::string& file, const std::string& variant,
-                                                 std::uint64_t seed, int episodes);
+                                                 std::uint64_t seed, int episodes, const std::string& record);
 /// Defined in pamdp_moving.cpp: the task "moving" or "sliding".
 hympo_examples::RunResult dispatch_moving(const hympo_examples::RunArgs& a);
 std::map<std::string, double> evaluate_moving(const std::string& file, const std::string& task,
-                                              const std::string& variant, std::uint64_t seed, int episodes);
+                                              const std::string& variant, std::uint64_t seed, int episodes,
+                                              const std::string& record);
 /// Defined in pamdp_hard_goal.cpp: the task "hard-goal".
 hympo_examples::RunResult dispatch_hard_goal(const hympo_examples::RunArgs& a);
 std::map<std::string, double> evaluate_hard_goal(const std::string& file, const std::string& variant,
-                                                 std::uint64_t seed, int episodes);
+                                                 std::uint64_t seed, int episodes, const std::string& record);
 /// Defined in pamdp_goal.cpp: the task "goal" or "goal-kick-xy".
 hympo_examples::RunResult dispatch_goal(const hympo_examples::RunArgs& a);
 std::map<std::string, double> evaluate_goal(const std::string& file, const std::string& task,
-                                            const std::string& variant, std::uint64_t seed, int episodes);
+                                            const std::string& variant, std::uint64_t seed, int episodes,
+                                            const std::string& record);
 
 }  // namespace hympo_pamdp

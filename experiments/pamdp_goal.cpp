@@ -9,9 +9,10 @@ hympo_examples::RunResult dispatch_goal(const hympo_examples::RunArgs& a) {
   return a.task == "goal-kick-xy" ? dispatch_task<GoalKickXY>(a) : dispatch_task<Goal>(a);
 }
 std::map<std::string, double> evaluate_goal(const std::string& file, const std::string& task,
-                                            const std::string& variant, std::uint64_t seed, int episodes) {
-  if (task == "goal-kick-xy") return evaluate_task<GoalKickXY>(file, variant, seed, episodes);
-  return evaluate_task<Goal>(file, variant, seed, episodes);
+                                            const std::string& variant, std::uint64_t seed, int episodes,
+                                            const std::string& record) {
+  if (task == "goal-kick-xy") return evaluate_task<GoalKickXY>(file, variant, seed, episodes, record);
+  return evaluate_task<Goal>(file, variant, seed, episodes, record);
 }
 
 }  // namespace hympo_pamdp

@@ -10,8 +10,8 @@ hympo_examples::RunResult dispatch_hard_goal(const hympo_examples::RunArgs& a) {
   return dispatch_task<goal::HardGoal>(a);
 }
 std::map<std::string, double> evaluate_hard_goal(const std::string& file, const std::string& variant,
-                                                 std::uint64_t seed, int episodes) {
-  return evaluate_task<goal::HardGoal>(file, variant, seed, episodes);
+                                                 std::uint64_t seed, int episodes, const std::string& record) {
+  return evaluate_task<goal::HardGoal>(file, variant, seed, episodes, record);
 }
 
 }  // namespace hympo_pamdp

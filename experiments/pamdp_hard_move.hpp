@@ -14,8 +14,8 @@ hympo_examples::RunResult dispatch_hard_move(const hympo_examples::RunArgs& a) {
 }
 template <int N>
 std::map<std::string, double> evaluate_hard_move(const std::string& file, const std::string& variant,
-                                                 std::uint64_t seed, int episodes) {
-  return evaluate_task<hard_move::HardMove<N>>(file, variant, seed, episodes);
+                                                 std::uint64_t seed, int episodes, const std::string& record) {
+  return evaluate_task<hard_move::HardMove<N>>(file, variant, seed, episodes, record);
 }
 
 }  // namespace hympo_pamdp
@@ -24,4 +24,4 @@ std::map<std::string, double> evaluate_hard_move(const std::string& file, const 
 #define HYMPO_PAMDP_HARD_MOVE(N)                                                                                    \
   template hympo_examples::RunResult hympo_pamdp::dispatch_hard_move<N>(const hympo_examples::RunArgs&);            \
   template std::map<std::string, double> hympo_pamdp::evaluate_hard_move<N>(const std::string&, const std::string&, \
-                                                                            std::uint64_t, int);
+                                                                            std::uint64_t, int, const std::string&);

@@ -1,6 +1,7 @@
 # --record changes no figure and writes a recording the viewer reads: EXE --evaluate FILE ARGS
 # prints the same JSON line (but the "recording" and "wall_s" keys) with and without
-# --record OUT, and NODE (when given) runs the viewer's format tests (viewer/test) on OUT.
+# --record OUT, and NODE (when given) runs the viewer's format tests (viewer/test) on OUT, which
+# check its channels' names against CATEGORICAL and CONTINUOUS (comma lists) when given.
 separate_arguments(args UNIX_COMMAND "${ARGS}")
 include(${CMAKE_CURRENT_LIST_DIR}/run_last_line.cmake)
 run_last_line(plain ${EXE} --evaluate ${FILE} ${args})
@@ -19,7 +20,9 @@ endif()
 file(SIZE ${OUT} bytes)
 message(STATUS "${OUT}: ${bytes} bytes; the figures: ${plain}")
 if(NODE)
-  execute_process(COMMAND ${CMAKE_COMMAND} -E env HYMPO_RECORDING=${OUT} HYMPO_EXPECT_SWITCHES=1 ${NODE} --test ${VIEWER}/test/format.test.mjs
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env HYMPO_RECORDING=${OUT} HYMPO_EXPECT_SWITCHES=1
+                          "HYMPO_EXPECT_CATEGORICAL=${CATEGORICAL}" "HYMPO_EXPECT_CONTINUOUS=${CONTINUOUS}"
+                          ${NODE} --test ${VIEWER}/test/format.test.mjs
                   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE out)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "the viewer's format tests failed on ${OUT}:\n${out}")

@@ -115,6 +115,7 @@ class GoalTask {
     return reference ? Vec2{x, x} : Vec2{x, Ranges::map(1, u(1))};
   }
   hympo::TimeStep step(const hympo::Action<action_space>& a) {
+    last_ = a;
     const int k = a.discrete[0];
     const double y = Ranges::map(k == shoot_left ? 2 : 3, a.continuous(k == shoot_left ? 2 : 3));
     return play(sim_, ++actions_, static_cast<Act>(k), kick_target(a.continuous), y, reference, scored_);
@@ -123,8 +124,12 @@ class GoalTask {
   /// The Platform's protocol name for the same question (hympo_pamdp evaluates both alike).
   bool reached_goal() const { return scored_; }
   Sim& sim() { return sim_; }
+  const Sim& sim() const { return sim_; }
+  /// The action of the last step (a recording's channels).
+  const hympo::Action<action_space>& last_action() const { return last_; }
 
  private:
+  hympo::Action<action_space> last_;
   hympo::VectorX observation() const { return reference ? sim_.observation_with_features() : sim_.observation(); }
 
   Sim sim_;

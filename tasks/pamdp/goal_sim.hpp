@@ -10,6 +10,8 @@
 #include <hympo/core/types.hpp>
 #include <hympo/env/env.hpp>
 
+#include "tick_hook.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -85,6 +87,7 @@ struct Sim {
   Entity player{player_body}, keeper{player_body}, ball{ball_body};
   bool noise = true;  ///< the entities' noise (off: deterministic, for tests)
   hympo::Rng rng;
+  pamdp_support::TickHook on_tick;  ///< called after each tick of perform() (a recording's frames)
 
   hympo::Rng* r() { return noise ? &rng : nullptr; }
 
@@ -296,6 +299,7 @@ inline Outcome perform(Sim& s, Act a, Vec2 target, double shot_y) {
       else
         s.shoot(shot_y);
     });
+    s.on_tick();
     if (o.end != Sim::End::none || o.ticks >= Constants::tick_limit) return o;
     if (a == kick_to && s.can_kick() && s.ball.vel.norm() <= 0.1) return o;
   }

@@ -70,6 +70,7 @@ class HardGoal {
     return {left ? shoot_left : shoot_right, Ranges::map(left ? 2 : 3, scaled_shot(j, u(1 + k)))};
   }
   hympo::TimeStep step(const hympo::Action<action_space>& a) {
+    last_ = a;
     const auto [act, y] = shot(a.discrete[0], a.continuous);
     const double x = Ranges::map(0, a.continuous(0));
     // The reference kick-to rule (goal.hpp), Goal's step (goal_sim.hpp's play).
@@ -78,8 +79,12 @@ class HardGoal {
   bool scored() const { return scored_; }
   bool reached_goal() const { return scored_; }
   Sim& sim() { return sim_; }
+  const Sim& sim() const { return sim_; }
+  /// The action of the last step (a recording's channels).
+  const hympo::Action<action_space>& last_action() const { return last_; }
 
  private:
+  hympo::Action<action_space> last_;
   Sim sim_;
   int actions_ = 0;
   bool scored_ = false;

@@ -78,3 +78,24 @@ TEST_CASE("Hard Goal is Goal with the shots relabelled: the same seed and shots 
     CHECK(goals > 40);  // about a third, as in Goal (goal_rules.test.cpp)
   }
 }
+
+TEST_CASE("The tick hook sees every tick of an action, and a copied simulator does not carry it", "[goal][recording]") {
+  goal::Goal env;
+  hympo::Rng rng(3);
+  env.reset(rng);
+  int ticks = 0;
+  env.sim().on_tick.f = [&] { ++ticks; };
+  // A kick-to back to the half-way line: the ball rolls for many ticks before the player
+  // reaches it again.
+  hympo::Action<goal::Goal::action_space> a;
+  a.discrete[0] = goal::kick_to;
+  a.continuous << -1.0f, 0.0f, 0.0f, 0.0f;
+  goal::Sim copy = env.sim();
+  const goal::Outcome o = goal::perform(copy, goal::kick_to, {0.0, 0.0}, 0.0);
+  CHECK(ticks == 0);  // the copy's ticks are not observed
+  CHECK(o.ticks > 5);
+  env.step(a);
+  CHECK(ticks == o.ticks);  // the same action from the same state: as many ticks, each observed
+  env.sim().on_tick.f = nullptr;
+  CHECK(env.last_action().continuous(0) == -1.0f);
+}

@@ -39,6 +39,8 @@
 #include <hympo/env/env.hpp>
 #include <hympo/spaces/spaces.hpp>
 
+#include "tick_hook.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -101,6 +103,7 @@ struct Sim {
   std::array<Enemy, 2> enemies{Enemy{0}, Enemy{1}};
   bool noise = true;  ///< the runner's and enemies' noise (off: deterministic, for tests)
   hympo::Rng rng;
+  pamdp_support::TickHook on_tick;  ///< called after each tick of act() (a recording's frames)
 
   void reset() {
     x = 0;
@@ -213,6 +216,7 @@ struct Sim {
     bool going = true;
     while (going) {
       const Tick t = tick(a, p);
+      on_tick();
       ++o.ticks;
       if (a == run) {
         left -= Constants::dt;
@@ -268,6 +272,7 @@ class Platform {
     return {hympo::StepType::first, 0.0, 1.0, sim_.observation()};
   }
   hympo::TimeStep step(const hympo::Action<action_space>& a) {
+    last_ = a;
     const int k = a.discrete[0];
     const double u = std::clamp(static_cast<double>(a.continuous(k)), -1.0, 1.0);
     const auto o = sim_.act(static_cast<Act>(k), (u + 1.0) / 2.0 * Constants::param_max[k]);
@@ -284,9 +289,13 @@ class Platform {
   }
   bool reached_goal() const { return goal_; }
   Sim& sim() { return sim_; }
+  const Sim& sim() const { return sim_; }
+  /// The action of the last step (a recording's channels).
+  const hympo::Action<action_space>& last_action() const { return last_; }
 
  private:
   Sim sim_;
+  hympo::Action<action_space> last_;
   int actions_ = 0;
   bool goal_ = false;
 };

@@ -69,9 +69,15 @@ function build(rec) {
   const centre = box.getCenter(new THREE.Vector3()), size = Math.max(box.getSize(new THREE.Vector3()).length(), 0.3);
   if (controls) controls.dispose();
   if (rec.planar) {
-    camera = new THREE.OrthographicCamera(-1, 1, 1, -1, -100, 100);
-    camera.position.set(centre.x, centre.y, 10);
-    camera.zoom = 1 / size;
+    // The whole course or pitch and the bodies' paths, fitted to the view (the frustum is
+    // +-aspect by +-1 before the zoom).
+    const all = new THREE.Box3().setFromObject(state.root).union(box);
+    const mid = all.getCenter(new THREE.Vector3()), ext = all.getSize(new THREE.Vector3());
+    const el = $("scene"), aspect = el.clientWidth / Math.max(el.clientHeight, 1);
+    camera = new THREE.OrthographicCamera(-aspect, aspect, 1, -1, -100, 100);
+    camera.position.set(mid.x, mid.y, 10);
+    camera.zoom = 0.9 * Math.min((2 * aspect) / Math.max(ext.x, 1e-6), 2 / Math.max(ext.y, 1e-6));
+    centre.copy(mid).setZ(0);
   } else {
     camera = new THREE.PerspectiveCamera(45, 1, size / 200, size * 50);
     camera.up.set(0, 0, 1);  // the tasks are z-up
@@ -104,6 +110,7 @@ function show(frame) {
 const PALETTE = ["#4e79a7", "#f28e2b", "#59a14f", "#e15759", "#b07aa1", "#76b7b2", "#edc948", "#ff9da7"];
 
 state.show = show;  // for the browser tests
+state.chooseEpisode = (i) => chooseEpisode(i);
 
 function drawTimeline() {
   const cv = $("timeline"), ctx = cv.getContext("2d");
@@ -181,6 +188,7 @@ function load(text, name) {
 
 function chooseEpisode(i) {
   state.episode = i;
+  $("episode").value = String(i);
   const e = state.rec.episodes[i];
   $("scrub").max = String(e.frames - 1);
   state.clock = 0;

@@ -50,15 +50,18 @@ test("broken recordings are refused, naming what is wrong", () => {
   assert.throws(() => parse("{not json"), /not JSON/);
 });
 
-test("a peg-in-hole recording made by the build parses, moves and has its mode track",
+// HYMPO_EXPECT_CATEGORICAL and HYMPO_EXPECT_CONTINUOUS (comma lists, set by ctest) name the
+// recording's channels; HYMPO_EXPECT_SWITCHES requires the first track to change in episode 1.
+test("a recording made by the build parses, moves and has its categorical track",
   { skip: process.env.HYMPO_RECORDING ? false : "HYMPO_RECORDING is not set (ctest sets it)" }, () => {
   const text = readFileSync(process.env.HYMPO_RECORDING, "utf8");
   const r = parse(text);
   assert.ok(r.bodies.length >= 1);
   assert.ok(r.shapes.some((s) => s.body >= 0), "some shape moves with a body");
-  assert.ok(r.shapes.some((s) => s.body === -1), "the hole's block is static");
-  assert.deepEqual(r.categorical.map((c) => c.name), ["mode"]);
-  assert.deepEqual(r.continuous, ["vx", "vy", "vz"]);
+  assert.ok(r.shapes.some((s) => s.body === -1), "some shape is static (the hole's block, the course, the pitch)");
+  if (process.env.HYMPO_EXPECT_CATEGORICAL)
+    assert.deepEqual(r.categorical.map((c) => c.name), process.env.HYMPO_EXPECT_CATEGORICAL.split(","));
+  if (process.env.HYMPO_EXPECT_CONTINUOUS) assert.deepEqual(r.continuous, process.env.HYMPO_EXPECT_CONTINUOUS.split(","));
   const e = r.episodes[0];
   const first = pose(r, 0, 0, 0).pos, last = pose(r, 0, e.frames - 1, 0).pos;
   assert.ok(Math.hypot(first[0] - last[0], first[1] - last[1], first[2] - last[2]) > 1e-3, "the first body moved");
@@ -69,6 +72,7 @@ test("a peg-in-hole recording made by the build parses, moves and has its mode t
   let changes = 0;
   for (let t = 1; t < c.length; ++t) changes += c[t] !== c[t - 1] ? 1 : 0;
   assert.equal(switches(r, 0, 0).length, changes);
-  // The Sawyer's hybrid policy switches between coarse and fine within its first episode.
-  if (process.env.HYMPO_EXPECT_SWITCHES) assert.ok(changes > 0, "the mode never switches in episode 1");
+  // The Sawyer's hybrid peg policy switches between coarse and fine within its first episode,
+  // the Goal policy from kick-to to a shot.
+  if (process.env.HYMPO_EXPECT_SWITCHES) assert.ok(changes > 0, "the first track never switches in episode 1");
 });
