@@ -1,11 +1,13 @@
 // SPDX-License-Identifier: Apache-2.0
 // Action masks from the environment (TimeStep::action_mask) through the whole agent: the
 // actor samples among the valid choices, replay stores each observation's mask and samples it
-// in the observations' layout (padding repeats the last one), checkpoints carry it (format 4;
+// in the observations' layout (padding repeats the last one), checkpoints carry it (format 4 on;
 // a version-3 file still loads), the MPI chunk carries it, evaluation takes the mode among the
 // valid choices, and a bad mask is an EnvironmentError naming the step and the dimension. An
 // agent on a bandit whose best arm is masked in one state never chooses a masked arm, in
-// training (single and threaded loop) or evaluation, and learns the best valid arm.
+// training (single and threaded loop) or evaluation, and learns the best valid arm. Uniform
+// exploration (AgentConfig::uniform_exploration) draws among the valid choices too, and
+// stores the mixture's behaviour log-prob (checked against an independent computation).
 #include <catch2/catch.hpp>
 
 #include <hympo/dist/message.hpp>
