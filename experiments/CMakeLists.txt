@@ -343,6 +343,12 @@ if(hympo_example_tests)
                          PROPERTIES FIXTURES_REQUIRED goal_recording TIMEOUT 180
                          ENVIRONMENT "HYMPO_PLANAR_RECORDING=${CMAKE_CURRENT_BINARY_DIR}/goal_recording.json")
   endif()
+  # --record in training: the final protocol's first episodes (here all 3) as a recording.
+  add_test(NAME "experiment: hympo_pamdp --record in a training run records its final evaluation protocol"
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_pamdp>
+                   "-DARGS=--task platform --experiments hybrid --seed 1 --steps 600 --eval-every 0 --episodes 3 --config ${data}/pendulum_tiny.json --out ${CMAKE_CURRENT_BINARY_DIR}/pamdp_train_record"
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/pamdp_train_record.json -DEPISODES=3
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_train_record.cmake)
   # --record on a task without a scene is refused, naming the ones that have one.
   add_test(NAME "experiment: hympo_pamdp --record on Hard Move is refused, naming the tasks that record"
            COMMAND hympo_pamdp --evaluate ${PROJECT_SOURCE_DIR}/docs/results/policies/hard-move-8_hybrid_seed1.policy

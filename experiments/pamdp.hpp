@@ -88,18 +88,19 @@ struct Protocol {
   int episodes;
   template <class Agent, class Env>
   void operator()(Agent& agent, Env& env, hympo_examples::RunResult& r) const {
-    const Evaluation e = evaluate_protocol(agent, env, seed, episodes);
+    const Evaluation e = evaluate_protocol(agent, env, seed, episodes, record);
     r.metrics["protocol_return"] = e.mean_return;
     r.metrics["goal_rate"] = e.goal_rate;
     r.metrics[goal ? "goal_probability" : "success_rate"] = e.goal_rate;
   }
-  bool goal = false;  ///< a Goal task (its literature's name for the rate: goal_probability; else success_rate)
+  bool goal = false;   ///< a Goal task (its literature's name for the rate: goal_probability; else success_rate)
+  std::string record;  ///< RunArgs::record_path
 };
 
 template <class Task>
 hympo_examples::RunResult dispatch_task(const hympo_examples::RunArgs& a) {
   using hympo_examples::run_experiment;
-  const Protocol protocol{protocol_seed(a.seed), a.protocol_episodes, is_goal<Task>};
+  const Protocol protocol{protocol_seed(a.seed), a.protocol_episodes, is_goal<Task>, a.record_path};
   if (a.variant == "hybrid") return run_experiment(Task{}, a, protocol);
   if (a.variant == "argmax") return run_experiment(hympo::ArgmaxRelax<Task>{Task{}}, a, protocol);
   if (a.variant == "bins5") return run_experiment(hympo::Discretize<Task, 5>{Task{}}, a, protocol);

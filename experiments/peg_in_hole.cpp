@@ -41,9 +41,10 @@ std::vector<std::string> expand(const std::string&, const std::vector<std::strin
 struct Protocol {
   std::uint64_t seed;
   int episodes;
+  std::string record;  ///< RunArgs::record_path
   template <class Agent, class Env>
   void operator()(Agent& agent, Env& env, hympo_examples::RunResult& r) const {
-    const peg_in_hole::Evaluation e = peg_in_hole::evaluate_protocol(agent, env, seed, episodes);
+    const peg_in_hole::Evaluation e = peg_in_hole::evaluate_protocol(agent, env, seed, episodes, 200, record);
     r.metrics["successes"] = e.successes;
     r.metrics["early_terminations"] = e.early_terminations;
     r.metrics["mean_return_200"] = e.mean_return;
@@ -83,7 +84,7 @@ PegInHole fine_env(peg_in_hole::Params p) {
 
 hympo_examples::RunResult dispatch(const hympo_examples::RunArgs& a) {
   using hympo_examples::run_experiment;
-  const Protocol protocol{protocol_seed(a.seed), a.protocol_episodes};
+  const Protocol protocol{protocol_seed(a.seed), a.protocol_episodes, a.record_path};
   const peg_in_hole::Params p = arm(a.variant, a.task);
   const std::string v = base_variant(a.variant);
   if (v == "hybrid") return run_experiment(hybrid_env(p), a, protocol);

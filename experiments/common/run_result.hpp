@@ -31,6 +31,9 @@ struct RunArgs {
   bool time_learner_step = false;   ///< measure the learner step on a synthetic batch (the sweeps' table)
   std::string policy_path;          ///< export the final policy here (Agent::export_policy; empty: none)
   int protocol_episodes = 100;      ///< episodes of a task's own evaluation protocol (peg-in-hole, lift)
+  /// Where the final evaluation protocol writes its first episodes as a recording for the viewer
+  /// (--record in a training sweep, for a program with SweepSpec::can_record; empty: none).
+  std::string record_path;
 };
 
 struct RunResult {

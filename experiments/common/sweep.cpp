@@ -100,9 +100,10 @@ int run_sweep(int argc, char** argv, const SweepSpec& spec) {
     std::string record;
     if (spec.can_record)
       app.add_option("--record", record,
-                     "with --evaluate: write the evaluation's first 10 episodes to this file as a recording "
-                     "(the scene, the bodies' poses, the actions and choices, the task's signals) for the "
-                     "viewer; the figures printed do not change");
+                     "write the evaluation protocol's first 10 episodes to this file as a recording (the scene, "
+                     "the bodies' poses, the actions and choices, the task's signals) for the viewer: with "
+                     "--evaluate its evaluation's, else each run's final one (several runs: the file's name gets "
+                     "_<variant>_seed<k> before its extension); the figures printed do not change");
     if (spec.evaluate)
       app.add_option("--evaluate", evaluate,
                      "run the evaluation protocol from this policy file (<variant>_seed<k>.policy, as every run "
@@ -117,7 +118,6 @@ int run_sweep(int argc, char** argv, const SweepSpec& spec) {
     }
     if (o.quick && app.count("--task") == 0 && !spec.quick_task.empty()) task = spec.quick_task;
     task = robot_task(spec, task, robot);
-    if (!record.empty() && evaluate.empty()) throw hympo::ConfigError("--record needs --evaluate FILE");
     if (!evaluate.empty()) {
       // The variant and seed from the file's name unless given.
       std::string stem = fs::path(evaluate).stem().string();
@@ -269,6 +269,13 @@ int run_sweep(int argc, char** argv, const SweepSpec& spec) {
         a.seed = j.seed;
         a.options.csv_path = (dir / "runs" / (j.variant + "_seed" + std::to_string(j.seed) + ".csv")).string();
         a.policy_path = (dir / "runs" / (j.variant + "_seed" + std::to_string(j.seed) + ".policy")).string();
+        if (!record.empty()) {
+          const fs::path r(record);
+          a.record_path = queue.size() == 1 ? record
+                                            : (r.parent_path() / (r.stem().string() + "_" + j.variant + "_seed" +
+                                                                  std::to_string(j.seed) + r.extension().string()))
+                                                  .string();
+        }
         if (o.checkpoint_every > 0) {
           a.options.checkpoint_every = o.checkpoint_every;
           a.options.checkpoint_path = run_file(out, j);

@@ -1,0 +1,18 @@
+# --record in a training run: EXE ARGS --record OUT trains, and its final evaluation protocol
+# writes OUT, a recording (include/hympo/io/recording.hpp) of EPISODES episodes.
+separate_arguments(args UNIX_COMMAND "${ARGS}")
+file(REMOVE ${OUT})
+execute_process(COMMAND ${EXE} ${args} --record ${OUT} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "${EXE} ${ARGS} --record ${OUT} failed (${rc}):\n${out}\n${err}")
+endif()
+if(NOT EXISTS ${OUT})
+  message(FATAL_ERROR "the training run wrote no recording at ${OUT}\n${out}")
+endif()
+file(READ ${OUT} json)
+string(JSON format GET "${json}" format)
+string(JSON episodes LENGTH "${json}" episodes)
+if(NOT format STREQUAL "hympo-recording" OR NOT episodes EQUAL ${EPISODES})
+  message(FATAL_ERROR "${OUT}: format \"${format}\" with ${episodes} episodes, expected hympo-recording with ${EPISODES}")
+endif()
+message(STATUS "${OUT}: ${episodes} episodes")
