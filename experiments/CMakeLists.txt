@@ -343,6 +343,15 @@ if(hympo_example_tests)
                          PROPERTIES FIXTURES_REQUIRED goal_recording TIMEOUT 180
                          ENVIRONMENT "HYMPO_PLANAR_RECORDING=${CMAKE_CURRENT_BINARY_DIR}/goal_recording.json")
   endif()
+  # The learning-curves tab: its parsing and statistics in node, the tab in headless chromium.
+  if(HYMPO_NODE)
+    add_test(NAME "viewer: the learning curves' grouping, mean and spread against hand-computed values (node)"
+             COMMAND ${HYMPO_NODE} --test ${PROJECT_SOURCE_DIR}/viewer/test/curves.test.mjs)
+    add_test(NAME "viewer: headless chromium plots the learning-curves tab, seeds grouped with their mean, no console error"
+             COMMAND ${HYMPO_NODE} --test ${PROJECT_SOURCE_DIR}/viewer/test/browser_curves.test.mjs)
+    set_tests_properties("viewer: headless chromium plots the learning-curves tab, seeds grouped with their mean, no console error"
+                         PROPERTIES TIMEOUT 180)
+  endif()
   # --record in training: the final protocol's first episodes (here all 3) as a recording.
   add_test(NAME "experiment: hympo_pamdp --record in a training run records its final evaluation protocol"
            COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_pamdp>

@@ -2,10 +2,12 @@
 // The viewer: a recording's scene in three.js (orbit camera in 3-D, an orthographic view for
 // planar scenes), played back at its dt with play, pause, scrub, speed and episode choice, and
 // under it a timeline: a coloured track per categorical dimension, then the continuous
-// actions, the reward and the signals, with a cursor that follows playback.
+// actions, the reward and the signals, with a cursor that follows playback. A second tab plots
+// learning curves (curves.js) from run CSV files: seeds overlaid, their mean and spread.
 import * as THREE from "three";
 import { OrbitControls } from "three/addons/controls/OrbitControls.js";
 import { parse } from "./format.js";
+import { draw as drawCurves, groupCurves, parseCurve } from "./curves.js";
 
 const $ = (id) => document.getElementById(id);
 const status = (text, error = false) => {
@@ -272,3 +274,70 @@ window.addEventListener("keydown", (ev) => {
   else return;
   ev.preventDefault();
 });
+
+// --- The learning-curves tab ---------------------------------------------------------------
+const curves = { runs: [], groups: [], column: "eval_return", ready: false };
+window.hympoCurves = curves;  // for the browser tests
+function showTab(name) {
+  $("recview").hidden = name !== "recording";
+  $("curveview").hidden = name !== "curves";
+  $("tab-rec").classList.toggle("on", name === "recording");
+  $("tab-curves").classList.toggle("on", name === "curves");
+  if (name === "curves") redrawCurves();
+  else resize();
+}
+curves.showTab = showTab;
+function redrawCurves() {
+  const cv = $("curves");
+  const W = (cv.width = cv.clientWidth * devicePixelRatio), H = (cv.height = cv.clientHeight * devicePixelRatio);
+  curves.groups = groupCurves(curves.runs, curves.column);
+  drawCurves(cv.getContext("2d"), W, H, curves.groups, curves.column, PALETTE, devicePixelRatio);
+}
+function setRuns(runs) {
+  curves.runs = runs;
+  const cols = new Set();
+  for (const r of runs) for (const c of Object.keys(r.columns)) if (c !== "env_steps") cols.add(c);
+  const sel = $("column");
+  sel.innerHTML = "";
+  for (const c of cols) sel.add(new Option(c, c));
+  if (!cols.has(curves.column) && cols.size) curves.column = [...cols][0];
+  sel.value = curves.column;
+  $("cstatus").textContent = `${runs.length} run${runs.length === 1 ? "" : "s"}`;
+  $("cstatus").classList.remove("error");
+  redrawCurves();
+}
+async function loadCsvFiles(files) {
+  const runs = [];
+  try {
+    for (const f of files)
+      if (/\.csv$/i.test(f.name)) runs.push(parseCurve(await f.text(), f.webkitRelativePath || f.name));
+    setRuns(runs);
+  } catch (err) {
+    $("cstatus").textContent = err.message;
+    $("cstatus").classList.add("error");
+    console.warn(err.message);
+  }
+}
+$("tab-rec").onclick = () => showTab("recording");
+$("tab-curves").onclick = () => showTab("curves");
+$("csvs").onchange = (ev) => loadCsvFiles([...ev.target.files]);
+$("folder").onchange = (ev) => loadCsvFiles([...ev.target.files]);
+$("column").onchange = (ev) => {
+  curves.column = ev.target.value;
+  redrawCurves();
+};
+window.addEventListener("resize", () => { if (!$("curveview").hidden) redrawCurves(); });
+if (params.get("curves")) {
+  const urls = params.get("curves").split(",").filter(Boolean);
+  Promise.all(urls.map((u) => fetch(u).then((r) => (r.ok ? r.text() : Promise.reject(new Error(`${u}: HTTP ${r.status}`))))))
+    .then((texts) => {
+      showTab("curves");
+      setRuns(texts.map((t, i) => parseCurve(t, decodeURIComponent(urls[i].replace(/^.*\/data\//, "")))));
+      curves.ready = true;
+    })
+    .catch((err) => {
+      $("cstatus").textContent = err.message;
+      $("cstatus").classList.add("error");
+      console.error(err.message);
+    });
+}

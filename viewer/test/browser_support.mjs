@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // What the browser tests share: the viewer served from its folder with one recording at
-// /recording.json, headless chromium (Debian's, WebGL through SwiftShader) driven by
+// /recording.json (and a folder's files under /data/), headless chromium (Debian's, WebGL through SwiftShader) driven by
 // puppeteer-core, the page's errors collected, and the pixels of the scene and the timeline.
 // `missing(envVar)` says why a test cannot run (no recording in that variable, no browser, no
 // puppeteer-core); with HYMPO_REQUIRE_BROWSER set (scripts/test sets it) that is an error.
@@ -19,7 +19,7 @@ try {
 }
 
 export function missing(envVar) {
-  const why = !process.env[envVar] ? `${envVar} is not set (ctest sets it)`
+  const why = envVar && !process.env[envVar] ? `${envVar} is not set (ctest sets it)`
     : !existsSync(browserPath) ? `no browser at ${browserPath} (Debian: chromium)`
     : !puppeteer ? "puppeteer-core is not installed (cd viewer && npm ci)"
     : null;
@@ -29,12 +29,14 @@ export function missing(envVar) {
 
 const TYPES = { ".html": "text/html", ".js": "text/javascript", ".mjs": "text/javascript", ".json": "application/json" };
 
-function serve(recording) {
+function serve(recording, dataDir) {
   return new Promise((resolve) => {
     const server = createServer((req, res) => {
       const url = new URL(req.url, "http://localhost");
+      const safe = (p) => normalize(decodeURIComponent(p)).replace(/^(\.\.[/\\])+/, "");
       const path = url.pathname === "/recording.json" ? recording
-        : join(here, normalize(decodeURIComponent(url.pathname)).replace(/^(\.\.[/\\])+/, ""));
+        : dataDir && url.pathname.startsWith("/data/") ? join(dataDir, safe(url.pathname.slice(6)))
+        : join(here, safe(url.pathname));
       if (!existsSync(path)) {
         res.writeHead(404);
         res.end();
@@ -47,9 +49,11 @@ function serve(recording) {
   });
 }
 
-/// The viewer in headless chromium with `recording` loaded: { page, errors, close() }.
-export async function openViewer(recording) {
-  const server = await serve(recording);
+/// The viewer in headless chromium with `recording` loaded: { page, errors, close() }. With
+/// `dataDir`, its files are served under /data/ and `query` (e.g. "?curves=/data/a.csv")
+/// replaces the recording's; the page is ready when window[readyFlag].ready is.
+export async function openViewer(recording, { dataDir = null, query = "?file=/recording.json", readyFlag = "hympoViewer" } = {}) {
+  const server = await serve(recording, dataDir);
   const browser = await puppeteer.launch({
     executablePath: browserPath,
     headless: true,
@@ -66,8 +70,8 @@ export async function openViewer(recording) {
     page.on("console", (m) => { if (m.type() === "error") errors.push(m.text()); });
     page.on("pageerror", (e) => errors.push(String(e)));
     page.on("requestfailed", (r) => errors.push("request failed: " + r.url()));
-    await page.goto(`http://127.0.0.1:${server.address().port}/index.html?file=/recording.json`);
-    await page.waitForFunction(() => window.hympoViewer && window.hympoViewer.ready, { timeout: 60000 });
+    await page.goto(`http://127.0.0.1:${server.address().port}/index.html${query}`);
+    await page.waitForFunction((f) => window[f] && window[f].ready, { timeout: 60000 }, readyFlag);
     return { page, errors, close };
   } catch (e) {
     await close();
