@@ -41,8 +41,9 @@ test("the curves tab plots seeds, their mean and spread per variant", { skip: wh
         n += Math.abs(px[i] - r) < 8 && Math.abs(px[i + 1] - g) < 8 && Math.abs(px[i + 2] - b) < 8 && px[i + 3] > 200 ? 1 : 0;
       return n;
     };
-    assert.ok(has("#4e79a7") > 100, `argmax's mean is drawn (${has("#4e79a7")} pixels of its colour)`);
-    assert.ok(has("#f28e2b") > 100, `hybrid's mean is drawn (${has("#f28e2b")} pixels of its colour)`);
+    // A mean line is 3 px by the plot's width (about 2,700 pixels); the legend's square is 144.
+    assert.ok(has("#4e79a7") > 1000, `argmax's mean is drawn (${has("#4e79a7")} pixels of its colour)`);
+    assert.ok(has("#f28e2b") > 1000, `hybrid's mean is drawn (${has("#f28e2b")} pixels of its colour)`);
     if (process.env.HYMPO_SHOTS) writeFileSync(join(process.env.HYMPO_SHOTS, "curves_viewer.png"), await page.screenshot());
   } finally {
     await close();
