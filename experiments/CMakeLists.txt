@@ -492,6 +492,16 @@ if(hympo_example_tests)
   add_test(NAME "experiment: hympo_pendulum runs, writes --out, ends with a JSON line"
            COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_pendulum> -DCONFIG=${data}/pendulum_tiny.json
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/pendulum_out -P ${check})
+  # --record: 5 episodes of the trained policy for the viewer, and the run's figures unchanged.
+  add_test(NAME "experiment: hympo_pendulum --record writes 5 recorded episodes and changes no figure"
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_pendulum>
+                   "-DARGS=--seed 3 --steps 600 --eval-every 0 --eval-episodes 2 --config ${data}/pendulum_tiny.json"
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/pendulum_recording.json -DEPISODES=5 -DCOMPARE=1
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_train_record.cmake)
+  add_test(NAME "experiment: hympo_pendulum --record with --act-or-repeat is refused, naming what records"
+           COMMAND hympo_pendulum --act-or-repeat --steps 10 --record ${CMAKE_CURRENT_BINARY_DIR}/never.json)
+  set_tests_properties("experiment: hympo_pendulum --record with --act-or-repeat is refused, naming what records"
+                       PROPERTIES PASS_REGULAR_EXPRESSION "--record records --mode gears or --mode continuous")
   set(pendulum_split_args "--seed 7 --eval-every 200 --periodic-eval-episodes 1 --eval-episodes 2 --config ${data}/pendulum_tiny.json")
   # Exact resume of the run: --steps 800 against --steps 400 --checkpoint-every 400 followed
   # by --resume to 800 (200-step episodes): the same JSON result and curve rows.

@@ -8,14 +8,30 @@
 #include <string>
 
 #include <tasks/classic/pendulum.hpp>
+#include <tasks/classic/pendulum_recording.hpp>
+#include <type_traits>
 #include "../common/run.hpp"
 
 namespace pendulum {
 
-/// The run on `env`, through ActOrRepeat when `act_or_repeat`.
+/// The run on `env`, through ActOrRepeat when `act_or_repeat`; with args.record_path (--record),
+/// 5 episodes of the trained policy's mode are recorded after the final evaluation.
 template <class Env>
 int train(Env env, bool act_or_repeat, const hympo_examples::RunArgs& args, const hympo_examples::Options& o,
           const hympo_examples::JsonFields& extra) {
+  if (!args.record_path.empty()) {
+    if constexpr (std::is_same_v<Env, PendulumGears> || std::is_same_v<Env, PendulumContinuous>) {
+      if (!act_or_repeat) {
+        Env eval_env = env;
+        auto after = [&](auto& agent, const Env& e, hympo_examples::RunResult&) {
+          record_pendulum(agent, e, args.record_path, 5, 7919 * args.seed + 101);
+        };
+        return hympo_examples::run("pendulum", env, eval_env, args, o, extra, after);
+      }
+    }
+    throw hympo::ConfigError(
+        "hympo_pendulum: --record records --mode gears or --mode continuous (not --discretize or --act-or-repeat)");
+  }
   if (act_or_repeat) {
     hympo::ActOrRepeat<Env> a(env), b(env);
     return hympo_examples::run("pendulum", a, b, args, o, extra);

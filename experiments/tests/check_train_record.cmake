@@ -1,7 +1,22 @@
 # --record in a training run: EXE ARGS --record OUT trains, and its final evaluation protocol
-# writes OUT, a recording (include/hympo/io/recording.hpp) of EPISODES episodes.
+# writes OUT, a recording (include/hympo/io/recording.hpp) of EPISODES episodes. With COMPARE,
+# the run without --record first: its last line's eval_return, env_steps and learner_steps must
+# be the same with it.
 separate_arguments(args UNIX_COMMAND "${ARGS}")
 file(REMOVE ${OUT})
+if(COMPARE)
+  include(${CMAKE_CURRENT_LIST_DIR}/run_last_line.cmake)
+  run_last_line(plain ${EXE} ${args})
+  run_last_line(recorded ${EXE} ${args} --record ${OUT})
+  foreach(key eval_return env_steps learner_steps)
+    string(JSON a GET "${plain}" ${key})
+    string(JSON b GET "${recorded}" ${key})
+    if(NOT a STREQUAL b)
+      message(FATAL_ERROR "--record changed ${key}: ${a} without, ${b} with")
+    endif()
+  endforeach()
+  file(REMOVE ${OUT})
+endif()
 execute_process(COMMAND ${EXE} ${args} --record ${OUT} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "${EXE} ${ARGS} --record ${OUT} failed (${rc}):\n${out}\n${err}")
