@@ -377,6 +377,12 @@ if(hympo_example_tests)
                    -DFILE=${PROJECT_SOURCE_DIR}/docs/results/policies/goal_hybrid_300k_seed2.policy
                    "-DARGS=--experiments hybrid --episodes 100" "-DEXPECT=goal_probability=0.34;episodes=100;seed=2"
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_committed_policy.cmake)
+  # ... and with uniform exploration (e = 0.1) seed 2 scores in 54 of 100, from the file's name alone.
+  add_test(NAME "experiment: the committed Goal policy trained with uniform exploration (seed 2, 300k) scores in 54 of 100"
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_pamdp>
+                   -DFILE=${PROJECT_SOURCE_DIR}/docs/results/policies/goal_hybrid_explore010_300k_seed2.policy
+                   "-DARGS=--episodes 100" "-DEXPECT=goal_probability=0.54;episodes=100;seed=2"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_committed_policy.cmake)
   # docs/results-pamdp.md: Hard Move(n), seed 1 of each n's five committed hybrid policies (50k
   # steps); task, variant and seed come from the name.
   foreach(pair "4=0.97" "6=0.98" "8=1" "10=0.99")
