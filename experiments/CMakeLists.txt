@@ -170,6 +170,16 @@ if(ODE_FOUND)
                      "-DEVAL_ARGS=--protocol-episodes 5 --robot flange"
                      "-DKEYS=successes=successes;force_limit_terminations=force_limit_terminations;mean_return_protocol=eval_return"
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_evaluate.cmake)
+    # --record on the lift: the same figures, and a recording with the gripper's track that the
+    # viewer's format tests read.
+    find_program(HYMPO_NODE node)
+    add_test(NAME "experiment: hympo_arm_lift --evaluate --record changes no figure and writes a recording with the gripper track"
+             COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_arm_lift>
+                     -DFILE=${PROJECT_SOURCE_DIR}/docs/results/policies/lift_discrete_150k_seed1.policy
+                     "-DARGS=--robot flange --experiments discrete --seed 1 --episodes 4"
+                     -DOUT=${CMAKE_CURRENT_BINARY_DIR}/lift_recording.json -DNODE=${HYMPO_NODE} -DCATEGORICAL=gripper
+                     "-DCONTINUOUS=vx,vy,vz,yaw rate" -DVIEWER=${PROJECT_SOURCE_DIR}/viewer
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_recording.cmake)
     add_test(NAME "experiment: hympo_arm_lift --task arm-lift-sawyer (the articulated arm) --evaluate reproduces the protocol"
              COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_arm_lift>
                      "-DARGS=--task arm-lift-sawyer ${eval_run_args} --protocol-episodes 3"

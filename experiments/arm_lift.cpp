@@ -19,11 +19,13 @@
 // both (ActOrRepeat<Discretize<ArmLift, 2, 4>>). Groups: comparison (continuous, discrete),
 // meta (repeat, both), all.
 #include <map>
+#include <optional>
 #include <string>
 #include <type_traits>
 #include <vector>
 
 #include <tasks/ode/arm_lift.hpp>
+#include <tasks/ode/recording.hpp>
 #include "common/cli.hpp"
 #include "common/sweep.hpp"
 
@@ -56,18 +58,61 @@ struct LiftEvaluation {
   double mean_return = 0;
 };
 
-/// The lift protocol (see the file comment) with anything that has act(observation).
+/// A recording's channels for the lift's action under its wrappers: Discretize<..., 2, 4> makes
+/// the gripper a choice (close, open), ActOrRepeat appends act / repeat.
+template <class Env>
+hympo::rec::Channels lift_channels() {
+  using Space = typename Env::action_space;
+  hympo::rec::Channels ch;
+  const std::vector<std::string> names = {"vx", "vy", "vz", "yaw rate", "gripper"};
+  ch.continuous.assign(names.begin(), names.begin() + Space::continuous_dims);
+  if (Space::continuous_dims == 4) ch.categorical.push_back({"gripper", {"close", "open"}});
+  if (static_cast<int>(ch.categorical.size()) < Space::discrete_dims)
+    ch.categorical.push_back({"repeat", {"act", "repeat"}});
+  ch.signals = {"grasp", "cube height", "force z"};
+  return ch;
+}
+
+/// The lift protocol (see the file comment) with anything that has act(observation). `record`
+/// (optional): the first 10 episodes go there as a recording (the scene from ODE's collision
+/// space, the action, the gripper and repeat choices, the grasp signal); no figure changes.
 template <class Policy, class Env>
-LiftEvaluation lift_protocol(Policy& policy, Env& env, std::uint64_t seed, int episodes = 100) {
+LiftEvaluation lift_protocol(Policy& policy, Env& env, std::uint64_t seed, int episodes = 100,
+                             const std::string& record = {}) {
   LiftEvaluation e;
   e.episodes = episodes;
   hympo::Rng rng(seed);
   double total = 0;
+  std::optional<hympo::rec::Recording> rec;
+  ode_support::RecordedScene scene;
+  std::vector<hympo::rec::Pose> poses;
+  std::vector<double> cont;
+  std::vector<int> choices;
   for (int k = 0; k < episodes; ++k) {
     hympo::TimeStep ts = env.reset(rng);
+    const bool recording = !record.empty() && k < 10;
+    if (recording) {
+      scene = ode_support::scene_of(base(env).space(), base(env).params().arm ? "lift (Sawyer arm)" : "lift");
+      if (!rec) rec.emplace(scene.scene, lift_channels<Env>(), arm_lift::ArmLift::dt);
+      rec->begin_episode();
+      ode_support::poses_of(scene.bodies, poses);
+      rec->frame(poses);
+    }
     while (!ts.last()) {
-      ts = env.step(policy.act(ts.observation));
+      const auto& a = policy.act(ts.observation);
+      if (recording) {
+        cont.assign(a.continuous.data(), a.continuous.data() + a.continuous.size());
+        choices.assign(a.discrete.begin(), a.discrete.end());
+      }
+      ts = env.step(a);
       total += ts.reward;
+      if (recording) {
+        const ArmLift& t = base(env);
+        const double sig[3] = {t.grasp() ? 1.0 : 0.0, t.cube_height(), t.wrist_force().z};
+        rec->step(ts.reward, cont, choices, sig);
+        ode_support::poses_of(scene.bodies, poses);
+        rec->frame(poses);
+      }
     }
     if (ts.discount == 0.0)
       ++e.force_limit_terminations;
@@ -75,6 +120,7 @@ LiftEvaluation lift_protocol(Policy& policy, Env& env, std::uint64_t seed, int e
       ++e.successes;
   }
   e.mean_return = total / episodes;
+  if (rec) rec->save(record);
   return e;
 }
 std::uint64_t protocol_seed(std::uint64_t seed) { return 1000003 * seed + 29; }
@@ -82,9 +128,10 @@ std::uint64_t protocol_seed(std::uint64_t seed) { return 1000003 * seed + 29; }
 struct Protocol {
   std::uint64_t seed;
   int episodes;
+  std::string record;  ///< RunArgs::record_path
   template <class Agent, class Env>
   void operator()(Agent& agent, Env& env, hympo_examples::RunResult& r) const {
-    const LiftEvaluation e = lift_protocol(agent, env, seed, episodes);
+    const LiftEvaluation e = lift_protocol(agent, env, seed, episodes, record);
     r.metrics["successes"] = e.successes;
     r.metrics["force_limit_terminations"] = e.force_limit_terminations;
     r.metrics["mean_return_protocol"] = e.mean_return;
@@ -104,7 +151,7 @@ hympo::ActOrRepeat<DiscreteGripper> both_env(const std::string& task) {
 
 hympo_examples::RunResult dispatch(const hympo_examples::RunArgs& a) {
   using hympo_examples::run_experiment;
-  const Protocol p{protocol_seed(a.seed), a.protocol_episodes};
+  const Protocol p{protocol_seed(a.seed), a.protocol_episodes, a.record_path};
   if (a.variant == "continuous") return run_experiment(task_env(a.task), a, p);
   if (a.variant == "discrete") return run_experiment(DiscreteGripper{task_env(a.task)}, a, p);
   if (a.variant == "repeat") return run_experiment(repeat_env(a.task), a, p);
@@ -113,10 +160,11 @@ hympo_examples::RunResult dispatch(const hympo_examples::RunArgs& a) {
 }
 
 template <class Env>
-std::map<std::string, double> evaluate_file(const std::string& file, Env env, std::uint64_t seed, int episodes) {
+std::map<std::string, double> evaluate_file(const std::string& file, Env env, std::uint64_t seed, int episodes,
+                                            const std::string& record) {
   auto runner = hympo::PolicyRunner<typename Env::action_space>::load(file);
   hympo_examples::warn_if_other_task(runner.spec(), env.spec(), file);
-  const LiftEvaluation e = lift_protocol(runner, env, protocol_seed(seed), episodes);
+  const LiftEvaluation e = lift_protocol(runner, env, protocol_seed(seed), episodes, record);
   return {{"successes", e.successes},
           {"force_limit_terminations", e.force_limit_terminations},
           {"early_terminations", e.force_limit_terminations},
@@ -124,11 +172,11 @@ std::map<std::string, double> evaluate_file(const std::string& file, Env env, st
           {"eval_return", e.mean_return}};
 }
 std::map<std::string, double> evaluate(const std::string& file, const std::string& task, const std::string& variant,
-                                       std::uint64_t seed, int episodes, const std::string&) {
-  if (variant == "continuous") return evaluate_file(file, task_env(task), seed, episodes);
-  if (variant == "discrete") return evaluate_file(file, DiscreteGripper{task_env(task)}, seed, episodes);
-  if (variant == "repeat") return evaluate_file(file, repeat_env(task), seed, episodes);
-  return evaluate_file(file, both_env(task), seed, episodes);
+                                       std::uint64_t seed, int episodes, const std::string& record) {
+  if (variant == "continuous") return evaluate_file(file, task_env(task), seed, episodes, record);
+  if (variant == "discrete") return evaluate_file(file, DiscreteGripper{task_env(task)}, seed, episodes, record);
+  if (variant == "repeat") return evaluate_file(file, repeat_env(task), seed, episodes, record);
+  return evaluate_file(file, both_env(task), seed, episodes, record);
 }
 
 }  // namespace
@@ -157,6 +205,7 @@ int main(int argc, char** argv) {
   spec.before_threads = [] { ode_support::init(); };
   spec.evaluate = evaluate;
   spec.has_protocol = true;
+  spec.can_record = true;
   spec.robots = {{"arm", "-sawyer", "the articulated Sawyer arm, examples/ode/arm.hpp"},
                  {"flange", "", "the Cartesian flange with no arm behind it, about 4x faster to simulate"}};
   return hympo_examples::run_sweep(argc, argv, spec);

@@ -163,6 +163,8 @@ class ArmLift {
     return {c[0], c[1], c[2]};
   }
   long ode_messages() const { return ode_support::messages(); }
+  /// The collision space (every geom of the scene; a recording draws it), after a reset.
+  dSpaceID space() const { return scene_.space(); }
 
  private:
   void build(robot::Vec3 hand, double hand_yaw, double opening, robot::Vec3 cube, double cube_yaw) {
