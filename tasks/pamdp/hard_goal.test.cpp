@@ -7,8 +7,11 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 #include "goal.hpp"
+#include "recording.hpp"
 
 using namespace goal;
 
@@ -98,4 +101,43 @@ TEST_CASE("The tick hook sees every tick of an action, and a copied simulator do
   CHECK(ticks == o.ticks);  // the same action from the same state: as many ticks, each observed
   env.sim().on_tick.f = nullptr;
   CHECK(env.last_action().continuous(0) == -1.0f);
+}
+
+TEST_CASE("A recorded Goal episode has a frame per simulator tick plus the first, and the episode's return",
+          "[goal][recording]") {
+  // The scripted kick-to (0, 0) then a shot, twice from the same seed: once counting ticks with
+  // the hook, once recorded. The recording's frames and return must match the count and the sum.
+  auto play = [](goal::Goal& env, auto&& each_step) {
+    hympo::Rng rng(17);
+    hympo::TimeStep ts = env.reset(rng);
+    double ret = 0;
+    for (int k = 0; !ts.last(); ++k) {
+      hympo::Action<goal::Goal::action_space> a;
+      a.discrete[0] = k == 0 ? goal::kick_to : goal::shoot_right;
+      a.continuous << -1.0f, 0.0f, 0.0f, 0.7f;
+      ts = env.step(a);
+      ret += ts.reward;
+      each_step(ts);
+    }
+    return ret;
+  };
+  goal::Goal counted;
+  int ticks = 0, steps = 0;
+  counted.sim().on_tick.f = [&] { ++ticks; };
+  const double ret = play(counted, [&](const hympo::TimeStep&) { ++steps; });
+  REQUIRE(steps >= 2);
+  goal::Goal recorded;
+  std::string json;
+  {
+    pamdp_recording::PamdpRecorder<goal::Goal> rec(recorded, "", 1);
+    rec.begin_episode();
+    const double ret2 = play(recorded, [&](const hympo::TimeStep& ts) { rec.after_step(ts.reward); });
+    CHECK(ret2 == ret);
+    json = rec.recording().json();
+  }
+  CHECK(json.find("\"frames\": " + std::to_string(ticks + 1) + ",") != std::string::npos);
+  char r[32];
+  std::snprintf(r, sizeof r, "%.6g", ret);
+  CHECK(json.find(std::string("\"return\": ") + r) != std::string::npos);
+  CHECK_FALSE(static_cast<bool>(recorded.sim().on_tick.f));  // the recorder removed its hook
 }

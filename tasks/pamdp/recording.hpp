@@ -226,6 +226,7 @@ class PamdpRecorder {
     tick_signals_.clear();
   }
   void save() const { rec_.save(path_); }
+  const hympo::rec::Recording& recording() const { return rec_; }
 
  private:
   Task& task_;
