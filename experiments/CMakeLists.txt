@@ -168,7 +168,7 @@ if(ODE_FOUND)
              COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_arm_lift> "-DARGS=${eval_run_args} --protocol-episodes 5 --robot flange"
                      -DVARIANT=both -DSEED=2 -DSUBDIR=arm-lift -DWORK=${CMAKE_CURRENT_BINARY_DIR}/lift_evaluate
                      "-DEVAL_ARGS=--protocol-episodes 5 --robot flange"
-                     "-DKEYS=successes=successes;force_limit_terminations=force_limit_terminations;mean_return_protocol=eval_return"
+                     "-DKEYS=successes=successes;height_only_successes=height_only_successes;force_limit_terminations=force_limit_terminations;mean_return_protocol=eval_return"
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_evaluate.cmake)
     # --record on the lift: the same figures, and a recording with the gripper's track that the
     # viewer's format tests read.
@@ -185,7 +185,7 @@ if(ODE_FOUND)
                      "-DARGS=--task arm-lift-sawyer ${eval_run_args} --protocol-episodes 3"
                      -DVARIANT=discrete -DSEED=2 -DSUBDIR=arm-lift-sawyer -DWORK=${CMAKE_CURRENT_BINARY_DIR}/lift_sawyer_evaluate
                      "-DEVAL_ARGS=--task arm-lift-sawyer --protocol-episodes 3"
-                     "-DKEYS=successes=successes;force_limit_terminations=force_limit_terminations;mean_return_protocol=eval_return"
+                     "-DKEYS=successes=successes;height_only_successes=height_only_successes;force_limit_terminations=force_limit_terminations;mean_return_protocol=eval_return"
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_evaluate.cmake)
     add_test(NAME "experiment: hympo_peg_in_hole --robot arm (the articulated arm) --evaluate reproduces the protocol"
              COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_peg_in_hole>
@@ -232,14 +232,14 @@ if(ODE_FOUND)
                      "-DARGS=--task peg-in-hole-sawyer --experiments hybrid --seed 2"
                      "-DEXPECT=successes=100;early_terminations=0"
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_committed_policy.cmake)
-    add_test(NAME "experiment: the committed discrete-gripper lift policy (seed 2, 300k steps) lifts in 81 of 100 protocol episodes"
+    add_test(NAME "experiment: the committed discrete-gripper lift policy (seed 2, 300k steps) holds the cube lifted in 58 of 100 protocol episodes (81 by height alone)"
              COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_arm_lift>
                      -DFILE=${PROJECT_SOURCE_DIR}/docs/results/policies/lift_discrete_seed2.policy
-                     "-DARGS=--robot flange --experiments discrete --seed 2" "-DEXPECT=successes=81;force_limit_terminations=10"
+                     "-DARGS=--robot flange --experiments discrete --seed 2" "-DEXPECT=successes=58;height_only_successes=81;force_limit_terminations=10"
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_committed_policy.cmake)
     # 60k env steps (27 s at -O1): start it first, so that it does not end the ctest run alone.
     set_tests_properties(
-      "experiment: the committed discrete-gripper lift policy (seed 2, 300k steps) lifts in 81 of 100 protocol episodes"
+      "experiment: the committed discrete-gripper lift policy (seed 2, 300k steps) holds the cube lifted in 58 of 100 protocol episodes (81 by height alone)"
       PROPERTIES COST 900)
     # 20k env steps on the arm (about 20 s at -O1).
     set_tests_properties(

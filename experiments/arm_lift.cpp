@@ -11,8 +11,10 @@
 //                                        task is "arm-lift-sawyer", as --task also takes)
 //
 // After training each agent runs the lift protocol: 100 evaluation episodes with the policy
-// mean; success = the cube's bottom at least 5 cm above the basket floor at the end of an
-// episode that was not ended by the 15 N force limit; those terminations are counted too.
+// mean; success = at the end of an episode that was not ended by the 15 N force limit, the
+// cube's bottom at least 5 cm above the basket floor and the cube held (ArmLift::held: both
+// fingers on it, nothing but the gripper touching it); those terminations are counted too.
+// `height_only_successes` counts the rule before the grasp was required (the height alone).
 // --evaluate runs the same protocol from an exported policy file, with no training.
 //
 // Variants: continuous, discrete (Discretize<ArmLift, 2, 4>), repeat (ActOrRepeat<ArmLift>),
@@ -55,6 +57,7 @@ const ArmLift& base(const E& e) {
 
 struct LiftEvaluation {
   int episodes = 0, successes = 0, force_limit_terminations = 0;
+  int height_only_successes = 0;  ///< the cube 5 cm up, held or not (the rule before the grasp was required)
   double mean_return = 0;
 };
 
@@ -69,7 +72,7 @@ hympo::rec::Channels lift_channels() {
   if (Space::continuous_dims == 4) ch.categorical.push_back({"gripper", {"close", "open"}});
   if (static_cast<int>(ch.categorical.size()) < Space::discrete_dims)
     ch.categorical.push_back({"repeat", {"act", "repeat"}});
-  ch.signals = {"grasp", "cube height", "force z"};
+  ch.signals = {"grasp", "held", "cube height", "force z"};
   return ch;
 }
 
@@ -108,16 +111,18 @@ LiftEvaluation lift_protocol(Policy& policy, Env& env, std::uint64_t seed, int e
       total += ts.reward;
       if (recording) {
         const ArmLift& t = base(env);
-        const double sig[3] = {t.grasp() ? 1.0 : 0.0, t.cube_height(), t.wrist_force().z};
+        const double sig[4] = {t.grasp() ? 1.0 : 0.0, t.held() ? 1.0 : 0.0, t.cube_height(), t.wrist_force().z};
         rec->step(ts.reward, cont, choices, sig);
         ode_support::poses_of(scene.bodies, poses);
         rec->frame(poses);
       }
     }
-    if (ts.discount == 0.0)
+    if (ts.discount == 0.0) {
       ++e.force_limit_terminations;
-    else if (base(env).cube_height() >= 0.05)
-      ++e.successes;
+    } else if (base(env).cube_height() >= 0.05) {
+      ++e.height_only_successes;
+      if (base(env).held()) ++e.successes;
+    }
   }
   e.mean_return = total / episodes;
   if (rec) rec->save(record);
@@ -133,6 +138,7 @@ struct Protocol {
   void operator()(Agent& agent, Env& env, hympo_examples::RunResult& r) const {
     const LiftEvaluation e = lift_protocol(agent, env, seed, episodes, record);
     r.metrics["successes"] = e.successes;
+    r.metrics["height_only_successes"] = e.height_only_successes;
     r.metrics["force_limit_terminations"] = e.force_limit_terminations;
     r.metrics["mean_return_protocol"] = e.mean_return;
   }
@@ -166,6 +172,7 @@ std::map<std::string, double> evaluate_file(const std::string& file, Env env, st
   hympo_examples::warn_if_other_task(runner.spec(), env.spec(), file);
   const LiftEvaluation e = lift_protocol(runner, env, protocol_seed(seed), episodes, record);
   return {{"successes", e.successes},
+          {"height_only_successes", e.height_only_successes},
           {"force_limit_terminations", e.force_limit_terminations},
           {"early_terminations", e.force_limit_terminations},
           {"episodes", e.episodes},

@@ -135,6 +135,11 @@ class ArmLift {
   double lift_reward() const { return robot::tanh_reward(cube_height() - p_.h_max, p_.h_max); }
   double reward() const { return (reach_reward() + (grasp_ ? 1.0 : 0.0) + lift_reward()) / 3.0; }
   bool grasp() const { return grasp_; }
+  /// The cube is held: in the last physics step both fingers touched it and it touched nothing
+  /// but the gripper (fingers, palm), so no floor, basket wall or arm link carries it. The lift
+  /// protocol counts a success only with it (a cube pinned to a wall or balanced on a finger
+  /// is not lifted).
+  bool held() const { return scene_.touched(0) && scene_.touched(1) && !scene_.touched_other(); }
   /// Height of the cube's bottom face above the floor (its lowest corner).
   double cube_height() const {
     const dReal* p = dBodyGetPosition(cube_);
@@ -217,7 +222,7 @@ class ArmLift {
     std::tie(right_body_, right_) = finger(1.0);
     std::tie(left_body_, left_) = finger(-1.0);
     scene_.ignore_pair(left_body_, right_body_);
-    scene_.watch(cube_, {left_body_, right_body_});
+    scene_.watch(cube_, {left_body_, right_body_, palm_});
     if (p_.arm) {
       arm_.stiffness = p_.stiffness;
       arm_.damping = p_.damping;

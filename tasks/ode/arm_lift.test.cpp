@@ -37,6 +37,7 @@ TEST_CASE("ArmLift: a scripted descend-close-lift holds the cube, and the wrist 
   CHECK(reach_before > 0.95);
   for (int i = 0; i < 20; ++i) ts = env.step(cmd(0, 0, 0, 0, -1));  // close: 1 s
   CHECK(env.grasp());
+  CHECK_FALSE(env.held());  // gripped, but the cube still stands on the floor
   CHECK_THAT(env.opening(), tol::near(0.05, tol::approx_rel, 0.003));  // stopped by the 5 cm cube
   for (int i = 0; i < 40; ++i) ts = env.step(cmd(0, 0, 1, 0, -1));     // lift 14 cm
   for (int i = 0; i < 40; ++i) ts = env.step(cmd(0, 0, 0, 0, -1));     // hold 2 s
@@ -44,10 +45,20 @@ TEST_CASE("ArmLift: a scripted descend-close-lift holds the cube, and the wrist 
   INFO("cube bottom at " << env.cube_height() << " m, wrist Fz " << env.wrist_force().z << " N");
   CHECK(env.cube_height() > 0.12);
   CHECK(env.grasp());
+  CHECK(env.held());  // both fingers on it, nothing else
   // Holding, the flange carries the cube's weight on top of the tared tool weight.
   CHECK_THAT(env.wrist_force().z, tol::near(env.params().cube_mass * 9.81, tol::approx_rel, 0.1));
   CHECK(env.reward() > 0.9);  // reach ~1, grasp 1, lift ~0.9
   CHECK_THAT(env.lift_reward(), tol::near(robot::tanh_reward(env.cube_height() - 0.15, 0.15)));
+  // Opened at the top, the hand lets the cube fall back into the basket: no longer held.
+  bool released = false;
+  for (int i = 0; i < 40; ++i) {
+    ts = env.step(cmd(0, 0, 0, 0, 1));
+    released = released || !env.held();
+  }
+  CHECK(released);
+  CHECK_FALSE(env.held());
+  CHECK(env.cube_height() < 0.01);
 }
 
 TEST_CASE("ArmLift on the Sawyer arm: the scripted grasp-and-lift succeeds and the wrist reads the cube's weight",
@@ -74,6 +85,7 @@ TEST_CASE("ArmLift on the Sawyer arm: the scripted grasp-and-lift succeeds and t
   INFO("cube bottom at " << env.cube_height() << " m, wrist Fz " << env.wrist_force().z << " N");
   CHECK(env.cube_height() > 0.12);
   CHECK(env.grasp());
+  CHECK(env.held());
   // The wrist sensor (the fixed joint between the arm's last link and the palm) carries the
   // cube's weight on top of the tared tool.
   CHECK_THAT(env.wrist_force().z, tol::near(env.params().cube_mass * 9.81, tol::approx_rel, 0.1));
@@ -92,6 +104,7 @@ TEST_CASE("ArmLift: closed fingers pressed onto the cube's top are not a grasp",
     REQUIRE(ts.type == hympo::StepType::mid);
     touched_down = touched_down || std::abs(env.wrist_force().z) > 2.0;
     CHECK_FALSE(env.grasp());
+    CHECK_FALSE(env.held());  // the fingers may touch it; the floor carries it
   }
   INFO("opening " << env.opening() << " m, wrist Fz " << env.wrist_force().z << " N");
   CHECK(touched_down);  // the fingers did press on the cube

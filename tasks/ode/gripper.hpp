@@ -49,6 +49,7 @@ class Scene {
     watched_ = nullptr;
     touchers_.clear();
     touched_.clear();
+    touched_other_ = false;
     return w;
   }
   void destroy() {
@@ -80,11 +81,15 @@ class Scene {
     touched_.assign(touchers_.size(), false);
   }
   bool touched(std::size_t i) const { return touched_[i]; }
+  /// Whether `watched` touched anything outside `touchers` (the ground, a static wall, another
+  /// body) in the last physics step.
+  bool touched_other() const { return touched_other_; }
 
   /// One physics step of h: collide, step, clear contacts. Throws ode_support::OdeError.
   void step(double h) {
     h_ = h;
     std::fill(touched_.begin(), touched_.end(), false);
+    touched_other_ = false;
     ode_support::ensure_thread_data();  // collision caches: this thread's
     dSpaceCollide(space_, this, &Scene::near);
     try {
@@ -110,9 +115,11 @@ class Scene {
     dContact c[4];
     const int n = dCollide(o1, o2, 4, &c[0].geom, sizeof(dContact));
     if (n > 0 && s->watched_ && (b1 == s->watched_ || b2 == s->watched_)) {
-      const dBodyID other = b1 == s->watched_ ? b2 : b1;
+      const dBodyID other = b1 == s->watched_ ? b2 : b1;  // null for a static geom
+      bool toucher = false;
       for (std::size_t i = 0; i < s->touchers_.size(); ++i)
-        if (other == s->touchers_[i]) s->touched_[i] = true;
+        if (other == s->touchers_[i]) s->touched_[i] = toucher = true;
+      if (!toucher) s->touched_other_ = true;
     }
     for (int i = 0; i < n; ++i) {
       soft_contact(c[i], s->h_);
@@ -129,6 +136,7 @@ class Scene {
   dBodyID watched_ = nullptr;
   std::vector<dBodyID> touchers_;
   std::vector<bool> touched_;
+  bool touched_other_ = false;
 };
 
 /// The wrist force/torque sensor: the tool fixed to the robot's last body by a joint with
