@@ -237,6 +237,14 @@ add_test(NAME "docs: docs/configuration.md is the reference printed from the fie
          COMMAND hympo_config_reference --check ${PROJECT_SOURCE_DIR}/docs/configuration.md)
 add_custom_target(config_reference COMMAND hympo_config_reference --write ${PROJECT_SOURCE_DIR}/docs/configuration.md
                   COMMENT "Rewriting docs/configuration.md from the field rules")
+# The result pages' manifest of committed policies (docs/results/checks.json): every policy file
+# is checked or says why not, and every figure it expects appears in its page. The evaluations
+# themselves run in scripts/check-results (minutes), not here.
+find_program(HYMPO_PYTHON3 python3)
+if(HYMPO_PYTHON3)
+  add_test(NAME "docs: docs/results/checks.json lists every committed policy with figures its page prints"
+           COMMAND ${HYMPO_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/check_results.py --lint)
+endif()
 # The layer order of docs/design.md (no include runs upward) and the file length limit.
 add_test(NAME "meta: every include follows the layer order (include/, tasks/, experiments/, examples/, python/), no file over 350 lines"
          COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake)
