@@ -99,9 +99,9 @@ if(box2d_FOUND)
       add_test(NAME "experiment: hympo_validate runs, writes --out, ends with a JSON line"
                COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_validate> -DCONFIG=${data}/pendulum_tiny.json
                        -DOUT=${CMAKE_CURRENT_BINARY_DIR}/validate_out -DSUBDIR=cartpole-swingup
-                       "-DFILES=curves.csv;config.json;result.json;results.md" "-DEXTRA=--experiments continuous --jobs 1"
+                       "-DFILES=curves.csv;config.json;result.json;results.md" "-DEXTRA=--experiments continuous --jobs 1 --protocol-episodes 1"
                        -P ${check})
-      set(validate_sweep_args "--task cartpole-swingup --experiments continuous --seeds 5 --jobs 1 --eval-every 500 --periodic-eval-episodes 1 --eval-episodes 1 --config ${data}/pendulum_tiny.json")
+      set(validate_sweep_args "--task cartpole-swingup --experiments continuous --seeds 5 --jobs 1 --eval-every 500 --periodic-eval-episodes 1 --eval-episodes 1 --protocol-episodes 1 --config ${data}/pendulum_tiny.json")
       # A sweep split by --checkpoint-every and --resume DIR prints the uninterrupted sweep's
       # results (1000-step cartpole episodes: the checkpoint at 1000 is an episode end).
       add_test(NAME "experiment: hympo_validate resumed from its checkpoints prints the uninterrupted results"
@@ -119,8 +119,29 @@ if(box2d_FOUND)
       add_test(NAME "experiment: hympo_validate takes an --out path with quotes and shell code as a plain name"
                COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_validate> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/validate_out_path
                        -DSUBDIR=cartpole-swingup "-DFILES=curves.csv;config.json;result.json;results.md"
-                       "-DARGS=--task cartpole-swingup --experiments continuous --seeds 1 --jobs 1 --steps 600 --eval-every 300 --periodic-eval-episodes 1 --eval-episodes 1 --config ${data}/pendulum_tiny.json"
+                       "-DARGS=--task cartpole-swingup --experiments continuous --seeds 1 --jobs 1 --steps 600 --eval-every 300 --periodic-eval-episodes 1 --eval-episodes 1 --protocol-episodes 1 --config ${data}/pendulum_tiny.json"
                        -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_out_path.cmake)
+      # The protocol (protocol_return) after training, reproduced by --evaluate from the exported
+      # policy, through a meta-action wrapper (act-or-repeat on the lunar lander).
+      add_test(NAME "experiment: hympo_validate --evaluate reproduces the protocol from the policy file (lunar lander, act-or-repeat)"
+               COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_validate>
+                       "-DARGS=--task lunar-lander --steps 600 --eval-every 0 --eval-episodes 1 --protocol-episodes 2 --jobs 1 --config ${data}/pendulum_tiny.json"
+                       -DVARIANT=repeat -DSEED=2 -DSUBDIR=lunar-lander -DWORK=${CMAKE_CURRENT_BINARY_DIR}/validate_evaluate
+                       "-DEVAL_ARGS=--task lunar-lander --protocol-episodes 2"
+                       "-DKEYS=protocol_return=protocol_return"
+                       -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_evaluate.cmake)
+      # --record: the cartpole's protocol episodes (both), the same figures as without; the
+      # lunar lander's terrain changes every episode, so its recording keeps the first only.
+      add_test(NAME "experiment: hympo_validate --record in a training run records the protocol and changes no figure"
+               COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_validate>
+                       "-DARGS=--task cartpole-swingup --experiments discrete --seeds 1 --steps 600 --eval-every 0 --eval-episodes 1 --protocol-episodes 2 --jobs 1 --config ${data}/pendulum_tiny.json --out ${CMAKE_CURRENT_BINARY_DIR}/validate_record"
+                       -DOUT=${CMAKE_CURRENT_BINARY_DIR}/validate_record.json -DEPISODES=2 -DCOMPARE=ON
+                       -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_train_record.cmake)
+      add_test(NAME "experiment: hympo_validate --record on the lunar lander keeps the one episode of its terrain"
+               COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_validate>
+                       "-DARGS=--task lunar-lander --experiments hybrid --seeds 1 --steps 600 --eval-every 0 --eval-episodes 1 --protocol-episodes 3 --jobs 1 --config ${data}/pendulum_tiny.json --out ${CMAKE_CURRENT_BINARY_DIR}/validate_record_lander"
+                       -DOUT=${CMAKE_CURRENT_BINARY_DIR}/validate_record_lander.json -DEPISODES=1
+                       -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_train_record.cmake)
       add_test(NAME "experiment: hympo_validate --resume of a bad file says why"
                COMMAND hympo_validate --task cartpole-swingup --experiments continuous --seeds 1 --steps 900
                        --resume ${data}/bad_key.json --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_bad)

@@ -14,7 +14,16 @@
 // hybrid (last two motors discretized), attention and repeat; the acrobot has continuous,
 // discrete and repeat; for the lunar lander: hybrid (native), argmax, repeat. Groups:
 // comparison, bins, argmax.
+//
+// After training each run plays the protocol: --protocol-episodes (100) episodes of the policy
+// mode from the seed's own stream, printed as protocol_return. --evaluate FILE runs it from a
+// policy file (the task, variant and seed from a name <task>_<variant>_seed<k>.policy, or
+// --task/--experiments/--seed); --record FILE writes its first episodes for the viewer (one
+// for the lunar lander, whose terrain changes every episode).
+//
+//   hympo_validate --evaluate out/validate/cartpole-swingup/runs/continuous_seed1.policy --record cp.json
 #include <algorithm>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -67,6 +76,18 @@ RunResult dispatch(const RunArgs& a) {
   return control::run_cartpole(a);
 }
 
+control::Figures evaluate(const std::string& file, const std::string& task, const std::string& variant,
+                          std::uint64_t seed, int episodes, const std::string& record) {
+  const control::EvaluateArgs e{file, task, variant, seed, episodes, record};
+  if (task == "lunar-lander") return control::evaluate_lander(e);
+  if (task == "reacher-easy") return control::evaluate_reacher(e);
+  if (task == "acrobot-swingup") return control::evaluate_acrobot(e);
+  if (task == "swimmer6") return control::evaluate_swimmer(e);
+  if (variant.rfind("bins", 0) == 0) return control::evaluate_cartpole_bins(e);
+  if (variant.rfind("argmax", 0) == 0) return control::evaluate_cartpole_argmax(e);
+  return control::evaluate_cartpole(e);
+}
+
 std::vector<std::string> variants_of(const std::string& task) {
   if (task == "lunar-lander") return {"hybrid", "argmax", "repeat"};
   if (task == "reacher-easy") return {"continuous", "hybrid", "discrete", "attention", "repeat"};
@@ -97,6 +118,10 @@ int main(int argc, char** argv) {
   spec.expand = expand;
   spec.variants_of = variants_of;
   spec.dispatch = dispatch;
+  spec.evaluate = evaluate;
+  spec.can_record = true;
+  spec.has_protocol = true;
+  spec.task_in_policy_name = true;
   spec.group_of = group_of;
   spec.before_threads = [] { control::box2d_warm_up(); };  // Box2D's lazy global init
   return hympo_examples::run_sweep(argc, argv, spec);

@@ -1,16 +1,23 @@
 // SPDX-License-Identifier: Apache-2.0
-// The Box2D tasks' runs for hympo_validate (one function per task, in experiments_*.cpp).
+// The Box2D tasks' runs for hympo_validate (one function per task, in validate_*.cpp), and the
+// evaluation protocol they share: after training, `episodes` episodes of the policy mode from
+// the seed's own protocol stream (protocol_return); --evaluate FILE runs the same from a policy
+// file, and --record FILE writes its first episodes for the viewer (tasks/box2d/recording.hpp).
 #pragma once
 
+#include <map>
+#include <string>
+
+#include <tasks/box2d/recording.hpp>
+#include "common/cli.hpp"
 #include "common/experiment.hpp"
 
 namespace control {
 
-using hympo_examples::run_experiment;
 using hympo_examples::RunArgs;
 using hympo_examples::RunResult;
 
-/// Runs `variant` of `task` (defined in the experiments_*.cpp files); throws hympo::ConfigError
+/// Runs `variant` of `task` (defined in the validate_*.cpp files); throws hympo::ConfigError
 /// for a combination that does not exist (e.g. attention on a one-actuator task).
 RunResult run_cartpole(const RunArgs& args);
 RunResult run_cartpole_bins(const RunArgs& args);
@@ -19,5 +26,63 @@ RunResult run_lander(const RunArgs& args);
 RunResult run_reacher(const RunArgs& args);
 RunResult run_acrobot(const RunArgs& args);
 RunResult run_swimmer(const RunArgs& args);
+
+/// The protocol from a policy file of `variant` (--evaluate), the same task files' dispatch.
+using Figures = std::map<std::string, double>;
+struct EvaluateArgs {
+  std::string file, task, variant;
+  std::uint64_t seed;
+  int episodes;
+  std::string record;
+};
+Figures evaluate_cartpole(const EvaluateArgs& e);
+Figures evaluate_cartpole_bins(const EvaluateArgs& e);
+Figures evaluate_cartpole_argmax(const EvaluateArgs& e);
+Figures evaluate_lander(const EvaluateArgs& e);
+Figures evaluate_reacher(const EvaluateArgs& e);
+Figures evaluate_acrobot(const EvaluateArgs& e);
+Figures evaluate_swimmer(const EvaluateArgs& e);
+
+inline std::uint64_t protocol_seed(std::uint64_t seed) { return 104729 * seed + 13; }
+
+/// Mean return of `episodes` episodes of the policy mode (an Agent or a PolicyRunner: act())
+/// on `env` from Rng(seed); `record` (a path, optional) gets the first 10 episodes.
+template <class Actor, class Env>
+double validate_protocol(Actor& actor, Env& env, std::uint64_t seed, int episodes, const std::string& record) {
+  hympo::Rng rng(seed);
+  Box2dRecorder<Env> rec(record, 10);
+  double total = 0;
+  for (int k = 0; k < episodes; ++k) {
+    hympo::TimeStep ts = env.reset(rng);
+    rec.begin(env);
+    while (!ts.last()) {
+      const auto& a = actor.act(ts.observation);
+      ts = env.step(a);
+      total += ts.reward;
+      rec.step(a, ts.reward);
+    }
+  }
+  rec.save();
+  return episodes > 0 ? total / episodes : 0.0;
+}
+
+/// Trains `env` as run_experiment does, then runs the protocol (protocol_return).
+template <class Env>
+RunResult run(Env env, const RunArgs& a) {
+  auto protocol = [&a](auto& agent, auto& eval_env, RunResult& r) {
+    r.metrics["protocol_return"] =
+        validate_protocol(agent, eval_env, protocol_seed(a.seed), a.protocol_episodes, a.record_path);
+  };
+  return hympo_examples::run_experiment(std::move(env), a, protocol);
+}
+
+/// The protocol from the policy file `e.file` on `env`.
+template <class Env>
+Figures evaluate_env(Env env, const EvaluateArgs& e) {
+  auto runner = hympo::PolicyRunner<typename Env::action_space>::load(e.file);
+  hympo_examples::warn_if_other_task(runner.spec(), env.spec(), e.file);
+  const double r = validate_protocol(runner, env, protocol_seed(e.seed), e.episodes, e.record);
+  return {{"protocol_return", r}, {"eval_return", r}, {"episodes", e.episodes}};
+}
 
 }  // namespace control

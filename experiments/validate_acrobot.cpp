@@ -6,12 +6,22 @@
 
 namespace control {
 
+namespace {
+// The variant's environment stack, handed to f (training and --evaluate share it).
+template <class F>
+auto with_acrobot(const std::string& name, const std::string& variant, F f) {
+  if (variant == "continuous") return f(Acrobot{});
+  if (variant == "discrete" || variant == "hybrid") return f(hympo::Discretize<Acrobot, 3>{Acrobot{}});
+  if (variant == "repeat") return f(hympo::ActOrRepeat<Acrobot>{Acrobot{}});
+  throw hympo::ConfigError("hympo_validate: variant \"" + variant + "\" does not apply to " + name);
+}
+}  // namespace
+
 RunResult run_acrobot(const RunArgs& a) {
-  if (a.variant == "continuous") return run_experiment(Acrobot{}, a);
-  if (a.variant == "discrete" || a.variant == "hybrid")
-    return run_experiment(hympo::Discretize<Acrobot, 3>{Acrobot{}}, a);
-  if (a.variant == "repeat") return run_experiment(hympo::ActOrRepeat<Acrobot>{Acrobot{}}, a);
-  throw hympo::ConfigError("hympo_validate: variant \"" + a.variant + "\" does not apply to " + a.task);
+  return with_acrobot(a.task, a.variant, [&a](auto env) { return run(std::move(env), a); });
+}
+Figures evaluate_acrobot(const EvaluateArgs& e) {
+  return with_acrobot(e.task, e.variant, [&e](auto env) { return evaluate_env(std::move(env), e); });
 }
 
 }  // namespace control

@@ -7,13 +7,23 @@
 
 namespace control {
 
+namespace {
+// The variant's environment stack, handed to f (training and --evaluate share it).
+template <class F>
+auto with_cartpole(const std::string& name, const std::string& variant, F f) {
+  const Cartpole::Task task = name == "cartpole-balance" ? Cartpole::Task::balance : Cartpole::Task::swingup;
+  if (variant == "continuous") return f(Cartpole(task));
+  if (variant == "discrete" || variant == "hybrid") return f(hympo::Discretize<Cartpole, 3>{Cartpole(task)});
+  if (variant == "repeat") return f(hympo::ActOrRepeat<Cartpole>{Cartpole(task)});
+  throw hympo::ConfigError("hympo_validate: variant \"" + variant + "\" does not apply to " + name);
+}
+}  // namespace
+
 RunResult run_cartpole(const RunArgs& a) {
-  const Cartpole::Task task = a.task == "cartpole-balance" ? Cartpole::Task::balance : Cartpole::Task::swingup;
-  if (a.variant == "continuous") return run_experiment(Cartpole(task), a);
-  if (a.variant == "discrete" || a.variant == "hybrid")
-    return run_experiment(hympo::Discretize<Cartpole, 3>{Cartpole(task)}, a);
-  if (a.variant == "repeat") return run_experiment(hympo::ActOrRepeat<Cartpole>{Cartpole(task)}, a);
-  throw hympo::ConfigError("hympo_validate: variant \"" + a.variant + "\" does not apply to " + a.task);
+  return with_cartpole(a.task, a.variant, [&a](auto env) { return run(std::move(env), a); });
+}
+Figures evaluate_cartpole(const EvaluateArgs& e) {
+  return with_cartpole(e.task, e.variant, [&e](auto env) { return evaluate_env(std::move(env), e); });
 }
 
 }  // namespace control

@@ -5,13 +5,24 @@
 
 namespace control {
 
+namespace {
+// The variant's environment stack, handed to f (training and --evaluate share it).
+template <class F>
+auto with_cartpole_bins(const std::string& name, const std::string& variant, F f) {
+  const Cartpole::Task task = name == "cartpole-balance" ? Cartpole::Task::balance : Cartpole::Task::swingup;
+  if (variant == "bins3") return f(hympo::Discretize<Cartpole, 3>{Cartpole(task)});
+  if (variant == "bins11") return f(hympo::Discretize<Cartpole, 11>{Cartpole(task)});
+  if (variant == "bins21") return f(hympo::Discretize<Cartpole, 21>{Cartpole(task)});
+  if (variant == "bins61") return f(hympo::Discretize<Cartpole, 61>{Cartpole(task)});
+  throw hympo::ConfigError("hympo_validate: variant \"" + variant + "\" does not apply to " + name);
+}
+}  // namespace
+
 RunResult run_cartpole_bins(const RunArgs& a) {
-  const Cartpole::Task task = a.task == "cartpole-balance" ? Cartpole::Task::balance : Cartpole::Task::swingup;
-  if (a.variant == "bins3") return run_experiment(hympo::Discretize<Cartpole, 3>{Cartpole(task)}, a);
-  if (a.variant == "bins11") return run_experiment(hympo::Discretize<Cartpole, 11>{Cartpole(task)}, a);
-  if (a.variant == "bins21") return run_experiment(hympo::Discretize<Cartpole, 21>{Cartpole(task)}, a);
-  if (a.variant == "bins61") return run_experiment(hympo::Discretize<Cartpole, 61>{Cartpole(task)}, a);
-  throw hympo::ConfigError("hympo_validate: variant \"" + a.variant + "\" does not apply to " + a.task);
+  return with_cartpole_bins(a.task, a.variant, [&a](auto env) { return run(std::move(env), a); });
+}
+Figures evaluate_cartpole_bins(const EvaluateArgs& e) {
+  return with_cartpole_bins(e.task, e.variant, [&e](auto env) { return evaluate_env(std::move(env), e); });
 }
 
 }  // namespace control

@@ -6,11 +6,22 @@
 
 namespace control {
 
+namespace {
+// The variant's environment stack, handed to f (training and --evaluate share it).
+template <class F>
+auto with_lander(const std::string& name, const std::string& variant, F f) {
+  if (variant == "hybrid") return f(LunarLander{});
+  if (variant == "argmax") return f(hympo::ArgmaxRelax<LunarLander>{LunarLander{}});
+  if (variant == "repeat") return f(hympo::ActOrRepeat<LunarLander>{LunarLander{}});
+  throw hympo::ConfigError("hympo_validate: variant \"" + variant + "\" does not apply to " + name);
+}
+}  // namespace
+
 RunResult run_lander(const RunArgs& a) {
-  if (a.variant == "hybrid") return run_experiment(LunarLander{}, a);
-  if (a.variant == "argmax") return run_experiment(hympo::ArgmaxRelax<LunarLander>{LunarLander{}}, a);
-  if (a.variant == "repeat") return run_experiment(hympo::ActOrRepeat<LunarLander>{LunarLander{}}, a);
-  throw hympo::ConfigError("hympo_validate: variant \"" + a.variant + "\" does not apply to " + a.task);
+  return with_lander(a.task, a.variant, [&a](auto env) { return run(std::move(env), a); });
+}
+Figures evaluate_lander(const EvaluateArgs& e) {
+  return with_lander(e.task, e.variant, [&e](auto env) { return evaluate_env(std::move(env), e); });
 }
 
 }  // namespace control

@@ -7,13 +7,24 @@
 
 namespace control {
 
+namespace {
+// The variant's environment stack, handed to f (training and --evaluate share it).
+template <class F>
+auto with_reacher(const std::string& name, const std::string& variant, F f) {
+  if (variant == "continuous") return f(Reacher{});
+  if (variant == "hybrid") return f(hympo::Discretize<Reacher, 3, 1>{Reacher{}});
+  if (variant == "discrete") return f(hympo::Discretize<Reacher, 3>{Reacher{}});
+  if (variant == "attention") return f(hympo::ActionAttention<Reacher>{Reacher{}});
+  if (variant == "repeat") return f(hympo::ActOrRepeat<Reacher>{Reacher{}});
+  throw hympo::ConfigError("hympo_validate: variant \"" + variant + "\" does not apply to " + name);
+}
+}  // namespace
+
 RunResult run_reacher(const RunArgs& a) {
-  if (a.variant == "continuous") return run_experiment(Reacher{}, a);
-  if (a.variant == "hybrid") return run_experiment(hympo::Discretize<Reacher, 3, 1>{Reacher{}}, a);
-  if (a.variant == "discrete") return run_experiment(hympo::Discretize<Reacher, 3>{Reacher{}}, a);
-  if (a.variant == "attention") return run_experiment(hympo::ActionAttention<Reacher>{Reacher{}}, a);
-  if (a.variant == "repeat") return run_experiment(hympo::ActOrRepeat<Reacher>{Reacher{}}, a);
-  throw hympo::ConfigError("hympo_validate: variant \"" + a.variant + "\" does not apply to " + a.task);
+  return with_reacher(a.task, a.variant, [&a](auto env) { return run(std::move(env), a); });
+}
+Figures evaluate_reacher(const EvaluateArgs& e) {
+  return with_reacher(e.task, e.variant, [&e](auto env) { return evaluate_env(std::move(env), e); });
 }
 
 }  // namespace control

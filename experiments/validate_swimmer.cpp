@@ -8,12 +8,23 @@
 
 namespace control {
 
+namespace {
+// The variant's environment stack, handed to f (training and --evaluate share it).
+template <class F>
+auto with_swimmer(const std::string& name, const std::string& variant, F f) {
+  if (variant == "continuous") return f(Swimmer6{});
+  if (variant == "hybrid") return f(hympo::Discretize<Swimmer6, 3, 3, 4>{Swimmer6{}});
+  if (variant == "attention") return f(hympo::ActionAttention<Swimmer6>{Swimmer6{}});
+  if (variant == "repeat") return f(hympo::ActOrRepeat<Swimmer6>{Swimmer6{}});
+  throw hympo::ConfigError("hympo_validate: variant \"" + variant + "\" does not apply to " + name);
+}
+}  // namespace
+
 RunResult run_swimmer(const RunArgs& a) {
-  if (a.variant == "continuous") return run_experiment(Swimmer6{}, a);
-  if (a.variant == "hybrid") return run_experiment(hympo::Discretize<Swimmer6, 3, 3, 4>{Swimmer6{}}, a);
-  if (a.variant == "attention") return run_experiment(hympo::ActionAttention<Swimmer6>{Swimmer6{}}, a);
-  if (a.variant == "repeat") return run_experiment(hympo::ActOrRepeat<Swimmer6>{Swimmer6{}}, a);
-  throw hympo::ConfigError("hympo_validate: variant \"" + a.variant + "\" does not apply to " + a.task);
+  return with_swimmer(a.task, a.variant, [&a](auto env) { return run(std::move(env), a); });
+}
+Figures evaluate_swimmer(const EvaluateArgs& e) {
+  return with_swimmer(e.task, e.variant, [&e](auto env) { return evaluate_env(std::move(env), e); });
 }
 
 }  // namespace control

@@ -102,6 +102,9 @@ class Acrobot {
     return e;
   }
 
+  /// The world (null before the first reset), for recordings (recording.hpp).
+  const b2World* world() const { return world_.get(); }
+
  private:
   // A link from `origin` along the body's +y axis, rotated by `angle` (0: up).
   b2Body* link(b2Vec2 origin, double angle) {

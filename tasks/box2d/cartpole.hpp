@@ -117,6 +117,9 @@ class Cartpole {
   }
   b2Body* pole() { return pole_; }
 
+  /// The world (null before the first reset), for recordings (recording.hpp).
+  const b2World* world() const { return world_.get(); }
+
  private:
   void build(double x, double angle, double v, double w) {
     world_ = make_world(b2Vec2(0.0f, -9.81f));

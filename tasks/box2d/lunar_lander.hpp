@@ -35,6 +35,7 @@ class LunarLander {
   static constexpr double side_engine_height = 14.0, side_engine_away = 12.0;
   static constexpr double viewport_w = 600, viewport_h = 400;
   static constexpr int chunks = 11, episode_steps = 1000;
+  static constexpr double dt = 1.0 / fps;  ///< the control period (one world step per action)
 
   LunarLander() = default;
   LunarLander(const LunarLander&) {}  // a copy starts unbuilt: reset() builds its world
@@ -108,6 +109,9 @@ class LunarLander {
 
   const std::array<double, 8>& last_state() const { return state_; }
   double helipad_y() const { return helipad_y_; }
+
+  /// The world (null before the first reset), for recordings (recording.hpp).
+  const b2World* world() const { return world_.get(); }
 
  private:
   enum Outcome { running, landed, crashed, timed_out };

@@ -118,6 +118,9 @@ class Reacher {
     hand_->SetLinearVelocity(b2Vec2(vw.x - wh * (hc.y - wrist.y), vw.y + wh * (hc.x - wrist.x)));
   }
 
+  /// The world (null before the first reset), for recordings (recording.hpp).
+  const b2World* world() const { return world_.get(); }
+
  private:
   void build(double shoulder, double wrist) {
     world_ = make_world(b2Vec2(0.0f, 0.0f));

@@ -168,6 +168,9 @@ class Swimmer {
     for (b2Body* b : body_) b->SetLinearVelocity(v);
   }
 
+  /// The world (null before the first reset), for recordings (recording.hpp).
+  const b2World* world() const { return world_.get(); }
+
  private:
   void apply_fluid(b2Body* b) const {
     const b2Vec2 c = b->GetWorldCenter();

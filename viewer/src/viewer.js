@@ -58,13 +58,24 @@ function build(rec) {
   state.bodies.forEach((b) => state.root.add(b));
   for (const s of rec.shapes) (s.body < 0 ? state.root : state.bodies[s.body]).add(meshOf(s));
   scene.add(state.root);
-  // Frame the moving bodies (over the first episode) and what is near them.
+  // Frame the moving bodies (over the first episode) and what is near them. In 2-D each body's
+  // path is widened by its reach (the farthest point of its shapes from its origin), so a pole
+  // hanging from a cart stays in view; in 3-D the origins alone frame it.
   const box = new THREE.Box3();
   const e = rec.episodes[0], nb = rec.bodies.length;
+  const reach = rec.bodies.map(() => 0);
+  if (rec.planar)
+    for (const s of rec.shapes) {
+      if (s.body < 0) continue;
+      const pts = s.type === "polygon" ? s.points : [[s.pos[0], s.pos[1]]];
+      const pad = s.type === "circle" ? s.size[0] : 0;
+      for (const [x, y] of pts) reach[s.body] = Math.max(reach[s.body], Math.hypot(x, y) + pad);
+    }
   for (let t = 0; t < e.frames; t += Math.max(1, Math.floor(e.frames / 50)))
     for (let k = 0; k < nb; ++k) {
-      const o = (t * nb + k) * 7;
-      box.expandByPoint(new THREE.Vector3(e.poses[o], e.poses[o + 1], e.poses[o + 2]));
+      const o = (t * nb + k) * 7, r = reach[k];
+      box.expandByPoint(new THREE.Vector3(e.poses[o] - r, e.poses[o + 1] - r, e.poses[o + 2]));
+      box.expandByPoint(new THREE.Vector3(e.poses[o] + r, e.poses[o + 1] + r, e.poses[o + 2]));
     }
   if (box.isEmpty()) box.setFromObject(state.root);
   // At least 0.3 (m): a peg moves by centimetres, its block and the arm are around it.
