@@ -168,7 +168,7 @@ if(ODE_FOUND)
     foreach(p arm_lift peg_in_hole furuta)
       set(extra_arm_lift "--experiments both --jobs 1 --robot flange")
       set(extra_peg_in_hole "--experiments hybrid --jobs 1")
-      set(extra_furuta "--task furuta-shaped --experiments repeat --jobs 1")
+      set(extra_furuta "--task furuta-shaped --experiments repeat --jobs 1 --protocol-episodes 1")
       set(sub_arm_lift arm-lift)
       set(sub_peg_in_hole peg-in-hole-sawyer)
       set(sub_furuta furuta-shaped)
@@ -191,6 +191,20 @@ if(ODE_FOUND)
                      "-DEVAL_ARGS=--protocol-episodes 5 --robot flange"
                      "-DKEYS=successes=successes;height_only_successes=height_only_successes;force_limit_terminations=force_limit_terminations;mean_return_protocol=eval_return"
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_evaluate.cmake)
+    # The Furuta's protocol (protocol_return) after training, reproduced from the policy file;
+    # --record in training: the protocol's episodes (both), the same figures as without.
+    add_test(NAME "experiment: hympo_furuta --evaluate reproduces the protocol from the policy file"
+             COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_furuta>
+                     "-DARGS=${eval_run_args} --task furuta-sparse-back --protocol-episodes 2"
+                     -DVARIANT=continuous -DSEED=3 -DSUBDIR=furuta-sparse-back -DWORK=${CMAKE_CURRENT_BINARY_DIR}/furuta_evaluate
+                     "-DEVAL_ARGS=--task furuta-sparse-back --protocol-episodes 2"
+                     "-DKEYS=protocol_return=protocol_return"
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_evaluate.cmake)
+    add_test(NAME "experiment: hympo_furuta --record in a training run records the protocol and changes no figure"
+             COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_furuta>
+                     "-DARGS=${eval_run_args} --task furuta-shaped --experiments repeat --seeds 1 --protocol-episodes 2 --out ${CMAKE_CURRENT_BINARY_DIR}/furuta_record"
+                     -DOUT=${CMAKE_CURRENT_BINARY_DIR}/furuta_record.json -DEPISODES=2 -DCOMPARE=ON
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_train_record.cmake)
     # --record on the lift: the same figures, and a recording with the gripper's track that the
     # viewer's format tests read.
     find_program(HYMPO_NODE node)

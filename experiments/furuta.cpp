@@ -9,10 +9,21 @@
 //
 // Variants: continuous (MPO on the velocity set-point), repeat (ActOrRepeat<Furuta>).
 // Group: comparison = both. Writes the sweep driver's files (curves, PNG, results.md, JSON).
+//
+// After training each run plays the protocol: --protocol-episodes (100) episodes of the policy
+// mode from the seed's own stream (protocol_return). --evaluate FILE runs it from a policy file
+// (task, variant and seed from a name <task>_<variant>_seed<k>.policy, or the flags); --record
+// FILE writes its first 5 episodes for the viewer (tasks/ode/furuta_recording.hpp).
+//
+//   hympo_furuta --evaluate out/furuta/furuta-shaped/runs/repeat_seed1.policy --task furuta-shaped --record f.json
+#include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
 #include <tasks/ode/furuta.hpp>
+#include <tasks/ode/furuta_recording.hpp>
+#include "common/protocol.hpp"
 #include "common/sweep.hpp"
 
 namespace {
@@ -37,11 +48,33 @@ std::vector<std::string> expand(const std::string&, const std::vector<std::strin
   return v;
 }
 
+std::uint64_t protocol_seed(std::uint64_t seed) { return 7907 * seed + 53; }
+
+// The variant's environment, handed to f (training and --evaluate share it).
+template <class F>
+auto with_env(const std::string& task, const std::string& variant, F f) {
+  const furuta::Furuta env(task_of(task));
+  if (variant == "continuous") return f(env);
+  if (variant == "repeat") return f(hympo::ActOrRepeat<furuta::Furuta>{env});
+  throw hympo::ConfigError("hympo_furuta: variant \"" + variant + "\" is not continuous or repeat");
+}
+
 hympo_examples::RunResult dispatch(const hympo_examples::RunArgs& a) {
-  const furuta::Furuta env(task_of(a.task));
-  if (a.variant == "continuous") return hympo_examples::run_experiment(env, a);
-  if (a.variant == "repeat") return hympo_examples::run_experiment(hympo::ActOrRepeat<furuta::Furuta>{env}, a);
-  throw hympo::ConfigError("hympo_furuta: variant \"" + a.variant + "\" is not continuous or repeat");
+  return with_env(a.task, a.variant, [&a](auto env) {
+    using Env = decltype(env);
+    return hympo_examples::run_with_protocol(std::move(env), a, protocol_seed(a.seed), [](const std::string& path) {
+      return furuta::FurutaRecorder<Env>(path, 5);
+    });
+  });
+}
+
+std::map<std::string, double> evaluate(const std::string& file, const std::string& task, const std::string& variant,
+                                       std::uint64_t seed, int episodes, const std::string& record) {
+  return with_env(task, variant, [&](auto env) {
+    using Env = decltype(env);
+    return hympo_examples::evaluate_with_protocol(std::move(env), file, protocol_seed(seed), episodes,
+                                                  furuta::FurutaRecorder<Env>(record, 5));
+  });
 }
 
 }  // namespace
@@ -58,6 +91,10 @@ int main(int argc, char** argv) {
   spec.quick_task = "furuta-shaped";
   spec.base.warmup_steps = 2000;
   spec.expand = expand;
+  spec.evaluate = evaluate;
+  spec.can_record = true;
+  spec.has_protocol = true;
+  spec.task_in_policy_name = true;
   spec.variants_of = [](const std::string&) { return std::vector<std::string>{"continuous", "repeat"}; };
   spec.dispatch = dispatch;
   spec.group_of = [](const std::string&) { return std::string("comparison"); };

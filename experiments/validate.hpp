@@ -9,8 +9,7 @@
 #include <string>
 
 #include <tasks/box2d/recording.hpp>
-#include "common/cli.hpp"
-#include "common/experiment.hpp"
+#include "common/protocol.hpp"
 
 namespace control {
 
@@ -45,44 +44,18 @@ Figures evaluate_swimmer(const EvaluateArgs& e);
 
 inline std::uint64_t protocol_seed(std::uint64_t seed) { return 104729 * seed + 13; }
 
-/// Mean return of `episodes` episodes of the policy mode (an Agent or a PolicyRunner: act())
-/// on `env` from Rng(seed); `record` (a path, optional) gets the first 10 episodes.
-template <class Actor, class Env>
-double validate_protocol(Actor& actor, Env& env, std::uint64_t seed, int episodes, const std::string& record) {
-  hympo::Rng rng(seed);
-  Box2dRecorder<Env> rec(record, 10);
-  double total = 0;
-  for (int k = 0; k < episodes; ++k) {
-    hympo::TimeStep ts = env.reset(rng);
-    rec.begin(env);
-    while (!ts.last()) {
-      const auto& a = actor.act(ts.observation);
-      ts = env.step(a);
-      total += ts.reward;
-      rec.step(a, ts.reward);
-    }
-  }
-  rec.save();
-  return episodes > 0 ? total / episodes : 0.0;
-}
-
 /// Trains `env` as run_experiment does, then runs the protocol (protocol_return).
 template <class Env>
 RunResult run(Env env, const RunArgs& a) {
-  auto protocol = [&a](auto& agent, auto& eval_env, RunResult& r) {
-    r.metrics["protocol_return"] =
-        validate_protocol(agent, eval_env, protocol_seed(a.seed), a.protocol_episodes, a.record_path);
-  };
-  return hympo_examples::run_experiment(std::move(env), a, protocol);
+  return hympo_examples::run_with_protocol(std::move(env), a, protocol_seed(a.seed),
+                                           [](const std::string& path) { return Box2dRecorder<Env>(path, 10); });
 }
 
 /// The protocol from the policy file `e.file` on `env`.
 template <class Env>
 Figures evaluate_env(Env env, const EvaluateArgs& e) {
-  auto runner = hympo::PolicyRunner<typename Env::action_space>::load(e.file);
-  hympo_examples::warn_if_other_task(runner.spec(), env.spec(), e.file);
-  const double r = validate_protocol(runner, env, protocol_seed(e.seed), e.episodes, e.record);
-  return {{"protocol_return", r}, {"eval_return", r}, {"episodes", e.episodes}};
+  return hympo_examples::evaluate_with_protocol(std::move(env), e.file, protocol_seed(e.seed), e.episodes,
+                                                Box2dRecorder<Env>(e.record, 10));
 }
 
 }  // namespace control

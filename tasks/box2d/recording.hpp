@@ -131,8 +131,8 @@ hympo::rec::Channels box2d_channels() {
   return ch;
 }
 
-/// Records the first `episodes` episodes of an evaluation: begin(env) after each reset, step()
-/// after each env.step(); save() at the end. Reads the world only, so no figure changes.
+/// Records the first `episodes` episodes of an evaluation: begin(env) after each reset,
+/// step(env, action, reward) after each env.step(); save() at the end. Reads the world only, so no figure changes.
 template <class Env>
 class Box2dRecorder {
  public:
@@ -157,7 +157,7 @@ class Box2dRecorder {
     frame();
   }
   template <class A>
-  void step(const A& a, double reward) {
+  void step(const Env&, const A& a, double reward) {
     if (!on_) return;
     cont_.assign(a.continuous.data(), a.continuous.data() + a.continuous.size());
     choices_.assign(a.discrete.begin(), a.discrete.end());

@@ -204,6 +204,10 @@ class Furuta {
     izz = m * (w * w + w * w) / 12;
   }
 
+  /// The arm's and the pendulum's bodies (null before the first reset), for recordings.
+  dBodyID arm_body() const { return arm_; }
+  dBodyID pendulum_body() const { return pend_; }
+
   /// Tests only: puts NaN into the pendulum's angular velocity, as a diverging model would.
   void corrupt_for_test() { dBodySetAngularVel(pend_, std::nan(""), 0, 0); }
 
