@@ -379,6 +379,12 @@ if(hympo_example_tests)
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/goal_recording.json -DNODE=${HYMPO_NODE} -DCATEGORICAL=action
                    "-DCONTINUOUS=kick-to x,kick-to y,shoot-left y,shoot-right y"
                    -DVIEWER=${PROJECT_SOURCE_DIR}/viewer -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_recording.cmake)
+  add_test(NAME "experiment: hympo_pamdp --evaluate --record changes no figure and writes a Moving recording the viewer reads"
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_pamdp>
+                   -DFILE=${PROJECT_SOURCE_DIR}/docs/results/policies/moving_hybrid_300k_seed1.policy "-DARGS=--episodes 20"
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/moving_recording.json -DNODE=${HYMPO_NODE} -DCATEGORICAL=action
+                   "-DCONTINUOUS=accelerate a,turn r"
+                   -DVIEWER=${PROJECT_SOURCE_DIR}/viewer -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_recording.cmake)
   set_tests_properties("experiment: hympo_pamdp --evaluate --record changes no figure and writes a Goal recording the viewer reads"
                        PROPERTIES FIXTURES_SETUP goal_recording)
   if(HYMPO_NODE)

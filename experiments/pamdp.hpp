@@ -77,8 +77,9 @@ Evaluation evaluate_protocol(Actor& actor, Env& env, std::uint64_t seed, int epi
       return e;
     }
   } else if (!record.empty()) {
-    throw hympo::ConfigError("hympo_pamdp: --record: task " + env.spec().name +
-                             " has no scene to record (platform, goal, goal-kick-xy and hard-goal have)");
+    throw hympo::ConfigError(
+        "hympo_pamdp: --record: task " + env.spec().name +
+        " has no scene to record (platform, goal, goal-kick-xy, hard-goal, moving and sliding have)");
   }
   return run(static_cast<pamdp_recording::NoRecorder*>(nullptr));
 }

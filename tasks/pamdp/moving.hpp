@@ -114,6 +114,7 @@ class Task {
   hympo::TimeStep step(const hympo::Action<action_space>& a) {
     const double last = distance();
     ++steps_;
+    last_ = a;
     switch (a.discrete[0]) {
       case turn:
         body_.turn(Constants::max_turn * std::clamp(static_cast<double>(a.continuous(1)), -1.0, 1.0));
@@ -149,10 +150,16 @@ class Task {
   }
   bool reached_goal() const { return reached_; }
   Body& body() { return body_; }
+  const Body& body() const { return body_; }
+  double target_x() const { return tx_; }
+  double target_y() const { return ty_; }
   void set_target(double x, double y) { tx_ = x, ty_ = y; }
+  /// The action of the last step, as the agent sent it (recordings).
+  const hympo::Action<action_space>& last_action() const { return last_; }
 
  private:
   Body body_{};
+  hympo::Action<action_space> last_{};
   double tx_ = 0, ty_ = 0;
   int steps_ = 0;
   bool reached_ = false;

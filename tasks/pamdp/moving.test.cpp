@@ -7,6 +7,10 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "recording.hpp"
 
 using namespace moving;
 
@@ -138,4 +142,34 @@ TEST_CASE("a scripted policy stops inside the target in most episodes of Moving 
   CHECK(rm < 0.1);
   CHECK(rs < 0.1);
   WARN("Moving / Sliding success, scripted " << m << " / " << s << ", random " << rm << " / " << rs);
+}
+
+TEST_CASE("a Moving recording holds a frame per step, the agent and the target where the task has them") {
+  Moving env;
+  hympo::Rng rng(11);
+  hympo::TimeStep ts = env.reset(rng);
+  pamdp_recording::PamdpRecorder<Moving> rec(env, "", 1);
+  rec.begin_episode();
+  int steps = 0;
+  double ret = 0;
+  while (!ts.last()) {
+    ts = env.step(script(env));
+    ret += ts.reward;
+    rec.after_step(ts.reward);
+    ++steps;
+  }
+  REQUIRE(env.reached_goal());
+  const std::string json = rec.recording().json();
+  CHECK(json.find("\"frames\": " + std::to_string(steps + 1) + ",") != std::string::npos);
+  CHECK(json.find("\"choices\": [\"accelerate\", \"turn\", \"break\"]") != std::string::npos);
+  // The last frame: the agent's pose (x, y, 0, the heading's quaternion), then the target's.
+  char tail[160];
+  std::snprintf(tail, sizeof tail, "%.6g, %.6g, 0, 1, 0, 0, 0]", env.target_x(), env.target_y());
+  CHECK(json.find(tail) != std::string::npos);
+  char agent[96];
+  std::snprintf(agent, sizeof agent, "%.6g, %.6g, 0, %.6g", env.body().x, env.body().y, std::cos(env.body().theta / 2));
+  CHECK(json.find(agent) != std::string::npos);
+  char r[32];
+  std::snprintf(r, sizeof r, "%.6g", ret);
+  CHECK(json.find(std::string("\"return\": ") + r) != std::string::npos);
 }

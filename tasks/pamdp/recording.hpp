@@ -6,6 +6,7 @@
 // them, in [-1, 1]) with the step's reward on the action's last tick.
 //
 // Platform: the three platforms, the runner and the two enemies (the domain's pixels, y up).
+// Moving and Sliding: the field, the target and the agent (a frame per step: no ticks).
 // Robot Soccer Goal and Hard Goal: the half pitch (x from the half-way line at 0 to the goal
 // line at 20, y in [-15, 15]), the goal area and the goal mouth, the player, the keeper and
 // the ball (the domain's units; one tick is shown as 0.05 s, the domain has no time unit).
@@ -25,6 +26,7 @@
 
 #include "goal.hpp"
 #include "hard_goal.hpp"
+#include "moving.hpp"
 #include "platform.hpp"
 
 namespace pamdp_recording {
@@ -160,12 +162,43 @@ inline void signals(const goal::HardGoal& t, std::vector<double>& out) { out = {
 inline constexpr double tick_dt(const goal::HardGoal&) { return 0.05; }
 inline pamdp_support::TickHook& hook(goal::HardGoal& t) { return t.sim().on_tick; }
 
-/// A task with a scene here.
+// Moving and Sliding: the square field, the target (a body: it moves between episodes) and the
+// agent with its heading; one frame per step (no ticks: an action acts once).
+template <bool S>
+Scene scene(const moving::Task<S>&) {
+  Scene s;
+  s.name = S ? "sliding" : "moving";
+  s.planar = true;
+  s.bodies = {"agent", "target"};
+  const double f = moving::Constants::field;
+  s.shapes.push_back(rect(-f, -f, f, f, {0.18, 0.2, 0.24, 1}, -1, -0.01));
+  s.shapes.push_back(disc(moving::Constants::target_radius, {0.3, 0.62, 0.35, 1}, 1, 0.0));
+  s.shapes.push_back(disc(0.04, {0.3, 0.55, 0.95, 1}, 0, 0.1));
+  s.shapes.push_back(rect(0.0, -0.008, 0.07, 0.008, {0.95, 0.95, 0.95, 1}, 0, 0.15));  // the heading
+  return s;
+}
+template <bool S>
+Channels channels(const moving::Task<S>&) {
+  return {{"accelerate a", "turn r"}, {{"action", {"accelerate", "turn", "break"}}}, {"speed"}};
+}
+template <bool S>
+void poses(const moving::Task<S>& t, std::vector<Pose>& out) {
+  out = {planar(t.body().x, t.body().y, t.body().theta), planar(t.target_x(), t.target_y())};
+}
+template <bool S>
+void signals(const moving::Task<S>& t, std::vector<double>& out) {
+  out = {t.body().speed};
+}
+template <bool S>
+constexpr double tick_dt(const moving::Task<S>&) {
+  return moving::Constants::dt;
+}
+
+/// A task with a scene here (a simulator with ticks also has hook(t)).
 template <class Task>
 concept Recordable = requires(Task& t, std::vector<Pose>& p) {
   scene(t);
   poses(t, p);
-  hook(t);
 };
 
 /// The recorder of an evaluation that records nothing.
@@ -182,17 +215,20 @@ class PamdpRecorder {
  public:
   PamdpRecorder(Task& task, std::string path, int episodes)
       : task_(task), path_(std::move(path)), limit_(episodes), rec_(scene(task), channels(task), tick_dt(task)) {
-    hook(task_).f = [this] {
-      if (!on_) return;
-      ticks_.emplace_back();
-      poses(task_, ticks_.back());
-      signals(task_, sig_);
-      tick_signals_.push_back(sig_);
-    };
+    if constexpr (requires { hook(task_); })
+      hook(task_).f = [this] {
+        if (!on_) return;
+        ticks_.emplace_back();
+        poses(task_, ticks_.back());
+        signals(task_, sig_);
+        tick_signals_.push_back(sig_);
+      };
   }
   PamdpRecorder(const PamdpRecorder&) = delete;
   PamdpRecorder& operator=(const PamdpRecorder&) = delete;
-  ~PamdpRecorder() { hook(task_).f = nullptr; }
+  ~PamdpRecorder() {
+    if constexpr (requires { hook(task_); }) hook(task_).f = nullptr;
+  }
 
   /// After a reset: starts the next episode while fewer than `episodes` are recorded.
   void begin_episode() {
