@@ -409,12 +409,15 @@ if(hympo_example_tests)
                    "-DARGS=--task platform --experiments hybrid --seed 1 --steps 600 --eval-every 0 --episodes 3 --config ${data}/pendulum_tiny.json --out ${CMAKE_CURRENT_BINARY_DIR}/pamdp_train_record"
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/pamdp_train_record.json -DEPISODES=3
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_train_record.cmake)
-  # --record on a task without a scene is refused, naming the ones that have one.
-  add_test(NAME "experiment: hympo_pamdp --record on Hard Move is refused, naming the tasks that record"
-           COMMAND hympo_pamdp --evaluate ${PROJECT_SOURCE_DIR}/docs/results/policies/hard-move-8_hybrid_seed1.policy
-                   --record ${CMAKE_CURRENT_BINARY_DIR}/hard_move_recording.json)
-  set_tests_properties("experiment: hympo_pamdp --record on Hard Move is refused, naming the tasks that record"
-                       PROPERTIES PASS_REGULAR_EXPRESSION "task hard-move-8 has no scene to record \\(platform, goal")
+  # Hard Move records too: a track per actuator (the policy switches them within an episode).
+  if(HYMPO_NODE)
+    add_test(NAME "experiment: hympo_pamdp --evaluate --record changes no figure and writes a Hard Move recording, a track per actuator"
+             COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_pamdp>
+                     -DFILE=${PROJECT_SOURCE_DIR}/docs/results/policies/hard-move-8_hybrid_seed1.policy "-DARGS=--episodes 20"
+                     -DOUT=${CMAKE_CURRENT_BINARY_DIR}/hard_move_recording.json -DNODE=${HYMPO_NODE}
+                     "-DCATEGORICAL=actuator 0,actuator 1,actuator 2,actuator 3,actuator 4,actuator 5,actuator 6,actuator 7"
+                     -DCONTINUOUS=push -DVIEWER=${PROJECT_SOURCE_DIR}/viewer -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_recording.cmake)
+  endif()
   # docs/results-pamdp.md: the committed hybrid policy of the benchmark's Goal (seed 2, 100k
   # steps) scores in 23 of 100 protocol episodes; task, variant and seed come from the name.
   add_test(NAME "experiment: the committed hybrid Goal policy (the benchmark's rule, seed 2) scores in 23 of 100 protocol episodes"

@@ -77,9 +77,7 @@ Evaluation evaluate_protocol(Actor& actor, Env& env, std::uint64_t seed, int epi
       return e;
     }
   } else if (!record.empty()) {
-    throw hympo::ConfigError(
-        "hympo_pamdp: --record: task " + env.spec().name +
-        " has no scene to record (platform, goal, goal-kick-xy, hard-goal, moving and sliding have)");
+    throw hympo::ConfigError("hympo_pamdp: --record: task " + env.spec().name + " has no scene to record");
   }
   return run(static_cast<pamdp_recording::NoRecorder*>(nullptr));
 }

@@ -133,6 +133,7 @@ class HardMove {
     const double p = std::clamp(static_cast<double>(a.continuous(0)), -1.0, 1.0);
     const auto [ux, uy] = act_.push(on, p);
     advance(ux, uy);
+    last_ = a;
     ++steps_;
     const double d = distance();
     reached_ = d <= Constants::target_radius;
@@ -160,6 +161,9 @@ class HardMove {
   double distance() const { return std::hypot(px_ - tx_, py_ - ty_); }
   bool reached_goal() const { return reached_; }
   const Actuators<N>& actuator_set() const { return act_; }
+  /// The agent's and the target's positions, the last action as sent (recordings).
+  std::array<double, 4> positions() const { return {px_, py_, tx_, ty_}; }
+  const hympo::Action<action_space>& last_action() const { return last_; }
   /// The state, for tests and scripted policies: agent position and velocity, target.
   void set_state(double px, double py, double vx, double vy, double tx, double ty) {
     px_ = px, py_ = py, vx_ = vx, vy_ = vy, tx_ = tx, ty_ = ty;
@@ -167,6 +171,7 @@ class HardMove {
 
  private:
   Actuators<N> act_{};
+  hympo::Action<action_space> last_{};
   double px_ = 0, py_ = 0, vx_ = 0, vy_ = 0, tx_ = 0, ty_ = 0;
   int steps_ = 0;
   bool reached_ = false;

@@ -6,7 +6,7 @@
 // them, in [-1, 1]) with the step's reward on the action's last tick.
 //
 // Platform: the three platforms, the runner and the two enemies (the domain's pixels, y up).
-// Moving and Sliding: the field, the target and the agent (a frame per step: no ticks).
+// Moving, Sliding and Hard Move: the field, the target and the agent (a frame per step: no ticks).
 // Robot Soccer Goal and Hard Goal: the half pitch (x from the half-way line at 0 to the goal
 // line at 20, y in [-15, 15]), the goal area and the goal mouth, the player, the keeper and
 // the ball (the domain's units; one tick is shown as 0.05 s, the domain has no time unit).
@@ -26,6 +26,7 @@
 
 #include "goal.hpp"
 #include "hard_goal.hpp"
+#include "hard_move.hpp"
 #include "moving.hpp"
 #include "platform.hpp"
 
@@ -192,6 +193,39 @@ void signals(const moving::Task<S>& t, std::vector<double>& out) {
 template <bool S>
 constexpr double tick_dt(const moving::Task<S>&) {
   return moving::Constants::dt;
+}
+
+// Hard Move(n): the agent, the target (a body) and the square the two start in; a frame per step,
+// a track per actuator (off, on), the push's parameter and the distance to the target.
+template <int N>
+Scene scene(const hard_move::HardMove<N>&) {
+  Scene s;
+  s.name = "hard-move-" + std::to_string(N);
+  s.planar = true;
+  s.bodies = {"agent", "target"};
+  s.shapes.push_back(rect(-1.0, -1.0, 1.0, 1.0, {0.18, 0.2, 0.24, 1}, -1, -0.01));
+  s.shapes.push_back(disc(hard_move::Constants::target_radius, {0.3, 0.62, 0.35, 1}, 1, 0.0));
+  s.shapes.push_back(disc(0.05, {0.3, 0.55, 0.95, 1}, 0, 0.1));
+  return s;
+}
+template <int N>
+Channels channels(const hard_move::HardMove<N>&) {
+  Channels c{{"push"}, {}, {"distance"}};
+  for (int i = 0; i < N; ++i) c.categorical.push_back({"actuator " + std::to_string(i), {"off", "on"}});
+  return c;
+}
+template <int N>
+void poses(const hard_move::HardMove<N>& t, std::vector<Pose>& out) {
+  const auto p = t.positions();
+  out = {planar(p[0], p[1]), planar(p[2], p[3])};
+}
+template <int N>
+void signals(const hard_move::HardMove<N>& t, std::vector<double>& out) {
+  out = {t.distance()};
+}
+template <int N>
+constexpr double tick_dt(const hard_move::HardMove<N>&) {
+  return hard_move::Constants::dt;
 }
 
 /// A task with a scene here (a simulator with ticks also has hook(t)).
