@@ -18,6 +18,7 @@
 
 #include "hympo/core/error.hpp"
 #include "hympo/core/field.hpp"
+#include "hympo/core/file.hpp"
 #include "hympo/core/linkage.hpp"
 #include "hympo/core/serialize.hpp"
 #include "hympo/core/types.hpp"
@@ -223,8 +224,9 @@ inline std::uint32_t config_field_since(std::string_view name) { return name == 
 namespace io {
 HYMPO_DEF void put_config(Writer& w, const AgentConfig& c);
 
-/// `version`: the checkpoint's format version (the fields it holds: config_field_since).
-HYMPO_DEF AgentConfig get_config(Reader& r, std::uint32_t version);
+/// `version`: the checkpoint's format version (the fields it holds: config_field_since); the
+/// default is the current format, as put_config writes it.
+HYMPO_DEF AgentConfig get_config(Reader& r, std::uint32_t version = format_version(Kind::checkpoint));
 }  // namespace io
 
 /// The name of the first field in which `a` and `b` differ (bit for bit), or "" when none.
