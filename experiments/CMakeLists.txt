@@ -142,6 +142,14 @@ if(box2d_FOUND)
                        "-DARGS=--task lunar-lander --experiments hybrid --seeds 1 --steps 600 --eval-every 0 --eval-episodes 1 --protocol-episodes 3 --jobs 1 --config ${data}/pendulum_tiny.json --out ${CMAKE_CURRENT_BINARY_DIR}/validate_record_lander"
                        -DOUT=${CMAKE_CURRENT_BINARY_DIR}/validate_record_lander.json -DEPISODES=1
                        -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_train_record.cmake)
+      # The committed cartpole policy (docs/viewer.md): its recording through the viewer's format
+      # tests, the same figures with and without --record.
+      find_program(HYMPO_NODE node)
+      add_test(NAME "experiment: hympo_validate --evaluate --record changes no figure and writes a cartpole recording the viewer reads"
+               COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_validate>
+                       -DFILE=${PROJECT_SOURCE_DIR}/docs/results/policies/cartpole-swingup_discrete_50k_seed1.policy "-DARGS=--episodes 3"
+                       -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cartpole_recording.json -DNODE=${HYMPO_NODE} "-DCATEGORICAL=choice 0"
+                       -DVIEWER=${PROJECT_SOURCE_DIR}/viewer -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_recording.cmake)
       add_test(NAME "experiment: hympo_validate --resume of a bad file says why"
                COMMAND hympo_validate --task cartpole-swingup --experiments continuous --seeds 1 --steps 900
                        --resume ${data}/bad_key.json --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_bad)

@@ -10,6 +10,8 @@
 // rebuilt on every reset, in the same order of bodies, so one scene serves the episodes whose
 // static shapes are the same; `Box2dRecorder` stops at the first episode whose static scene
 // differs (the lunar lander draws new terrain each episode: its recordings hold one episode).
+// A task may add static shapes its world lacks with an overload backdrop(task, scene): the
+// cartpole's rail.
 #pragma once
 
 #include <box2d/box2d.h>
@@ -24,6 +26,8 @@
 #include <string>
 #include <type_traits>
 #include <vector>
+
+#include "cartpole.hpp"
 
 namespace control {
 
@@ -104,6 +108,18 @@ inline void box2d_poses(const std::vector<const b2Body*>& bodies, std::vector<hy
   }
 }
 
+/// What a task draws beside its world's fixtures (found by overload): the cartpole's rail, which
+/// its world has as a joint limit, not a fixture.
+inline void backdrop(const Cartpole&, hympo::rec::Scene& s) {
+  hympo::rec::Shape rail;
+  rail.type = "polygon";
+  const double x = Cartpole::slider_limit + 0.2;  // the cart's half-width beyond the limit
+  rail.points = {{-x, -0.015}, {x, -0.015}, {x, 0.015}, {-x, 0.015}};
+  rail.color = {0.5, 0.5, 0.55, 1};
+  rail.pos = {0, 0, -0.02};
+  s.shapes.push_back(rail);
+}
+
 /// The task under any meta-action wrappers.
 template <class E>
 const auto& box2d_task(const E& e) {
@@ -143,6 +159,7 @@ class Box2dRecorder {
     const b2World* w = box2d_task(env).world();
     if (!w) return;
     Box2dScene s = box2d_scene(*w, env.spec().name);
+    if constexpr (requires { backdrop(box2d_task(env), s.scene); }) backdrop(box2d_task(env), s.scene);
     if (!rec_) {
       first_static_ = static_json(s.scene);
       rec_.emplace(s.scene, box2d_channels<Env>(), std::remove_cvref_t<decltype(box2d_task(env))>::dt);
