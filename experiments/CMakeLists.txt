@@ -213,6 +213,14 @@ if(ODE_FOUND)
                      "-DARGS=${eval_run_args} --task furuta-shaped --experiments repeat --seeds 1 --protocol-episodes 2 --out ${CMAKE_CURRENT_BINARY_DIR}/furuta_record"
                      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/furuta_record.json -DEPISODES=2 -DCOMPARE=ON
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_train_record.cmake)
+    # The committed Furuta policy (docs/viewer.md): its recording through the viewer's format tests.
+    find_program(HYMPO_NODE node)
+    add_test(NAME "experiment: hympo_furuta --evaluate --record changes no figure and writes a Furuta recording the viewer reads"
+             COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_furuta>
+                     -DFILE=${PROJECT_SOURCE_DIR}/docs/results/policies/furuta-shaped_repeat_40k_seed1.policy "-DARGS=--episodes 2"
+                     -DOUT=${CMAKE_CURRENT_BINARY_DIR}/furuta_recording.json -DNODE=${HYMPO_NODE} -DCATEGORICAL=repeat
+                     "-DCONTINUOUS=speed set-point" -DVIEWER=${PROJECT_SOURCE_DIR}/viewer
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_recording.cmake)
     # --record on the lift: the same figures, and a recording with the gripper's track that the
     # viewer's format tests read.
     find_program(HYMPO_NODE node)
