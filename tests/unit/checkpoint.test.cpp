@@ -206,7 +206,7 @@ TEST_CASE("A checkpoint of the previous format (version 1, hympo 0.1) fails with
   };
   CHECK_THROWS_AS(Agent<Gears>::load(path), CheckpointError);
   CHECK_THROWS_WITH(Agent<Gears>::load(path), Catch::Contains("checkpoint format version 1") &&
-                                                  Catch::Contains("reads version 3 to 5") &&
+                                                  Catch::Contains("reads version 3 to 6") &&
                                                   Catch::Contains("older hympo"));
 }
 

@@ -314,7 +314,7 @@ struct KeepingSink {
   void normalize(O&) {}
 };
 
-KeepingSink explore_arms(double uniform, int steps) {
+KeepingSink explore_arms(UniformExploration uniform, int steps) {
   MaskedArms env;
   Actor<MaskedArms> actor(env.spec(), arms_config().policy, 21, uniform);
   KeepingSink sink;
@@ -355,16 +355,18 @@ TEST_CASE("Uniform exploration: draws are uniform within the bounds and among th
   CHECK(std::abs(count[2] / double(n) - 1.0 / 3.0) < 0.03);
 }
 
-TEST_CASE("Uniform exploration: the stored behaviour log-prob is the mixture's, computed independently",
-          "[masks][exploration]") {
-  const double e = 0.4;
-  const KeepingSink s = explore_arms(e, 400);
+namespace {
+/// Checks each stored log-prob against log((1 - e) pi + e u), computed here, with e the
+/// schedule's at that step (`e_at`, written out by the caller).
+template <class EAt>
+void check_mixture(const KeepingSink& s, UniformExploration explore, EAt e_at) {
+  const double e0 = explore.final_e > 0 ? explore.final_e : explore.initial_e;
   // The acting policy never changes here (no learner): its density at each action, from a copy
   // made the same way, under the state's mask.
   MaskedArms env;
   PolicyNetwork<MaskedArms::action_space> policy(space_shape<MaskedArms::action_space>(env.spec()), 2,
                                                  arms_config().policy);
-  Actor<MaskedArms> fresh(env.spec(), arms_config().policy, 21, e);
+  Actor<MaskedArms> fresh(env.spec(), arms_config().policy, 21, e0);
   policy.params().value = fresh.policy().params().value;
   policy.set_training(false);
   HybridDistribution<MaskedArms::action_space> d;
@@ -387,11 +389,61 @@ TEST_CASE("Uniform exploration: the stored behaviour log-prob is the mixture's, 
     const double u = inside ? 0.5 / 3.0 : 0.0;
     beyond += !inside;
     mixed += inside;
+    const double e = e_at(static_cast<double>(i));
     const double want = std::log((1 - e) * pi + e * u);
     CHECK(s.logps[i] == Approx(want).epsilon(1e-4));
   }
   CHECK(mixed > 300);  // most draws are inside the bounds; a policy sample beyond them has u = 0
   INFO("beyond the bounds: " << beyond);
+}
+}  // namespace
+
+TEST_CASE("Uniform exploration: the stored behaviour log-prob is the mixture's, computed independently",
+          "[masks][exploration]") {
+  const KeepingSink s = explore_arms(0.4, 400);
+  check_mixture(s, 0.4, [](double) { return 0.4; });
+}
+
+TEST_CASE("Uniform exploration's schedule: linear from the initial probability to the final one, then constant",
+          "[masks][exploration]") {
+  const UniformExploration sch(0.1, 1.0, 1000);
+  CHECK(sch.at(0) == 1.0);
+  CHECK(sch.at(250) == Approx(0.775));
+  CHECK(sch.at(500) == Approx(0.55));
+  CHECK(sch.at(999) == Approx(0.1009));
+  CHECK(sch.at(1000) == 0.1);
+  CHECK(sch.at(100000) == 0.1);
+  CHECK(UniformExploration(0.2).at(0) == 0.2);
+  CHECK(UniformExploration(0.2, 1.0, 0).at(0) == 0.2);  // no steps: no schedule
+  CHECK_FALSE(UniformExploration(0.0, 0.5, 0).any());
+  CHECK(UniformExploration(0.0, 0.5, 10).any());
+  // The actor uses the step it is given: from 1 (the uniform density alone) down to 0 over
+  // 400 steps, each stored log-prob the mixture's at that step's e = 1 - t / 400 ...
+  const KeepingSink s = explore_arms(UniformExploration(0.0, 1.0, 400), 400);
+  check_mixture(s, UniformExploration(0.0, 1.0, 400), [](double t) { return 1.0 - t / 400.0; });
+  // ... and the draws follow it: with a narrow policy (std 0.05 about its mean), the first 100
+  // steps (e from 1 to 0.5, three quarters uniform) spread the command over [-1, 1] (uniform:
+  // variance 1/3, so about 0.25 here), the steps after the schedule's end are the policy's.
+  MaskedArms env;
+  PolicyConfig narrow = arms_config().policy;
+  narrow.init_std = 0.05;
+  Actor<MaskedArms> actor(env.spec(), narrow, 21, UniformExploration(0.0, 1.0, 200));
+  Rng init_rng(3);
+  actor.policy().init(init_rng);  // an Actor's own network starts at zero (the learner's is copied in)
+  KeepingSink late;
+  std::int64_t n = 0;
+  for (int i = 0; i < 1200; ++i) actor.step(env, late, n, false);
+  auto variance = [&](std::size_t from, std::size_t to) {
+    double m = 0, q = 0;
+    for (std::size_t i = from; i < to; ++i) m += late.actions[i].continuous(0);
+    m /= static_cast<double>(to - from);
+    for (std::size_t i = from; i < to; ++i) q += std::pow(late.actions[i].continuous(0) - m, 2);
+    return q / static_cast<double>(to - from);
+  };
+  const double v_early = variance(0, 100), v_after = variance(200, 1200);
+  INFO("variance of the command: first 100 steps " << v_early << ", steps 200-1200 " << v_after);
+  CHECK(v_early > 0.15);
+  CHECK(v_after < 0.01);  // 0.05^2 = 0.0025
 }
 
 TEST_CASE("Uniform exploration: a value outside [0, 1) or infinite action bounds are refused, naming them",
@@ -401,12 +453,68 @@ TEST_CASE("Uniform exploration: a value outside [0, 1) or infinite action bounds
   CHECK_THROWS_WITH(c.validate(), Contains("AgentConfig.uniform_exploration = 1 is invalid; allowed: [0, 1)"));
   c.uniform_exploration = -0.1;
   CHECK_THROWS_AS(c.validate(), ConfigError);
+  c.uniform_exploration = 0.0;
+  c.uniform_exploration_initial = 1.5;
+  CHECK_THROWS_WITH(c.validate(),
+                    Contains("AgentConfig.uniform_exploration_initial = 1.5 is invalid; allowed: [0, 1]"));
+  c.uniform_exploration_initial = 1.0;
+  CHECK_NOTHROW(c.validate());
+  c.uniform_exploration_steps = -1;
+  CHECK_THROWS_WITH(c.validate(), Contains("AgentConfig.uniform_exploration_steps = -1 is invalid; allowed: >= 0"));
   MaskedArms env;
   EnvSpec spec = env.spec();
   spec.action_high(0) = std::numeric_limits<float>::infinity();
   CHECK_THROWS_WITH((Actor<MaskedArms>(spec, c.policy, 1, 0.1)),
                     Contains("uniform_exploration is 0.1") && Contains("dimension 0 has the bounds [-1, inf]"));
   CHECK_NOTHROW((Actor<MaskedArms>(spec, c.policy, 1, 0.0)));
+  CHECK_THROWS_WITH((Actor<MaskedArms>(spec, c.policy, 1, UniformExploration(0.0, 0.5, 100))),
+                    Contains("uniform_exploration is 0.5"));
+}
+
+TEST_CASE("Uniform exploration's schedule: a checkpoint resumes it bit for bit, and a version-5 file has none",
+          "[masks][exploration]") {
+  AgentConfig c = arms_config();
+  c.uniform_exploration = 0.05;
+  c.uniform_exploration_initial = 1.0;
+  c.uniform_exploration_steps = 600;
+  MaskedArms ea, eb;
+  Agent<MaskedArms> a(ea.spec(), c, 5, toy::quiet());
+  a.train(ea, 300);  // saved in the middle of the schedule
+  const fs::path dir = testfiles::temp_dir("explore_schedule");
+  a.save((dir / "a.hympo").string());
+  Agent<MaskedArms> b = Agent<MaskedArms>::load((dir / "a.hympo").string(), toy::quiet());
+  CHECK(b.config().uniform_exploration_initial == 1.0);
+  CHECK(b.config().uniform_exploration_steps == 600);
+  eb = ea;
+  a.train(ea, 500);
+  b.train(eb, 500);
+  CHECK(a.core().learner.policy().params().value == b.core().learner.policy().params().value);
+  // The schedule is used: with the same final probability and none, the seed acts otherwise.
+  c.uniform_exploration_steps = 0;
+  MaskedArms ez;
+  Agent<MaskedArms> z(ez.spec(), c, 5, toy::quiet());
+  z.train(ez, 800);
+  CHECK(z.core().learner.policy().params().value != a.core().learner.policy().params().value);
+  fs::remove_all(dir);
+  // A version-5 configuration (written without the schedule's fields) reads with no schedule.
+  AgentConfig with = arms_config();
+  with.uniform_exploration = 0.3;
+  with.uniform_exploration_initial = 0.9;
+  with.uniform_exploration_steps = 77;
+  io::Writer w;
+  visit_fields(with, [&](const std::string& name, const auto& x) {
+    if (config_field_since(name) > 5u) return;
+    w.str(name);
+    io::detail::put_value(w, x);
+  });
+  const std::string bytes = w.data();
+  io::Reader r(bytes, "a version-5 configuration");
+  const AgentConfig got = io::get_config(r, 5u);
+  CHECK(got.uniform_exploration == 0.3);
+  CHECK(got.uniform_exploration_initial == 0.0);
+  CHECK(got.uniform_exploration_steps == 0);
+  io::Reader r6(bytes, "the same bytes read as version 6");
+  CHECK_THROWS_AS(io::get_config(r6, 6u), std::exception);  // the fields it expects are missing
 }
 
 TEST_CASE("Uniform exploration: a checkpoint keeps the setting and resumes bit for bit", "[masks][exploration]") {

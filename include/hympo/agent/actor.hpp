@@ -15,6 +15,8 @@
 /// action is drawn uniformly instead (each continuous dimension within its bounds, each
 /// categorical dimension among its valid choices), and the stored behaviour log-prob is the
 /// mixture's, log((1 - e) pi(a) + e u(a)), which Retrace's importance weights correct for.
+/// With a schedule (uniform_exploration_initial and _steps) e depends on the step count that
+/// step() is given (UniformExploration::at).
 ///
 /// Replay writes go through a `Sink` (begin_episode, add, end_episode), so the threaded loop
 /// can hold its lock around them and nothing else; the sink also updates the observation
@@ -60,6 +62,29 @@ HYMPO_DEF void AbortGuard::aborted(const EpisodeAborted& e, const std::string& w
 
 #endif  // HYMPO_HEADER_DEFINITIONS
 
+/// The uniform-action probability and its linear schedule (AgentConfig::uniform_exploration,
+/// _initial, _steps); a plain probability converts to one without a schedule.
+struct UniformExploration {
+  double final_e = 0.0, initial_e = 0.0;
+  std::int64_t steps = 0;
+  UniformExploration() = default;
+  UniformExploration(double e) : final_e(e) {}  // NOLINT: a constant probability
+  UniformExploration(double e, double initial, std::int64_t over) : final_e(e), initial_e(initial), steps(over) {}
+  /// The probability at env step `t` (0-based: the step about to be taken).
+  double at(std::int64_t t) const {
+    if (steps <= 0 || t >= steps) return final_e;
+    return initial_e + (final_e - initial_e) * (static_cast<double>(t) / static_cast<double>(steps));
+  }
+  /// True when some step can explore uniformly.
+  bool any() const { return final_e > 0.0 || (steps > 0 && initial_e > 0.0); }
+};
+
+/// AgentConfig's uniform exploration, with its schedule.
+template <class Config>
+UniformExploration uniform_exploration_of(const Config& c) {
+  return {c.uniform_exploration, c.uniform_exploration_initial, c.uniform_exploration_steps};
+}
+
 template <class Env>
 class Actor {
  public:
@@ -74,18 +99,21 @@ class Actor {
   };
 
   Actor() = default;
-  /// `uniform_exploration`: AgentConfig's, in [0, 1); above 0 the action bounds must be finite.
-  Actor(const EnvSpec& spec, const PolicyConfig& policy, std::uint64_t seed, double uniform_exploration = 0.0)
+  /// `uniform_exploration`: AgentConfig's (uniform_exploration_of); when it can explore, the
+  /// action bounds must be finite.
+  Actor(const EnvSpec& spec, const PolicyConfig& policy, std::uint64_t seed,
+        UniformExploration uniform_exploration = {})
       : spec_(spec),
         policy_(space_shape<Space>(spec), spec.observation_dims, policy),
         env_rng_(seed, 0xe4),
         rng_(seed, 0xac),
         uniform_(uniform_exploration) {
-    if (uniform_ > 0.0)
+    if (uniform_.any())
       for (Index i = 0; i < spec.action_low.size(); ++i)
         if (!std::isfinite(static_cast<double>(spec.action_low(i))) ||
             !std::isfinite(static_cast<double>(spec.action_high(i))))
-          throw ConfigError(spec.name + ": AgentConfig.uniform_exploration is " + detail::number_text(uniform_) +
+          throw ConfigError(spec.name + ": AgentConfig.uniform_exploration is " +
+                            detail::number_text(uniform_.final_e > 0.0 ? uniform_.final_e : uniform_.initial_e) +
                             ", but continuous action dimension " + std::to_string(i) + " has the bounds [" +
                             detail::number_text(spec.action_low(i)) + ", " + detail::number_text(spec.action_high(i)) +
                             "]; a uniform draw needs finite bounds");
@@ -110,7 +138,7 @@ class Actor {
         need_reset_ = false;
         ep_ = EpisodeInfo{};
       }
-      explore(ts_.observation, ts_.action_mask, sink);
+      explore(ts_.observation, ts_.action_mask, sink, uniform_.at(env_steps));
       applied_ = sampled_;
       clip_to_bounds(spec_, applied_, "the acting policy");
       ts_ = env.step(applied_);
@@ -164,7 +192,7 @@ class Actor {
   // step's) and its log-prob under that masked policy; the observation passed the checks of
   // validate_timestep, and load_observation also refuses one that overflows S.
   template <class Obs, class Sink>
-  void explore(const Obs& observation, const ChoiceMask& mask, Sink& sink) {
+  void explore(const Obs& observation, const ChoiceMask& mask, Sink& sink, double e) {
     load_observation(spec_, "the acting policy", observation, obs_);
     sink.normalize(obs_);
     policy_.forward(obs_, dist_);
@@ -174,15 +202,15 @@ class Actor {
     dist_.log_prob(batch_, 1, logp_batch_);
     batch_.get(0, sampled_);
     logp_ = static_cast<double>(logp_batch_(0));
-    if (uniform_ > 0.0) mix_uniform(mask);
+    if (e > 0.0) mix_uniform(mask, e);
   }
 
   // Uniform exploration (see the file's comment): one draw decides, a uniform action replaces
   // the sample, and logp_ becomes the mixture's log-density at the action taken.
-  void mix_uniform(const ChoiceMask& mask) {
+  void mix_uniform(const ChoiceMask& mask, double e) {
     const auto choices = policy_.shape().choice_list();
     auto valid = [&](Index at, int a) { return mask.size() == 0 || mask(at + a) != 0; };
-    if (rng_.uniform() < uniform_) {
+    if (rng_.uniform() < e) {
       for (Index i = 0; i < sampled_.continuous.size(); ++i)
         sampled_.continuous(i) = static_cast<S>(rng_.uniform(spec_.action_low(i), spec_.action_high(i)));
       Index at = 0;
@@ -216,12 +244,16 @@ class Actor {
       log_u -= std::log(static_cast<double>(n));
       at += choices[j];
     }
-    const double a = std::log1p(-uniform_) + log_pi;
+    if (e >= 1.0) {  // the uniform draw alone (a schedule's start may be 1)
+      logp_ = log_u;
+      return;
+    }
+    const double a = std::log1p(-e) + log_pi;
     if (!inside) {
       logp_ = a;
       return;
     }
-    const double b = std::log(uniform_) + log_u, m = std::max(a, b);
+    const double b = std::log(e) + log_u, m = std::max(a, b);
     logp_ = m + std::log(std::exp(a - m) + std::exp(b - m));
   }
 
@@ -234,7 +266,7 @@ class Actor {
   EpisodeInfo ep_;
   Action<Space, S> sampled_, applied_;
   double logp_ = 0;
-  double uniform_ = 0.0;  ///< AgentConfig::uniform_exploration
+  UniformExploration uniform_;  ///< AgentConfig::uniform_exploration and its schedule
   MatrixXT<S> obs_;
   HybridDistribution<Space, S> dist_;
   ActionBatch<Space, S> batch_;

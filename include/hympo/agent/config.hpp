@@ -50,6 +50,14 @@ struct AgentConfig {
   /// paper's) is the policy alone. Not in the paper: it is the epsilon-uniform exploration of
   /// the parameterised-action literature (MP-DQN draws uniform parameters with its epsilon).
   double uniform_exploration = 0.0;
+  /// A linear schedule for it (MP-DQN's epsilon decay, there per episode: 1 to 0.01 over 1,000
+  /// episodes on Goal). With uniform_exploration_steps = D > 0 the probability is
+  /// uniform_exploration_initial at env step 0 and moves linearly to uniform_exploration at step
+  /// D, then stays there; the step is the actor's count (the agent's env steps, warm-up
+  /// included, so a resumed run continues the schedule; each MPI actor counts its own). D = 0
+  /// (the default): uniform_exploration throughout.
+  double uniform_exploration_initial = 0.0;
+  std::int64_t uniform_exploration_steps = 0;
 
   /// The CPU preset for small tasks (pendulum-sized): 64x64 networks, 64 sequences of 5, looser
   /// trust regions, faster targets; trains the pendulum in well under a minute of learner time.
@@ -113,6 +121,17 @@ struct AgentConfig {
        .meaning = "probability of a uniform random action instead of the policy's sample while training (continuous "
                   "dimensions within their bounds, categorical among the valid choices); Retrace corrects for it "
                   "(not in the paper)"},
+      {.name = "uniform_exploration_initial",
+       .lo = 0,
+       .hi = 1,
+       .allowed = "[0, 1]",
+       .meaning = "the probability of a uniform action at env step 0 when uniform_exploration_steps > 0; it moves "
+                  "linearly to uniform_exploration at that step (MP-DQN's epsilon schedule)"},
+      {.name = "uniform_exploration_steps",
+       .lo = 0,
+       .allowed = ">= 0",
+       .meaning = "env steps over which the uniform-action probability moves from uniform_exploration_initial to "
+                  "uniform_exploration (0: no schedule)"},
   };
 
   /// The rule of a field by its dotted name as visit_fields gives it ("mpo.epsilon",
@@ -138,6 +157,8 @@ HYMPO_DEF void AgentConfig::validate() const {
   check("actor_update_period", static_cast<double>(actor_update_period));
   check("normalization_clip", normalization_clip);
   check("uniform_exploration", uniform_exploration);
+  check("uniform_exploration_initial", uniform_exploration_initial);
+  check("uniform_exploration_steps", static_cast<double>(uniform_exploration_steps));
 }
 
 HYMPO_DEF const FieldRule* AgentConfig::field_rule(std::string_view dotted) {
@@ -214,12 +235,18 @@ void visit_fields(C& c, V&& v) {
   v(std::string("actor_update_period"), c.actor_update_period);
   v(std::string("normalize_observations"), c.normalize_observations);
   v(std::string("normalization_clip"), c.normalization_clip);
-  v(std::string("uniform_exploration"), c.uniform_exploration);  // checkpoint format 5 on
+  v(std::string("uniform_exploration"), c.uniform_exploration);                  // checkpoint format 5 on
+  v(std::string("uniform_exploration_initial"), c.uniform_exploration_initial);  // format 6 on
+  v(std::string("uniform_exploration_steps"), c.uniform_exploration_steps);      // format 6 on
 }
 
 /// The checkpoint format version that added a field (absent: version 3's fields); a file of an
 /// older version does not hold it, and loading leaves its default.
-inline std::uint32_t config_field_since(std::string_view name) { return name == "uniform_exploration" ? 5u : 3u; }
+inline std::uint32_t config_field_since(std::string_view name) {
+  if (name == "uniform_exploration") return 5u;
+  if (name == "uniform_exploration_initial" || name == "uniform_exploration_steps") return 6u;
+  return 3u;
+}
 
 namespace io {
 HYMPO_DEF void put_config(Writer& w, const AgentConfig& c);

@@ -120,7 +120,7 @@ struct AgentCore {
       : cfg(fits_memory(spec_, cfg_)),
         spec(spec_),
         learner(spec_, cfg_.mpo, cfg_.policy, cfg_.critic, seed),
-        actor(spec_, cfg_.policy, seed, cfg_.uniform_exploration),
+        actor(spec_, cfg_.policy, seed, uniform_exploration_of(cfg_)),
         act_policy(learner.shape(), spec_.observation_dims, cfg_.policy),
         replay(make_replay(spec_, cfg_)),
         limiter(cfg_.replay.max_transition_use, std::max<std::int64_t>(cfg_.warmup_steps, 1)),

@@ -52,10 +52,11 @@ HYMPO_DEF const char* kind_name(std::uint32_t k);
 /// normalizer. Policy files: 1; 2 = an optional observation normalizer after the parameters
 /// (version-1 policy files still load: they have none). Checkpoints 4 = the replay's action
 /// masks (a flag, then the masks of the used slots; version 3 still loads: it has none); 5 =
-/// AgentConfig::uniform_exploration (versions 3 and 4 load with it 0). Chunk
+/// AgentConfig::uniform_exploration (versions 3 and 4 load with it 0); 6 = its schedule,
+/// uniform_exploration_initial and _steps (older versions load with no schedule). Chunk
 /// messages 2 = the observations' action masks; params messages: 1.
 inline constexpr std::uint32_t format_version(Kind k) {
-  return k == Kind::checkpoint ? 5u : k == Kind::policy ? 2u : k == Kind::chunk ? 2u : 1u;
+  return k == Kind::checkpoint ? 6u : k == Kind::policy ? 2u : k == Kind::chunk ? 2u : 1u;
 }
 /// The oldest version of the kind that this hympo still reads.
 inline constexpr std::uint32_t oldest_readable_version(Kind k) {

@@ -119,7 +119,7 @@ ActorResult act(MPI_Comm comm, Env& env, const AgentConfig& cfg, std::uint64_t s
       Rng(seed ^ 0x9e3779b97f4a7c15ull,
           static_cast<std::uint64_t>(rank) * 1000003u + static_cast<std::uint64_t>(plan.start_env_steps))
           .next_u64();
-  Actor<Env> actor(spec, cfg.policy, stream_seed, cfg.uniform_exploration);
+  Actor<Env> actor(spec, cfg.policy, stream_seed, uniform_exploration_of(cfg));
   ObservationNormalizer norm;
   bool normalizing = false;
   std::int64_t version = -1;
