@@ -34,6 +34,7 @@ target_link_libraries(hympo INTERFACE Eigen3::Eigen)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(hympo_warnings)
+include(hympo_blas)  # HYMPO_BLAS: an optional BLAS behind nn::gemm (hympo::blas)
 
 # hympo::kernels (optional): what every network-training translation unit would otherwise
 # compile again (the blocked GEMM, the layers, the torso's construction and backward pass, the
@@ -106,7 +107,11 @@ endif()
 if(HYMPO_INSTALL)
   include(CMakePackageConfigHelpers)
   install(DIRECTORY include/hympo DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-  install(TARGETS hympo hympo_kernels EXPORT hympoTargets)
+  set(_installed hympo hympo_kernels)
+  if(TARGET hympo_blas)
+    list(APPEND _installed hympo_blas)
+  endif()
+  install(TARGETS ${_installed} EXPORT hympoTargets)
   install(EXPORT hympoTargets NAMESPACE hympo:: DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/hympo)
   configure_package_config_file(cmake/hympoConfig.cmake.in
     ${CMAKE_CURRENT_BINARY_DIR}/hympoConfig.cmake

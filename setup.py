@@ -13,7 +13,8 @@ spaces too (the default: none, the run-time-sized space serves every shape; as C
 optimisation level (default -O2), HYMPO_NATIVE=0 a portable build (CI's packaging test uses all
 three to keep it short), HYMPO_DEBUG_INFO=1 debug information (-g), HYMPO_PYTHON_ENVS=0 leaves
 the Box2D and ODE environments out of hympo.envs (otherwise they come with the engines CMake
-finds: libbox2d-dev, libode-dev)."""
+finds: libbox2d-dev, libode-dev), HYMPO_BLAS=openblas the products on OpenBLAS (CMake's option of
+that name; libopenblas-pthread-dev)."""
 import os
 import subprocess
 import sys
@@ -49,6 +50,7 @@ class CMakeBuild(build_ext):
             "-DHYMPO_NATIVE=" + flag("HYMPO_NATIVE", "1"),
             "-DHYMPO_PYTHON_ENVS=" + flag("HYMPO_PYTHON_ENVS", "1"),
             "-DHYMPO_PYTHON_SPACES=" + os.environ.get("HYMPO_PYTHON_SPACES", "").strip(),
+            "-DHYMPO_BLAS=" + os.environ.get("HYMPO_BLAS", "").strip(),
         ]
         jobs = os.environ.get("CMAKE_BUILD_PARALLEL_LEVEL", str(os.cpu_count() or 2))
         subprocess.run(["cmake", "-S", here, "-B", build] + args, check=True)

@@ -17,6 +17,9 @@ HYMPO_MPI_PACKAGES=(libopenmpi-dev openmpi-bin)
 # The viewer's tests (viewer/test: the format parser under node, the page in headless chromium):
 # only scripts/test installs them (and npm, when the machine's node has none).
 HYMPO_VIEWER_PACKAGES=(nodejs chromium)
+# The optional OpenBLAS backend of nn::gemm (-DHYMPO_BLAS=openblas; cmake/hympo_blas.cmake): only
+# scripts/test installs it, for its blas suite.
+HYMPO_BLAS_PACKAGES=(libopenblas-pthread-dev)
 # The Python module's packaging test (pip install into a venv): only scripts/test installs them.
 HYMPO_PIP_PACKAGES=(python3-venv python3-setuptools python3-wheel python3-pip)
 

@@ -3,6 +3,9 @@
 
 #include <hympo/nn/gemm.hpp>
 
+#include <thread>
+#include <vector>
+
 using namespace hympo;
 
 TEMPLATE_TEST_CASE("gemm accumulates op(A) op(B) for every transpose combination", "[gemm]", float, double) {
@@ -43,7 +46,11 @@ TEST_CASE("the workspace stops growing once it has seen a product size", "[gemm]
   M c = M::Zero(200, 2000);
   nn::gemm(c, a, false, b, false, 1.0f, ws);
   const Index bytes = ws.bytes();
+#if HYMPO_BLAS_OPENBLAS
+  CHECK(bytes == 0);  // OpenBLAS packs into its own buffers
+#else
   CHECK(bytes > 0);
+#endif
   nn::gemm(c, a, false, b, false, 1.0f, ws);
   CHECK(ws.bytes() == bytes);
 }
@@ -65,3 +72,32 @@ TEST_CASE("matrix-vector products (m or n = 1) on strided rows and blocks", "[ge
   nn::gemm(col, a, false, big.row(1).transpose().eval(), false, 2.0, ws);
   CHECK((out.col(3) - 2.0 * a * big.row(1).transpose()).cwiseAbs().maxCoeff() < 1e-12);
 }
+
+#if HYMPO_BLAS_OPENBLAS
+TEST_CASE("gemm on OpenBLAS: one thread per call, the same bits from four threads at once", "[gemm][blas]") {
+  using M = MatrixXT<float>;
+  const M a = M::Random(256, 300), b = M::Random(300, 517), c0 = M::Random(256, 517);
+  nn::GemmWorkspace<float> ws;
+  M want = c0;
+  nn::gemm(want, a, false, b, false, 0.5f, ws);
+  CHECK(openblas_get_num_threads() == 1);  // set by the first product
+  // The learner's pool calls gemm from its workers concurrently: each call must be correct
+  // and give the single-threaded bits (the library's buffer allocator must lock).
+  std::vector<M> got(4, c0);
+  std::vector<int> same(4, 0);
+  std::vector<std::thread> pool;
+  for (int t = 0; t < 4; ++t)
+    pool.emplace_back([&, t] {
+      nn::GemmWorkspace<float> w;
+      for (int rep = 0; rep < 20; ++rep) {
+        M c = c0;
+        nn::gemm(c, a, false, b, false, 0.5f, w);
+        same[static_cast<std::size_t>(t)] += (c.array() == want.array()).all();
+      }
+    });
+  for (auto& th : pool) th.join();
+  for (int t = 0; t < 4; ++t) CHECK(same[static_cast<std::size_t>(t)] == 20);
+  const M eigen = c0 + 0.5f * (a * b);
+  CHECK((want - eigen).cwiseAbs().maxCoeff() < 1e-3f);
+}
+#endif

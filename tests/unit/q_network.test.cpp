@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include <catch2/catch.hpp>
 
+#include <cmath>
+
 #include <hympo/networks/q_network.hpp>
 
 #include "finite_diff.hpp"
@@ -79,8 +81,10 @@ TEST_CASE("The discrete action enters as a one-hot: changing it changes Q", "[q]
   a.discrete.col(2) = a.discrete.col(0);
   a.discrete(0, 1) = (a.discrete(0, 0) + 1) % 3;
   const Mat v = q.forward(obs, a, 3);
-  CHECK(v(0, 0) == v(0, 2));
-  CHECK(v(0, 0) != v(0, 1));
+  // Equal up to rounding: a BLAS kernel (HYMPO_BLAS) may sum a batch's edge columns in another
+  // order than its inner ones, so equal inputs in different columns need not give equal bits.
+  CHECK(v(0, 0) == Approx(v(0, 2)).epsilon(1e-12));
+  CHECK(std::abs(v(0, 0) - v(0, 1)) > 1e-6);
 }
 
 TEST_CASE("QNetwork rejects mismatched inputs", "[q]") {

@@ -11,6 +11,14 @@
 /// namespace named after the SIMD instruction set Eigen compiles for, so a program whose files
 /// were compiled for another `-march` than the kernels library fails to link, naming the
 /// instruction set, instead of mixing two blockings of one buffer.
+///
+/// With `HYMPO_BLAS_OPENBLAS` defined (CMake: `-DHYMPO_BLAS=openblas`, which links hympo::blas
+/// into every hympo target; cmake/hympo_blas.cmake) the products go to OpenBLAS's sgemm/sgemv
+/// (dgemm/dgemv for double) instead, single-threaded per call: the first call sets OpenBLAS to
+/// one thread for the process (openblas_set_num_threads(1)), and the learner's thread pool
+/// gives each of its tasks its own call, so results do not depend on the learner's thread
+/// count. The workspace is then unused (OpenBLAS packs into its own buffers). The inline
+/// namespace's name carries the backend too (`isa_avx512_fma_openblas`).
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
@@ -19,28 +27,37 @@
 #include "hympo/core/linkage.hpp"
 #include "hympo/core/types.hpp"
 
+#if HYMPO_BLAS_OPENBLAS
+#include <cblas.h>
+
+#include <type_traits>
+#define HYMPO_KERNELS_NAME(isa) isa##_openblas
+#else
+#define HYMPO_KERNELS_NAME(isa) isa
+#endif
+
 // The instruction set of Eigen's packets in this translation unit (Eigen/Core defines the
 // EIGEN_VECTORIZE_* macros from the compiler's -m flags).
 #if defined(EIGEN_DONT_VECTORIZE) || !defined(EIGEN_VECTORIZE)
-#define HYMPO_KERNELS_ISA isa_scalar
+#define HYMPO_KERNELS_ISA HYMPO_KERNELS_NAME(isa_scalar)
 #elif defined(EIGEN_VECTORIZE_AVX512) && defined(EIGEN_VECTORIZE_FMA)
-#define HYMPO_KERNELS_ISA isa_avx512_fma
+#define HYMPO_KERNELS_ISA HYMPO_KERNELS_NAME(isa_avx512_fma)
 #elif defined(EIGEN_VECTORIZE_AVX512)
-#define HYMPO_KERNELS_ISA isa_avx512
+#define HYMPO_KERNELS_ISA HYMPO_KERNELS_NAME(isa_avx512)
 #elif defined(EIGEN_VECTORIZE_AVX2) && defined(EIGEN_VECTORIZE_FMA)
-#define HYMPO_KERNELS_ISA isa_avx2_fma
+#define HYMPO_KERNELS_ISA HYMPO_KERNELS_NAME(isa_avx2_fma)
 #elif defined(EIGEN_VECTORIZE_AVX2)
-#define HYMPO_KERNELS_ISA isa_avx2
+#define HYMPO_KERNELS_ISA HYMPO_KERNELS_NAME(isa_avx2)
 #elif defined(EIGEN_VECTORIZE_AVX)
-#define HYMPO_KERNELS_ISA isa_avx
+#define HYMPO_KERNELS_ISA HYMPO_KERNELS_NAME(isa_avx)
 #elif defined(EIGEN_VECTORIZE_SSE4_2)
-#define HYMPO_KERNELS_ISA isa_sse4_2
+#define HYMPO_KERNELS_ISA HYMPO_KERNELS_NAME(isa_sse4_2)
 #elif defined(EIGEN_VECTORIZE_SSE)
-#define HYMPO_KERNELS_ISA isa_sse2
+#define HYMPO_KERNELS_ISA HYMPO_KERNELS_NAME(isa_sse2)
 #elif defined(EIGEN_VECTORIZE_NEON)
-#define HYMPO_KERNELS_ISA isa_neon
+#define HYMPO_KERNELS_ISA HYMPO_KERNELS_NAME(isa_neon)
 #else
-#define HYMPO_KERNELS_ISA isa_other
+#define HYMPO_KERNELS_ISA HYMPO_KERNELS_NAME(isa_other)
 #endif
 
 namespace hympo::nn {
@@ -112,12 +129,60 @@ void gemv(bool trans_a, bool trans_b, Index m, Index n, Index k, S alpha, const 
 }
 }  // namespace detail
 
+#if HYMPO_BLAS_OPENBLAS
+namespace detail {
+// OpenBLAS at one thread per call, set once for the process before the first product.
+inline void blas_single_thread() {
+  static const bool once = (openblas_set_num_threads(1), true);
+  (void)once;
+}
+
+template <class S>
+void blas_gemm(bool trans_a, bool trans_b, Index m, Index n, Index k, S alpha, const S* a, Index lda, const S* b,
+               Index ldb, S* c, Index ldc) {
+  static_assert(std::is_same_v<S, float> || std::is_same_v<S, double>,
+                "hympo::nn::gemm: OpenBLAS takes float or double");
+  blas_single_thread();
+  using I = blasint;
+  const auto op = [](bool t) { return t ? CblasTrans : CblasNoTrans; };
+  auto gemv = [](CBLAS_TRANSPOSE t, Index rows, Index cols, S al, const S* A, Index ld, const S* x, Index incx, S* y,
+                 Index incy) {
+    if constexpr (std::is_same_v<S, float>)
+      cblas_sgemv(CblasColMajor, t, I(rows), I(cols), al, A, I(ld), x, I(incx), 1.0f, y, I(incy));
+    else
+      cblas_dgemv(CblasColMajor, t, I(rows), I(cols), al, A, I(ld), x, I(incx), 1.0, y, I(incy));
+  };
+  if (m == 1) {
+    // c^T (n, stride ldc) += alpha op(B)^T op(A)^T: op(A) is a 1 x k row (stride lda, or 1 when
+    // A is stored k x 1); op(B)^T is B^T (B stored k x n) or B (stored n x k).
+    gemv(trans_b ? CblasNoTrans : CblasTrans, trans_b ? n : k, trans_b ? k : n, alpha, b, ldb, a, trans_a ? 1 : lda, c,
+         ldc);
+  } else if (n == 1) {
+    // c (m) += alpha op(A) op(B): op(B) is a k x 1 column (stride 1, or ldb when B is 1 x k).
+    gemv(op(trans_a), trans_a ? k : m, trans_a ? m : k, alpha, a, lda, b, trans_b ? ldb : 1, c, 1);
+  } else if constexpr (std::is_same_v<S, float>) {
+    cblas_sgemm(CblasColMajor, op(trans_a), op(trans_b), I(m), I(n), I(k), alpha, a, I(lda), b, I(ldb), 1.0f, c,
+                I(ldc));
+  } else {
+    cblas_dgemm(CblasColMajor, op(trans_a), op(trans_b), I(m), I(n), I(k), alpha, a, I(lda), b, I(ldb), 1.0, c, I(ldc));
+  }
+}
+}  // namespace detail
+#endif
+
 /// C (m x n) += alpha * op(A) * op(B), where op(X) is X or X^T. A, B and C are column-major
 /// with leading dimensions lda, ldb, ldc; op(A) is m x k and op(B) is k x n.
 template <class S>
 void gemm(bool trans_a, bool trans_b, Index m, Index n, Index k, S alpha, const S* a, Index lda, const S* b, Index ldb,
           S* c, Index ldc, GemmWorkspace<S>& ws) {
   if (m == 0 || n == 0 || k == 0) return;
+#if HYMPO_BLAS_OPENBLAS
+  if constexpr (std::is_same_v<S, float> || std::is_same_v<S, double>) {
+    (void)ws;
+    detail::blas_gemm(trans_a, trans_b, m, n, k, alpha, a, lda, b, ldb, c, ldc);
+    return;
+  }
+#endif
   if (m == 1 || n == 1) {  // a matrix-vector product: Eigen's GEMV reads the matrix once, no packing
     detail::gemv(trans_a, trans_b, m, n, k, alpha, a, lda, b, ldb, c, ldc);
     return;
