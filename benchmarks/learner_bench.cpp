@@ -2,9 +2,10 @@
 // hympo_learner_bench: times one full Hybrid MPO learner step (target policy + N samples per
 // state, target critic on them, Retrace, critic update, E-step, M-step, duals) on synthetic
 // data. Flags match benchmarks/peer/torch_mpo.py so the two can be compared in the same run.
-// Prints the step's GEMM FLOPs, a same-run Eigen GEMM figure for the step's dominant shape,
-// and as its last line:  learner_step updates_per_s=<x> s_per_update=<y>. With --dynamic the
-// action space is DynamicSpace of the same shape (the run-time-sized path), for any shape.
+// Prints the step's GEMM FLOPs, same-run GEMM figures for the step's dominant shape (Eigen's
+// operator*, and nn::gemm: the backend the learner uses, OpenBLAS in a -DHYMPO_BLAS=openblas
+// build, with the CPU kernel OpenBLAS chose), and as its last line:  learner_step updates_per_s=<x> s_per_update=<y>.
+// With --dynamic the action space is DynamicSpace of the same shape (the run-time-sized path), for any shape.
 #include <CLI/CLI.hpp>
 #include <hympo/hympo.hpp>
 
@@ -77,6 +78,39 @@ double eigen_gemm_gflops(Index m, Index k, Index n, double seconds) {
   return 2.0 * static_cast<double>(m * k * n) * reps / el / 1e9;
 }
 
+// The same product through nn::gemm, the learner's own GEMM (its backend: Eigen's blocked kernel,
+// or OpenBLAS with HYMPO_BLAS).
+double backend_gemm_gflops(Index m, Index k, Index n, double seconds) {
+  MatrixX a = MatrixX::Random(m, k), b = MatrixX::Random(k, n), c = MatrixX::Zero(m, n);
+  nn::GemmWorkspace<float> ws;
+  nn::gemm(c, a, false, b, false, 1.0f, ws);  // warm-up
+  int reps = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  double el = 0;
+  while (el < seconds) {
+    nn::gemm(c, a, false, b, false, 1.0f, ws);
+    ++reps;
+    el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  return 2.0 * static_cast<double>(m * k * n) * reps / el / 1e9;
+}
+
+const char* gemm_backend() {
+#if HYMPO_BLAS_OPENBLAS
+  return "openblas";
+#else
+  return "eigen";
+#endif
+}
+
+std::string blas_kernel() {
+#if HYMPO_BLAS_OPENBLAS
+  return openblas_get_corename();
+#else
+  return "none";
+#endif
+}
+
 template <class Space>
 int run(const Flags& fl) {
   EnvSpec spec;
@@ -117,6 +151,9 @@ int run(const Flags& fl) {
   const double g = eigen_gemm_gflops(h1, fl.q_hidden[0], cols, std::min(1.0, fl.seconds / 3));
   std::printf("gemm_gflops=%.1f shape=%tdx%tdx%td roof_s_per_update=%.6f\n", g, h1, fl.q_hidden[0], cols,
               flops / (g * 1e9));
+  const double gb = backend_gemm_gflops(h1, fl.q_hidden[0], cols, std::min(1.0, fl.seconds / 3));
+  std::printf("backend=%s blas_kernel=%s backend_gemm_gflops=%.1f backend_roof_s_per_update=%.6f\n", gemm_backend(),
+              blas_kernel().c_str(), gb, flops / (gb * 1e9));
   std::vector<double> times;
   const auto t0 = std::chrono::steady_clock::now();
   double total = 0;
