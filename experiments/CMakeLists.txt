@@ -593,6 +593,10 @@ if(hympo_example_tests)
                    "-DARGS=--seed 3 --steps 600 --eval-every 0 --eval-episodes 2 --config ${data}/pendulum_tiny.json"
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/pendulum_recording.json -DEPISODES=5 -DCOMPARE=1
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_train_record.cmake)
+  add_test(NAME "experiment: hympo_pendulum --evaluate reproduces protocol_return from the exported file and its name"
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:hympo_pendulum> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/pendulum_evaluate
+                   "-DARGS=--steps 600 --eval-every 0 --eval-episodes 2 --config ${data}/pendulum_tiny.json"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_pendulum_evaluate.cmake)
   add_test(NAME "experiment: hympo_pendulum --record with --act-or-repeat is refused, naming what records"
            COMMAND hympo_pendulum --act-or-repeat --steps 10 --record ${CMAKE_CURRENT_BINARY_DIR}/never.json)
   set_tests_properties("experiment: hympo_pendulum --record with --act-or-repeat is refused, naming what records"

@@ -115,6 +115,7 @@ int report_single_run(const std::string& name, const RunResult& r, const RunArgs
   j["learner_threads"] = r.learner_threads;
   j["rate_limited"] = r.train.rate_limited;  // > 0: replay.max_transition_use set the pace at times
   j["train_return"] = std::isnan(r.train.train_return) ? nlohmann::json() : nlohmann::json(r.train.train_return);
+  for (const auto& [key, value] : r.metrics) j[key] = value;  // a task's own figures (protocol_return)
   // A meta-action wrapper's figures (repeat rate, actuator or mode use, ...) for the last
   // evaluation episode.
   nlohmann::json stats = nlohmann::json::object();

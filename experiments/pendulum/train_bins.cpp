@@ -2,7 +2,7 @@
 #include "train.hpp"
 
 namespace pendulum {
-int train_bins_large(int bins, bool repeat, const Args& a, const Opts& o, const Extra& e) {
+int train_bins_large(int bins, const Job& repeat, const Args& a, const Opts& o, const Extra& e) {
   const PendulumContinuous p;
   switch (bins) {
     case 11:
