@@ -57,6 +57,14 @@ endif()
 foreach(name IN LISTS HYMPO_UNIT_TESTS)
   hympo_unit_test(test_${name} ${name} unit/${name}.test.cpp)
 endforeach()
+# With a BLAS behind nn::gemm (HYMPO_BLAS): the tests of what a product goes through, in one
+# executable that CI's blas suite builds alone (scripts/test): the GEMM itself (and calls from
+# four threads at once), the networks' forward and backward passes, the E-step and the
+# learner's bit-identity at 1 to 4 threads.
+if(HYMPO_BLAS)
+  hympo_unit_test(test_blas blas unit/gemm.test.cpp unit/linear.test.cpp unit/mlp.test.cpp unit/q_network.test.cpp
+                  unit/policy_network.test.cpp unit/estep.test.cpp unit/learner_threads.test.cpp)
+endif()
 list(TRANSFORM HYMPO_AGENT_TESTS REPLACE "(.+)" "unit/\\1.test.cpp" OUTPUT_VARIABLE agent_test_sources)
 hympo_unit_test(test_agents agents ${agent_test_sources})
 set_target_properties(test_agents PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 5)  # two translation units
