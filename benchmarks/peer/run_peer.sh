@@ -9,6 +9,12 @@ ob=/usr/lib/x86_64-linux-gnu/openblas-openmp
 [ -e "$ob/libblas.so.3" ] || { echo "run_peer.sh: needs libopenblas0-openmp" >&2; exit 1; }
 export LD_LIBRARY_PATH="$ob${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
 export LD_PRELOAD=/usr/lib/x86_64-linux-gnu/libjemalloc.so.2
+# jemalloc keeps the pages it frees (no decay): with its default decay every 31 MB activation
+# that torch allocates anew is faulted in again, which made each elementwise op over the
+# critic's 30720 x 256 batch about 70 ms instead of 1-4 and even slowed torch's matmul to 46
+# GFLOP/s (196 with this setting; docs/benchmarks.md, issue 39). glibc's malloc with raised
+# mmap and trim thresholds is as fast; the default glibc settings are 2.8x slower at small.
+export MALLOC_CONF="dirty_decay_ms:-1,muzzy_decay_ms:-1"
 # The peer's thread count follows its --threads flag (torch.set_num_threads and OpenBLAS's
 # OpenMP pool alike); 1 without it.
 threads=1
