@@ -135,7 +135,7 @@ TEST_CASE("each rule's allowed text states its interval", "[config][rules]") {
       check_text_states_interval(r);
       ++checked;
     }
-  CHECK(checked == 49);  // 7 + 18 + 4 + 6 + 2 + 3 + 9
+  CHECK(checked == 51);  // 9 + 18 + 4 + 6 + 2 + 3 + 9
   // The text test catches a rule whose interval and words disagree.
   FieldRule wrong{.name = "x", .lo = 0, .hi = 1, .hi_open = true, .allowed = "[0, 1]"};
   CHECK_FALSE(wrong.admits(1.0));
