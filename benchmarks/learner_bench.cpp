@@ -64,35 +64,31 @@ double step_flops(const Flags& fl) {
   return f;
 }
 
-double eigen_gemm_gflops(Index m, Index k, Index n, double seconds) {
-  MatrixX a = MatrixX::Random(m, k), b = MatrixX::Random(k, n), c(m, n);
-  c.noalias() = a * b;  // warm-up
+// GFLOP/s of `product` (an m x k times k x n product) repeated for `seconds` after one warm-up call.
+template <class Product>
+double gemm_rate(Index m, Index k, Index n, double seconds, Product&& product) {
+  product();  // warm-up
   int reps = 0;
   const auto t0 = std::chrono::steady_clock::now();
   double el = 0;
   while (el < seconds) {
-    c.noalias() = a * b;
+    product();
     ++reps;
     el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
   return 2.0 * static_cast<double>(m * k * n) * reps / el / 1e9;
 }
 
-// The same product through nn::gemm, the learner's own GEMM (its backend: Eigen's blocked kernel,
-// or OpenBLAS with HYMPO_BLAS).
+// Eigen's operator*, and the same product through nn::gemm, the learner's own GEMM (its
+// backend: Eigen's blocked kernel, or OpenBLAS with HYMPO_BLAS).
+double eigen_gemm_gflops(Index m, Index k, Index n, double seconds) {
+  MatrixX a = MatrixX::Random(m, k), b = MatrixX::Random(k, n), c(m, n);
+  return gemm_rate(m, k, n, seconds, [&] { c.noalias() = a * b; });
+}
 double backend_gemm_gflops(Index m, Index k, Index n, double seconds) {
   MatrixX a = MatrixX::Random(m, k), b = MatrixX::Random(k, n), c = MatrixX::Zero(m, n);
   nn::GemmWorkspace<float> ws;
-  nn::gemm(c, a, false, b, false, 1.0f, ws);  // warm-up
-  int reps = 0;
-  const auto t0 = std::chrono::steady_clock::now();
-  double el = 0;
-  while (el < seconds) {
-    nn::gemm(c, a, false, b, false, 1.0f, ws);
-    ++reps;
-    el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  }
-  return 2.0 * static_cast<double>(m * k * n) * reps / el / 1e9;
+  return gemm_rate(m, k, n, seconds, [&] { nn::gemm(c, a, false, b, false, 1.0f, ws); });
 }
 
 const char* gemm_backend() {

@@ -16,6 +16,15 @@
 
 namespace hympo_examples {
 
+/// The protocol's recorder when nothing is recorded.
+struct NoRecorder {
+  template <class Env>
+  void begin(const Env&) {}
+  template <class Env, class A>
+  void step(const Env&, const A&, double) {}
+  void save() {}
+};
+
 /// Mean return of `episodes` episodes of `actor`'s policy mode (an Agent or a PolicyRunner).
 template <class Actor, class Env, class Recorder>
 double protocol_return(Actor& actor, Env& env, std::uint64_t seed, int episodes, Recorder& rec) {

@@ -34,14 +34,7 @@ struct Job {
 /// The protocol's stream for a seed (the recording's too).
 inline std::uint64_t protocol_seed(std::uint64_t seed) { return 7919 * seed + 101; }
 
-/// Watches nothing (the protocol's recorder when there is none).
-struct NoRecorder {
-  template <class E>
-  void begin(const E&) {}
-  template <class E, class A>
-  void step(const E&, const A&, double) {}
-  void save() {}
-};
+using hympo_examples::NoRecorder;
 
 /// --evaluate: the protocol from job.evaluate on `env`, printed as the last stdout line.
 template <class Env>
